@@ -1,0 +1,31 @@
+# Set-up and the two jobs of the README. Everything is installed from this project's files.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+EXAMPLE ?= examples/oh6a_instrument_panel.isoproj
+export QT_QPA_PLATFORM ?= offscreen
+
+.PHONY: run test venv bench clean
+
+$(VENV)/.installed: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e ".[gui,test]"
+	touch $@
+
+venv: $(VENV)/.installed
+
+# the main job: the GUI on a bundled example project
+run: venv
+	QT_QPA_PLATFORM= $(VENV)/bin/isolab gui $(EXAMPLE)
+
+# the whole test suite (the README's test command; .ci/run calls it)
+test: venv
+	$(VENV)/bin/lint-imports
+	$(PY) -m pytest
+
+bench: venv
+	$(PY) bench/bench_analysis.py
+
+clean:
+	rm -rf $(VENV) build src/*.egg-info .pytest_cache

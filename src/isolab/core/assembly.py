@@ -1,0 +1,131 @@
+"""System matrices: rotations, isolator stiffness, point transfer, K, K_eta, B.
+
+All functions broadcast over leading batch axes ``...`` (Monte Carlo samples,
+optimizer populations).
+
+.. math::
+
+    K = \\sum_i T(a_i)^T K_{g,i} T(a_i), \\qquad
+    K_\\eta = \\sum_i \\eta_i T(a_i)^T K_{g,i} T(a_i), \\qquad
+    B = (K + i K_\\eta)_{[:, 0:3]}
+
+with ``T(P) = [I3 | -skew(P)]`` (a point P moves by ``x + theta × P``) and
+``K_g = R^T diag(kp, kq, kr) R``, ``R = Rx Ry Rz``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .model import MountArrays
+
+__all__ = [
+    "rotation_matrix",
+    "skew",
+    "point_transfer",
+    "isolator_global_stiffness",
+    "SystemMatrices",
+    "assemble",
+]
+
+
+def rotation_matrix(angles_rad) -> np.ndarray:
+    """R = Rx(rx) @ Ry(ry) @ Rz(rz) for angles (..., 3) [rad]; returns (..., 3, 3)."""
+    a = np.asarray(angles_rad, dtype=float)
+    cx, cy, cz = np.cos(a[..., 0]), np.cos(a[..., 1]), np.cos(a[..., 2])
+    sx, sy, sz = np.sin(a[..., 0]), np.sin(a[..., 1]), np.sin(a[..., 2])
+    r = np.empty(a.shape[:-1] + (3, 3))
+    # product Rx @ Ry @ Rz written out
+    r[..., 0, 0] = cy * cz
+    r[..., 0, 1] = -cy * sz
+    r[..., 0, 2] = sy
+    r[..., 1, 0] = sx * sy * cz + cx * sz
+    r[..., 1, 1] = -sx * sy * sz + cx * cz
+    r[..., 1, 2] = -sx * cy
+    r[..., 2, 0] = -cx * sy * cz + sx * sz
+    r[..., 2, 1] = cx * sy * sz + sx * cz
+    r[..., 2, 2] = cx * cy
+    return r
+
+
+def skew(p) -> np.ndarray:
+    """Cross-product matrix of vectors (..., 3): skew(p) @ v == p × v."""
+    p = np.asarray(p, dtype=float)
+    s = np.zeros(p.shape[:-1] + (3, 3))
+    s[..., 0, 1] = -p[..., 2]
+    s[..., 0, 2] = p[..., 1]
+    s[..., 1, 0] = p[..., 2]
+    s[..., 1, 2] = -p[..., 0]
+    s[..., 2, 0] = -p[..., 1]
+    s[..., 2, 1] = p[..., 0]
+    return s
+
+
+def point_transfer(points_m) -> np.ndarray:
+    """T(P) = [I3 | -skew(P)] for points (..., 3) [m]; returns (..., 3, 6).
+
+    ``u_P = T(P) @ q`` is the small-motion translation of point P.
+    """
+    p = np.asarray(points_m, dtype=float)
+    t = np.zeros(p.shape[:-1] + (3, 6))
+    t[..., :, :3] = np.eye(3)
+    t[..., :, 3:] = -skew(p)
+    return t
+
+
+def isolator_global_stiffness(stiffness_n_per_m, orientation_rad) -> np.ndarray:
+    """Kg = R.T @ diag(k) @ R for (..., 3) stiffness and angles; returns (..., 3, 3) [N/m]."""
+    r = rotation_matrix(orientation_rad)
+    k = np.asarray(stiffness_n_per_m, dtype=float)
+    return np.einsum("...ki,...k,...kj->...ij", r, k, r)
+
+
+@dataclass(frozen=True)
+class SystemMatrices:
+    """Assembled matrices, with leading batch axes.
+
+    Attributes
+    ----------
+    mass : (6, 6) [kg, kg·m²]
+    stiffness : (..., 6, 6) real K [N/m, N, N·m]
+    damping_stiffness : (..., 6, 6) K_eta = sum eta_i K_i (the imaginary part of K*)
+    isolator_stiffness : (..., n, 3, 3) Kg of every isolator [N/m]
+    isolator_transfer : (..., n, 3, 6) T(a_i)
+    """
+
+    mass: np.ndarray
+    stiffness: np.ndarray
+    damping_stiffness: np.ndarray
+    isolator_stiffness: np.ndarray
+    isolator_transfer: np.ndarray
+
+    @property
+    def complex_stiffness(self) -> np.ndarray:
+        """K* = K + i K_eta, (..., 6, 6)."""
+        return self.stiffness + 1j * self.damping_stiffness
+
+    @property
+    def base_coupling(self) -> np.ndarray:
+        """B = sum (1 + i eta_i) T(a_i)^T Kg_i, (..., 6, 3): body force per unit base translation."""
+        return self.complex_stiffness[..., :, :3]
+
+
+def assemble(arrays: MountArrays) -> SystemMatrices:
+    """Assemble K, K_eta and the per-isolator pieces for (batched) mount arrays."""
+    kg = isolator_global_stiffness(arrays.stiffness_n_per_m, arrays.orientation_rad)
+    t = point_transfer(arrays.positions_m)
+    k_each = np.einsum("...nki,...nkl,...nlj->...nij", t, kg, t)
+    k = k_each.sum(axis=-3)
+    k_eta = np.einsum("...n,...nij->...ij", np.asarray(arrays.loss_factor, dtype=float), k_each)
+    # symmetrise exactly: downstream eigh and Cholesky assume it
+    k = 0.5 * (k + np.swapaxes(k, -1, -2))
+    k_eta = 0.5 * (k_eta + np.swapaxes(k_eta, -1, -2))
+    return SystemMatrices(
+        mass=np.asarray(arrays.mass_matrix, dtype=float),
+        stiffness=k,
+        damping_stiffness=k_eta,
+        isolator_stiffness=kg,
+        isolator_transfer=t,
+    )

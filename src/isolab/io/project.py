@@ -1,0 +1,330 @@
+"""Load, validate, migrate and save ``.isoproj`` project files; convert them to core objects.
+
+Loading is all-or-nothing: a file either yields a fully validated :class:`Project`
+or raises :class:`ProjectError` listing every problem by key path. Saving writes a
+temporary file in the same folder and renames it over the target, so a failed save
+never destroys the previous file.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+from pydantic import ValidationError
+
+from ..core.errors import IsolabError, ModelError
+from ..core.limits import Limits
+from ..core.excitation import HarmonicExcitation, RandomExcitation, Tone
+from ..core.model import Isolator, MountSystem, PointOfInterest, RigidBody
+from ..core.psd import AccelerationPsd
+from .schema import FORMAT, ProjectModel
+
+__all__ = [
+    "ProjectError",
+    "Project",
+    "load_project",
+    "loads_project",
+    "parse_project",
+    "save_project",
+    "dumps_project",
+    "MIGRATIONS",
+    "EXAMPLES_DIR",
+    "example_paths",
+]
+
+MM = 1e-3
+
+def _examples_dir() -> Path:
+    here = Path(__file__).resolve()
+    for candidate in (here.parents[1] / "examples", here.parents[3] / "examples"):
+        if candidate.is_dir() and any(candidate.glob("*.isoproj")):
+            return candidate
+    return here.parents[3] / "examples"
+
+
+#: bundled example projects (the repository's examples/ folder)
+EXAMPLES_DIR = _examples_dir()
+
+
+def example_paths() -> list[Path]:
+    """The bundled example projects, sorted by file name."""
+    return sorted(EXAMPLES_DIR.glob("*.isoproj"))
+
+
+class ProjectError(IsolabError, ValueError):
+    """A project file cannot be used; ``problems`` lists ``"key.path: what is wrong"``."""
+
+    def __init__(self, problems, source=None):
+        self.problems = list(problems)
+        self.source = source
+        head = f"{source}: " if source else ""
+        n = len(self.problems)
+        super().__init__(
+            f"{head}{n} problem{'s' if n != 1 else ''} in the project:\n"
+            + "\n".join(f"  - {p}" for p in self.problems)
+        )
+
+
+def _migrate_0_to_1(data: dict) -> dict:
+    """isolab-project/0 (pre-release) had ``stiffness`` instead of ``stiffness_n_per_m``."""
+    data = dict(data)
+    for iso in data.get("isolators", []) or []:
+        if isinstance(iso, dict) and "stiffness" in iso and "stiffness_n_per_m" not in iso:
+            iso["stiffness_n_per_m"] = iso.pop("stiffness")
+    data["format"] = "isolab-project/1"
+    return data
+
+
+#: format -> function returning the data in the next format
+MIGRATIONS = {"isolab-project/0": _migrate_0_to_1}
+
+
+def _migrate(data: dict) -> dict:
+    seen = set()
+    while data.get("format") in MIGRATIONS and data.get("format") not in seen:
+        seen.add(data["format"])
+        data = MIGRATIONS[data["format"]](data)
+    return data
+
+
+def _loc(loc) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        elif part in ("function-after[_one_amplitude()]",):
+            continue
+        else:
+            part = str(part)
+            if part.startswith(("function-", "union[", "list[", "json-or-python", "lax-or-strict")):
+                continue
+            if part in ("float", "int", "constrained-float", "str", "bool"):
+                continue
+            out += ("." if out else "") + part
+    return out or "(top level)"
+
+
+def _message(err) -> str:
+    msg = err.get("msg", "invalid value")
+    for prefix in ("Value error, ", "Assertion failed, "):
+        if msg.startswith(prefix):
+            msg = msg[len(prefix):]
+    kind = err.get("type", "")
+    if kind == "extra_forbidden":
+        return "unknown key (check the spelling; see the project file reference)"
+    if kind == "missing":
+        return "required key is missing"
+    if kind == "literal_error":
+        expected = err.get("ctx", {}).get("expected", "")
+        return f"expected {expected}, got {err.get('input')!r}"
+    return msg
+
+
+def _format_errors(exc: ValidationError) -> list[str]:
+    problems = []
+    for err in exc.errors():
+        line = f"{_loc(err.get('loc', ()))}: {_message(err)}"
+        if line not in problems:
+            problems.append(line)
+    return problems
+
+
+def parse_project(data, source=None) -> "Project":
+    """Validate a decoded YAML mapping and build a :class:`Project` (all or nothing)."""
+    if not isinstance(data, dict):
+        raise ProjectError(["(top level): expected a mapping of keys (format, name, body, ...)"], source)
+    fmt = data.get("format")
+    if fmt is None:
+        raise ProjectError([f"format: required key is missing; expected {FORMAT!r}"], source)
+    data = _migrate(data)
+    if data.get("format") != FORMAT:
+        raise ProjectError(
+            [f"format: unknown format {fmt!r}; this isolab reads {FORMAT!r} (and migrates older ones)"], source
+        )
+    try:
+        model = ProjectModel.model_validate(data)
+    except ValidationError as exc:
+        raise ProjectError(_format_errors(exc), source) from None
+    project = Project(model, Path(source) if source else None)
+    try:
+        project.system()
+        project.harmonic()
+        project.random()
+        project.limits()
+    except ModelError as exc:
+        raise ProjectError([str(exc)], source) from None
+    return project
+
+
+def loads_project(text: str, source=None) -> "Project":
+    """Parse YAML text (safe loader only)."""
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown position"
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise ProjectError([f"(YAML syntax) {where}: {problem}"], source) from None
+    return parse_project(data, source)
+
+
+def load_project(path) -> "Project":
+    """Read and validate a project file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ProjectError([f"(file) {path}: no such file"], str(path)) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ProjectError([f"(file) {path}: cannot be read ({exc})"], str(path)) from None
+    return loads_project(text, str(path))
+
+
+class _Dumper(yaml.SafeDumper):
+    pass
+
+
+def _represent_float(dumper, value):
+    if math.isfinite(value) and value == int(value) and abs(value) < 1e15:
+        text = repr(float(value))  # 10000.0
+    else:
+        text = repr(value)
+    if "e" in text and "." not in text.split("e")[0]:
+        # YAML 1.1 needs a dot in the mantissa to read it back as a float
+        mant, exp = text.split("e")
+        text = f"{mant}.0e{exp}"
+    return dumper.represent_scalar("tag:yaml.org,2002:float", text)
+
+
+_Dumper.add_representer(float, _represent_float)
+
+
+def _flow_short_lists(dumper, value):
+    flow = all(not isinstance(v, (list, dict)) for v in value) or all(
+        isinstance(v, list) and all(not isinstance(x, (list, dict)) for x in v) and len(v) <= 3 for v in value
+    )
+    return dumper.represent_sequence("tag:yaml.org,2002:seq", value, flow_style=flow and len(value) <= 12 or None)
+
+
+_Dumper.add_representer(list, _flow_short_lists)
+
+
+def dumps_project(model: ProjectModel) -> str:
+    """YAML text of a project (keys in schema order, defaults left out where unset)."""
+    data = model.model_dump(mode="python", exclude_none=True)
+    header = f"# isolab project — {model.name}\n"
+    return header + yaml.dump(data, Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=100)
+
+
+def save_project(model, path) -> Path:
+    """Write atomically: a temporary file in the same folder, then rename over ``path``."""
+    if isinstance(model, Project):
+        model = model.model
+    path = Path(path)
+    text = dumps_project(model)
+    # refuse to write what cannot be read back
+    loads_project(text, str(path))
+    directory = path.parent if str(path.parent) else Path(".")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        if path.exists():
+            os.chmod(tmp, path.stat().st_mode & 0o777)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    return path
+
+
+@dataclass(frozen=True)
+class Project:
+    """A validated project: the file model plus conversions to core objects."""
+
+    model: ProjectModel
+    path: Path | None = None
+
+    @property
+    def name(self) -> str:
+        return self.model.name
+
+    def system(self) -> MountSystem:
+        m = self.model
+        inertia = m.body.inertia_kgm2
+        body = RigidBody(m.body.mass_kg, inertia.xx, inertia.yy, inertia.zz, inertia.xy, inertia.xz, inertia.yz)
+        isolators = tuple(
+            Isolator(
+                name=iso.name,
+                position_m=np.array(iso.position_mm) * MM,
+                stiffness_n_per_m=np.array(iso.stiffness_n_per_m),
+                loss_factor=iso.loss_factor,
+                orientation_rad=np.radians(iso.orientation_deg),
+                where=f"isolators[{i}]",
+            )
+            for i, iso in enumerate(m.isolators)
+        )
+        points = tuple(
+            PointOfInterest(p.name, np.array(p.position_mm) * MM, where=f"points[{i}]")
+            for i, p in enumerate(m.points)
+        )
+        return MountSystem(body, isolators, np.array(m.gravity_ms2), points)
+
+    def harmonic(self) -> HarmonicExcitation | None:
+        h = self.model.excitation.harmonic
+        if h is None:
+            return None
+        tones = tuple(
+            Tone(t.frequency_hz, t.acceleration_g)
+            if t.acceleration_g is not None
+            else Tone.from_displacement(t.frequency_hz, t.displacement_mm * MM)
+            for t in h.tones
+        )
+        return HarmonicExcitation(tones, tuple(h.axes))
+
+    def random(self) -> RandomExcitation | None:
+        r = self.model.excitation.random
+        if r is None:
+            return None
+        psd = AccelerationPsd.from_pairs(r.psd_g2_per_hz, "excitation.random.psd_g2_per_hz")
+        return RandomExcitation(psd, tuple(r.axes), r.correlation)
+
+    def limits(self) -> Limits:
+        """The project's limits (``optimization.limits``) in SI; empty when none are set."""
+        opt = self.model.optimization
+        if opt is None:
+            return Limits()
+        lim = opt.limits
+
+        def scaled(v, k):
+            return None if v is None else v * k
+
+        envelope = None
+        if lim.psd_envelope_g2_per_hz is not None:
+            envelope = AccelerationPsd.from_pairs(lim.psd_envelope_g2_per_hz, "optimization.limits.psd_envelope_g2_per_hz")
+        return Limits(
+            random_acceleration_grms=lim.random_acceleration_grms,
+            random_displacement_m_rms=scaled(lim.random_displacement_mm_rms, MM),
+            harmonic_acceleration_g=lim.harmonic_acceleration_g,
+            harmonic_displacement_m=scaled(lim.harmonic_displacement_mm, MM),
+            static_deflection_m=scaled(lim.static_deflection_mm, MM),
+            static_rotation_rad=scaled(lim.static_rotation_deg, np.pi / 180),
+            alignment_min_hz=lim.alignment_min_hz,
+            stability_min_hz=lim.stability_min_hz,
+            psd_envelope=envelope,
+        )
+
+    def with_model(self, model: ProjectModel) -> "Project":
+        """A new validated project with ``model`` (raises ProjectError)."""
+        return parse_project(model.model_dump(mode="python", exclude_none=True), str(self.path) if self.path else None)

@@ -1,0 +1,113 @@
+"""Analysis results as the JSON layout of SPEC §6.3 (mm, degrees, g; global axes)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from .. import __version__
+from ..core.analysis import AnalysisResult
+
+__all__ = ["analysis_to_dict", "to_json_text"]
+
+MM = 1e3  # m -> mm
+
+
+def _list(a, scale=1.0):
+    return (np.asarray(a, dtype=float) * scale).tolist()
+
+
+def analysis_to_dict(result: AnalysisResult) -> dict:
+    """The ``isolab analyze --json`` document; extra keys beyond SPEC §6.3 are additive."""
+    system = result.system
+    modal = result.modal
+    static = result.static
+    out = {
+        "isolab_version": __version__,
+        "modal": {
+            "frequencies_hz": _list(modal.frequencies_hz),
+            "kinetic_energy_fraction": _list(modal.kinetic_energy_fraction),
+        },
+        "static": {
+            "cg_translation_mm": _list(static.cg_translation_m, MM),
+            "rotation_deg": _list(np.degrees(static.rotation_rad)),
+            "isolators": [
+                {
+                    "name": iso.name,
+                    "deflection_mm": _list(static.isolator_deflection_m[i], MM),
+                    "force_n": _list(static.isolator_force_n[i]),
+                    "deflection_local_mm": _list(static.isolator_deflection_local_m[i], MM),
+                    "force_local_n": _list(static.isolator_force_local_n[i]),
+                }
+                for i, iso in enumerate(system.isolators)
+            ],
+        },
+    }
+    h = result.harmonic
+    if h is not None:
+        out["harmonic"] = {
+            "tones_hz": _list(h.frequencies_hz),
+            "input_acceleration_g": _list(h.input_acceleration_g),
+            "points": [
+                {
+                    "name": name,
+                    "acceleration_g": _list(h.acceleration_g[:, p, :]),
+                    "displacement_mm": _list(h.displacement_m[:, p, :], MM),
+                    "acceleration_sum_g": _list(h.acceleration_sum_g[p]),
+                    "displacement_sum_mm": _list(h.displacement_sum_m[p], MM),
+                }
+                for p, name in enumerate(result.point_names)
+            ],
+            "isolators": [
+                {
+                    "name": iso.name,
+                    "deflection_mm": _list(h.isolator_deflection_m[:, i, :], MM),
+                    "force_n": _list(h.isolator_force_n[:, i, :]),
+                }
+                for i, iso in enumerate(system.isolators)
+            ],
+        }
+    r = result.random
+    if r is not None:
+        perf = r.isolation_performance_pct
+        out["random"] = {
+            "input_grms": float(r.input_grms),
+            "points": [
+                {
+                    "name": name,
+                    "acceleration_grms": _list(r.acceleration_grms[p]),
+                    "displacement_mm_rms": _list(r.displacement_rms_m[p], MM),
+                    "isolation_performance_pct": float(perf[p]),
+                }
+                for p, name in enumerate(result.point_names)
+            ],
+            "isolators": [
+                {
+                    "name": iso.name,
+                    "deflection_mm_rms": _list(r.isolator_deflection_rms_m[i], MM),
+                    "deflection_mm_3sigma": _list(r.isolator_deflection_rms_m[i], 3 * MM),
+                    "force_n_rms": _list(r.isolator_force_rms_n[i]),
+                }
+                for i, iso in enumerate(system.isolators)
+            ],
+        }
+    return out
+
+
+def _clean(obj):
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    if isinstance(obj, np.generic):
+        return _clean(obj.item())
+    return obj
+
+
+def to_json_text(doc: dict) -> str:
+    """Strict JSON (non-finite numbers become null)."""
+    return json.dumps(_clean(doc), indent=2, allow_nan=False) + "\n"

@@ -1,0 +1,345 @@
+"""The ``.isoproj`` project schema (SPEC §6.1) as pydantic v2 models.
+
+Every model forbids unknown keys, so a typo is reported by its key path instead of
+being silently ignored. Units are in the key names (mm, deg, N/m, g, Hz) and are
+converted to SI only in :mod:`isolab.io.project`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal, Optional, Union
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic.functional_validators import AfterValidator, BeforeValidator
+
+__all__ = [
+    "FORMAT",
+    "ProjectModel",
+    "BodyModel",
+    "InertiaModel",
+    "IsolatorModel",
+    "PointModel",
+    "ToneModel",
+    "HarmonicModel",
+    "RandomModel",
+    "ExcitationModel",
+    "AnalysisModel",
+    "MonteCarloModel",
+    "ObjectiveModel",
+    "LimitsModel",
+    "RegionModel",
+    "LocationModel",
+    "VariablesModel",
+    "SettingsModel",
+    "OptimizationModel",
+]
+
+FORMAT = "isolab-project/1"
+
+
+def _number(v):
+    # YAML 1.1 reads 2.5e5 (no dot) as a string; accept it as a number
+    if isinstance(v, str):
+        try:
+            return float(v)
+        except ValueError:
+            raise ValueError(f"expected a number, got {v!r}") from None
+    if isinstance(v, bool):
+        raise ValueError(f"expected a number, got {v!r}")
+    return v
+
+
+def _finite(v: float) -> float:
+    if not math.isfinite(v):
+        raise ValueError(f"expected a finite number, got {v}")
+    return v
+
+
+Number = Annotated[float, BeforeValidator(_number), AfterValidator(_finite)]
+PositiveNumber = Annotated[Number, Field(gt=0)]
+NonNegativeNumber = Annotated[Number, Field(ge=0)]
+
+
+def _vector(n, *, positive=False, nonnegative=False):
+    def check(v):
+        if not isinstance(v, (list, tuple)):
+            raise ValueError(f"expected {n} numbers, got {type(v).__name__}")
+        if len(v) != n:
+            raise ValueError(
+                f"expected {n} {'positive ' if positive else ''}numbers, got {len(v)}"
+            )
+        out = []
+        for x in v:
+            x = _number(x)
+            if not isinstance(x, (int, float)):
+                raise ValueError(f"expected {n} numbers, got {v!r}")
+            x = float(x)
+            if not math.isfinite(x):
+                raise ValueError(f"expected finite numbers, got {v!r}")
+            if positive and x <= 0:
+                raise ValueError(f"expected {n} positive numbers, got {v!r}")
+            if nonnegative and x < 0:
+                raise ValueError(f"expected {n} non-negative numbers, got {v!r}")
+            out.append(x)
+        return out
+
+    return Annotated[list, BeforeValidator(check)]
+
+
+Vector3 = _vector(3)
+PositiveVector3 = _vector(3, positive=True)
+
+
+def _range(v):
+    """[min, max] with min <= max."""
+    if not isinstance(v, (list, tuple)) or len(v) != 2:
+        raise ValueError(f"expected [min, max], got {v!r}")
+    a, b = (float(_number(x)) for x in v)
+    if not (math.isfinite(a) and math.isfinite(b)):
+        raise ValueError(f"expected finite numbers, got {v!r}")
+    if a > b:
+        raise ValueError(f"expected [min, max] with min <= max, got {v!r}")
+    return [a, b]
+
+
+Range = Annotated[list, BeforeValidator(_range)]
+
+
+def _pairs(v):
+    """[[frequency_hz, level], ...] with increasing positive frequencies and levels >= 0."""
+    if not isinstance(v, (list, tuple)) or len(v) < 2:
+        raise ValueError("expected at least 2 [frequency_hz, level] pairs")
+    out = []
+    for i, row in enumerate(v):
+        if not isinstance(row, (list, tuple)) or len(row) != 2:
+            raise ValueError(f"row {i}: expected [frequency_hz, level], got {row!r}")
+        try:
+            f, s = (float(_number(x)) for x in row)
+        except (TypeError, ValueError):
+            raise ValueError(f"row {i}: expected two numbers, got {row!r}") from None
+        if not (math.isfinite(f) and math.isfinite(s)):
+            raise ValueError(f"row {i}: expected finite numbers, got {row!r}")
+        if f <= 0:
+            raise ValueError(f"row {i}: frequency must be positive, got {f:g} Hz")
+        if s < 0:
+            raise ValueError(f"row {i}: level must be non-negative, got {s:g}")
+        if out and f <= out[-1][0]:
+            raise ValueError(f"row {i}: frequencies must increase, got {f:g} Hz after {out[-1][0]:g} Hz")
+        out.append([f, s])
+    return out
+
+
+Pairs = Annotated[list, BeforeValidator(_pairs)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+
+class InertiaModel(_Strict):
+    xx: PositiveNumber
+    yy: PositiveNumber
+    zz: PositiveNumber
+    xy: Number = 0.0
+    xz: Number = 0.0
+    yz: Number = 0.0
+
+
+class BodyModel(_Strict):
+    mass_kg: PositiveNumber
+    inertia_kgm2: InertiaModel
+    #: outline for the layout view: box size along x, y, z, centred at box_center_mm
+    dimensions_mm: Optional[PositiveVector3] = None
+    box_center_mm: Optional[Vector3] = None
+
+
+class IsolatorModel(_Strict):
+    name: str = Field(min_length=1)
+    position_mm: Vector3
+    stiffness_n_per_m: PositiveVector3
+    loss_factor: Annotated[Number, Field(ge=0, le=2)] = 0.0
+    orientation_deg: Vector3 = [0.0, 0.0, 0.0]
+
+
+class PointModel(_Strict):
+    name: str = Field(min_length=1)
+    position_mm: Vector3
+
+
+Axis = Literal["x", "y", "z"]
+
+
+def _axes(v):
+    if isinstance(v, str):
+        v = [v]
+    if not isinstance(v, (list, tuple)) or not v:
+        raise ValueError("expected a non-empty list of axes from x, y, z")
+    seen = []
+    for a in v:
+        a = str(a).strip().lower()
+        if a not in ("x", "y", "z"):
+            raise ValueError(f"expected axes from x, y, z, got {a!r}")
+        if a in seen:
+            raise ValueError(f"axis {a} is listed twice")
+        seen.append(a)
+    return seen
+
+
+Axes = Annotated[list, BeforeValidator(_axes)]
+
+
+class ToneModel(_Strict):
+    frequency_hz: PositiveNumber
+    acceleration_g: Optional[NonNegativeNumber] = None
+    displacement_mm: Optional[NonNegativeNumber] = None
+    label: Optional[str] = None
+
+    @model_validator(mode="after")
+    def _one_amplitude(self):
+        if (self.acceleration_g is None) == (self.displacement_mm is None):
+            raise ValueError("give exactly one of acceleration_g or displacement_mm")
+        return self
+
+
+class HarmonicModel(_Strict):
+    axes: Axes = ["x", "y", "z"]
+    tones: list[ToneModel] = Field(min_length=1)
+
+
+class RandomModel(_Strict):
+    axes: Axes = ["x", "y", "z"]
+    correlation: Literal["uncorrelated", "coherent"] = "uncorrelated"
+    psd_g2_per_hz: Pairs
+
+
+class ExcitationModel(_Strict):
+    harmonic: Optional[HarmonicModel] = None
+    random: Optional[RandomModel] = None
+    #: parameters of the generator that produced the tones / PSD (isolab.core.profiles);
+    #: kept so that a design is reproducible and editable
+    profile: Optional[dict] = None
+
+
+class AnalysisModel(_Strict):
+    frequency_range_hz: Range = [1.0, 2000.0]
+
+    @field_validator("frequency_range_hz")
+    @classmethod
+    def _positive(cls, v):
+        if v[0] <= 0 or v[1] <= v[0]:
+            raise ValueError(f"expected 0 < min < max, got {v}")
+        return v
+
+
+class MonteCarloModel(_Strict):
+    samples: Annotated[int, Field(ge=1, le=10_000_000)] = 250
+    seed: Annotated[int, Field(ge=0)] = 1
+    stiffness_pct: Annotated[Number, Field(ge=0, lt=100)] = 10.0
+    loss_factor_pct: Annotated[Number, Field(ge=0, lt=100)] = 10.0
+    position_mm: NonNegativeNumber = 2.0
+    orientation_deg: NonNegativeNumber = 2.0
+    point_mm: NonNegativeNumber = 0.0
+    distribution: Literal["uniform", "normal"] = "uniform"
+
+
+class ObjectiveModel(_Strict):
+    quantity: Literal["acceleration", "displacement"] = "acceleration"
+    excitation: Literal["random", "harmonic"] = "random"
+    #: weight per point name (CG included); points not named weigh 0; empty = all 1
+    weights: dict[str, NonNegativeNumber] = {}
+
+
+class LimitsModel(_Strict):
+    random_acceleration_grms: Optional[PositiveNumber] = None
+    random_displacement_mm_rms: Optional[PositiveNumber] = None
+    harmonic_acceleration_g: Optional[PositiveNumber] = None
+    harmonic_displacement_mm: Optional[PositiveNumber] = None
+    static_deflection_mm: Optional[PositiveNumber] = None
+    static_rotation_deg: Optional[PositiveNumber] = None
+    alignment_min_hz: Optional[NonNegativeNumber] = None
+    stability_min_hz: Optional[NonNegativeNumber] = None
+    psd_envelope_g2_per_hz: Optional[Pairs] = None
+
+
+class RegionModel(_Strict):
+    x_mm: Range
+    y_mm: Range
+    z_mm: Range
+
+
+class LocationModel(_Strict):
+    kind: Literal["continuous", "discrete", "candidates"]
+    regions: list[RegionModel] = []
+    grid_mm: Optional[PositiveNumber] = None
+    candidates_mm: list[Vector3] = []
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        if self.kind in ("continuous", "discrete") and not self.regions:
+            raise ValueError(f"kind {self.kind} needs at least one region")
+        if self.kind == "discrete" and self.grid_mm is None:
+            raise ValueError("kind discrete needs grid_mm")
+        if self.kind == "candidates" and not self.candidates_mm:
+            raise ValueError("kind candidates needs candidates_mm")
+        return self
+
+
+class VariablesModel(_Strict):
+    isolator_type: Literal["single", "individual"] = "single"
+    axial_axis: Literal["p", "q", "r"] = "q"
+    axial_stiffness_n_per_m: Union[PositiveNumber, Range, None] = None
+    axial_to_radial: Union[PositiveNumber, Range] = 1.0
+    orientation_deg: Optional[Range] = None
+    location: Optional[LocationModel] = None
+
+    @field_validator("axial_stiffness_n_per_m", "axial_to_radial")
+    @classmethod
+    def _positive_range(cls, v):
+        if isinstance(v, list) and v[0] <= 0:
+            raise ValueError(f"expected positive bounds, got {v}")
+        return v
+
+
+class SettingsModel(_Strict):
+    seed: Annotated[int, Field(ge=0)] = 1
+    population: Annotated[int, Field(ge=4, le=10_000)] = 30
+    generations: Annotated[int, Field(ge=1, le=1_000_000)] = 300
+    stall_generations: Annotated[int, Field(ge=1)] = 30
+    time_limit_s: PositiveNumber = 120.0
+    mutation: Union[Annotated[Number, Field(ge=0, le=2)], Range] = [0.5, 1.0]
+    crossover: Annotated[Number, Field(ge=0, le=1)] = 0.7
+    workers: Annotated[int, Field(ge=1, le=64)] = 1
+    polish: bool = True
+    restarts: Annotated[int, Field(ge=0, le=100)] = 0
+
+
+class OptimizationModel(_Strict):
+    objective: ObjectiveModel = ObjectiveModel()
+    limits: LimitsModel = LimitsModel()
+    variables: VariablesModel = VariablesModel()
+    settings: SettingsModel = SettingsModel()
+
+
+class ProjectModel(_Strict):
+    format: Literal["isolab-project/1"] = FORMAT
+    name: str = Field(min_length=1)
+    description: str = ""
+    body: BodyModel
+    gravity_ms2: Vector3 = [0.0, -9.80665, 0.0]
+    isolators: list[IsolatorModel] = Field(min_length=1)
+    points: list[PointModel] = []
+    excitation: ExcitationModel = ExcitationModel()
+    analysis: AnalysisModel = AnalysisModel()
+    montecarlo: Optional[MonteCarloModel] = None
+    optimization: Optional[OptimizationModel] = None
+
+    @model_validator(mode="after")
+    def _unique_names(self):
+        for key, items in (("isolators", self.isolators), ("points", self.points)):
+            seen = set()
+            for i, item in enumerate(items):
+                if item.name in seen:
+                    raise ValueError(f"{key}[{i}].name: the name {item.name!r} is used twice")
+                seen.add(item.name)
+        return self
