@@ -17,7 +17,7 @@ import numpy as np
 
 from .errors import ModelError
 
-__all__ = ["AccelerationPsd", "loglog_segment_integral", "loglog_integrate"]
+__all__ = ["AccelerationPsd", "loglog_segment_integral", "loglog_integrate", "quadrature_weights"]
 
 
 def loglog_segment_integral(f1, y1, f2, y2):
@@ -53,6 +53,49 @@ def loglog_integrate(frequencies_hz, values, axis=-1):
     y = np.moveaxis(np.asarray(values, dtype=float), axis, -1)
     seg = loglog_segment_integral(f[:-1], y[..., :-1], f[1:], y[..., 1:])
     return seg.sum(axis=-1)
+
+
+def _power_moment(ratio, c):
+    """(r^(c+1) - 1) / (c+1), stable as c -> -1."""
+    lr = np.log(ratio)
+    x = (c + 1.0) * lr
+    near = np.abs(x) < 1e-8
+    return np.where(near, lr * (1 + 0.5 * x), np.expm1(x) / np.where(near, 1.0, c + 1.0))
+
+
+def quadrature_weights(frequencies_hz, levels, extra_power=0.0):
+    """Weights W with  ∫ S(f) f^γ h(f) df = Σ_k W_k h(f_k)  for h linear between grid points.
+
+    ``S`` is the power law through the grid values ``levels`` on each segment (exact
+    for a log-log PSD whose breakpoints are grid points; linear where a level is 0),
+    ``γ = extra_power`` (e.g. -4 for displacement). A response PSD is then
+    ``|T|² S`` with ``|T|²`` smooth on the grid, and its mean square is ``W @ |T|²``:
+    one dot product per response instead of a logarithm per sample.
+    """
+    f = np.asarray(frequencies_hz, dtype=float)
+    s = np.asarray(levels, dtype=float)
+    fa, fb, sa, sb = f[:-1], f[1:], s[:-1], s[1:]
+    gamma = float(extra_power)
+    w = np.zeros(f.shape)
+    with np.errstate(all="ignore"):
+        r = fb / fa
+        positive = (sa > 0) & (sb > 0)
+        beta = np.where(positive, np.log(np.where(positive, sb / np.where(sa > 0, sa, 1), 1.0)) / np.log(r), 0.0)
+        c = beta + gamma
+        scale = sa * fa**gamma
+        m0 = fa * _power_moment(r, c)  # ∫ (f/fa)^c df
+        m1 = fa**2 * _power_moment(r, c + 1.0)  # ∫ f (f/fa)^c df
+        width = fb - fa
+        wa = scale * (fb * m0 - m1) / width
+        wb = scale * (m1 - fa * m0) / width
+        # a zero level: S linear on the segment (Simpson is exact for the product)
+        lin_a = width / 6 * (2 * sa * fa**gamma + sb * fb**gamma)
+        lin_b = width / 6 * (sa * fa**gamma + 2 * sb * fb**gamma)
+    wa = np.where(positive, wa, lin_a)
+    wb = np.where(positive, wb, lin_b)
+    np.add.at(w, np.arange(f.size - 1), wa)
+    np.add.at(w, np.arange(1, f.size), wb)
+    return w
 
 
 @dataclass(frozen=True)

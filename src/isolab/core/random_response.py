@@ -7,8 +7,8 @@
     \\ \\text{(coherent)}
 
 evaluated in the modal domain (:class:`ModalReceptance`). RMS values integrate the
-response PSD over the input's range with the power-law rule of
-:func:`loglog_integrate`; displacement PSD = acceleration PSD · (g0 / ω²)².
+response PSD over the input's range with :func:`quadrature_weights` (exact for the
+log-log input times a response linear between grid points); displacement PSD = acceleration PSD · (g0 / ω²)².
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from .assembly import rotation_matrix
 from .excitation import RandomExcitation
 from .frequency_response import ModalReceptance
 from .model import STANDARD_GRAVITY
-from .psd import loglog_integrate
+from .psd import quadrature_weights
 
 __all__ = ["RandomResult", "random_response", "isolation_performance_pct"]
 
@@ -74,19 +74,32 @@ def isolation_performance_pct(input_grms, excited_axes, acceleration_grms):
     return (a_in - a_out) / a_in * 100.0
 
 
+def _modal_sum(lp, g, right):
+    """y[..., f, p, i, j] = sum_r lp[..., p, i, r] g[..., f, r] right[..., r, j] as one batched matmul."""
+    c = lp[..., :, :, None, :] * np.swapaxes(right, -1, -2)[..., None, None, :, :]  # (..., P, 3, J, 6)
+    shape = c.shape
+    c = np.swapaxes(c.reshape(shape[:-4] + (-1, 6)), -1, -2)  # (..., 6, P*3*J)
+    y = np.matmul(g, c)  # (..., F, P*3*J)
+    return y.reshape(y.shape[:-1] + shape[-4:-1])
+
+
+def _power(y):
+    return y.real**2 + y.imag**2
+
+
 def _output_power(lp, g, right, mask, correlation, subtract_identity=False):
-    """Diagonal of T S_in T^H per unit input level: (..., F, P, 3), and the complex T columns."""
+    """Diagonal of T S_in T^H per unit input level, (..., F, P, 3), and the complex T columns."""
     cols = np.flatnonzero(mask)
     if correlation == "coherent":
-        r_e = right[..., :, cols].sum(axis=-1)  # (..., 6)
-        y = np.einsum("...pir,...fr,...r->...fpi", lp, g, r_e, optimize=True)
-        if subtract_identity:
-            y = y - mask
-        return np.abs(y) ** 2, y[..., None]
-    y = np.einsum("...pir,...fr,...rj->...fpij", lp, g, right[..., :, cols], optimize=True)
+        right = right[..., :, cols].sum(axis=-1, keepdims=True)  # (..., 6, 1)
+        identity = mask[:, None]
+    else:
+        right = right[..., :, cols]
+        identity = np.eye(3)[:, cols]
+    y = _modal_sum(lp, g, right)
     if subtract_identity:
-        y = y - np.eye(3)[:, cols]
-    return (np.abs(y) ** 2).sum(axis=-1), y
+        y = y - identity
+    return _power(y).sum(axis=-1), y
 
 
 def random_response(
@@ -120,21 +133,23 @@ def random_response(
     power, _ = _output_power(lp, g, receptance.modal_right, mask, excitation.correlation)
     acc_psd = power * s[:, None, None]
     disp_psd = acc_psd * to_disp[:, None, None]
-    acc_rms = np.sqrt(loglog_integrate(f, acc_psd, axis=-3))
-    disp_rms = np.sqrt(loglog_integrate(f, disp_psd, axis=-3))
+    # exact for the power-law input times |T|² linear between grid points
+    w_acc = quadrature_weights(f, s)
+    w_disp = quadrature_weights(f, s, extra_power=-4.0) * (STANDARD_GRAVITY / (2 * np.pi) ** 2) ** 2
+    acc_rms = np.sqrt(np.einsum("...fpi,f->...pi", power, w_acc))
+    disp_rms = np.sqrt(np.einsum("...fpi,f->...pi", power, w_disp))
     n_shape = acc_rms.shape[:-2] + (0, 3)
     defl = defl_local = force = np.zeros(n_shape)
     if isolator_positions_m is not None:
         li = receptance.point_modal(isolator_positions_m)
         _, y = _output_power(li, g, receptance.modal_right, mask, excitation.correlation, subtract_identity=True)
-        scale = (s * to_disp)[:, None, None, None]  # per unit |T_rel|² -> m²/Hz
         rot = rotation_matrix(orientation_rad)
         kc = isolator_stiffness * (1 + 1j * np.asarray(loss_factor))[..., None, None]
         y_local = np.einsum("...nik,...fnkj->...fnij", rot, y)
         y_force = np.einsum("...nik,...fnkj->...fnij", kc, y)
 
         def rms(cols):
-            return np.sqrt(loglog_integrate(f, (np.abs(cols) ** 2).sum(axis=-1) * scale[..., 0], axis=-3))
+            return np.sqrt(np.einsum("...fni,f->...ni", _power(cols).sum(axis=-1), w_disp))
 
         defl, defl_local, force = rms(y), rms(y_local), rms(y_force)
     return RandomResult(
