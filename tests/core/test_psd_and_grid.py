@@ -39,3 +39,24 @@ def test_grid_includes_breakpoints_and_resolves_peaks():
     assert np.isin([68.0, 71.4], g).all()
     near = g[(g > 11) & (g < 13)]
     assert np.diff(np.log(near)).max() <= 0.05 / 24 * 1.0001
+
+
+def test_quadrature_weights_exact_for_power_law_times_linear():
+    from isolab.core.psd import quadrature_weights
+
+    f = np.array([10.0, 20.0, 50.0, 100.0])
+    s = 0.02 * (f / 10.0) ** 1.5
+    h = 3.0 + 0.1 * f  # linear over the whole range
+    w = quadrature_weights(f, s)
+    # ∫ 0.02 (f/10)^1.5 (3 + 0.1 f) df from 10 to 100
+    c = 0.02 / 10**1.5
+    exact = c * (3 * (100**2.5 - 10**2.5) / 2.5 + 0.1 * (100**3.5 - 10**3.5) / 3.5)
+    assert w @ h == pytest.approx(exact, rel=1e-12)
+    # with f^-4 (displacement) and a slope of exactly +3 (c + 1 = 0 in the moment)
+    s = 1e-3 * (f / 10.0) ** 3
+    w = quadrature_weights(f, s, extra_power=-4.0)
+    exact = 1e-3 / 10**3 * np.log(100 / 10)
+    assert w @ np.ones_like(f) == pytest.approx(exact, rel=1e-9)
+    # a zero level makes the segment linear
+    w = quadrature_weights([1.0, 2.0], [0.0, 2.0])
+    assert w @ np.array([1.0, 1.0]) == pytest.approx(1.0)
