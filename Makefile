@@ -3,7 +3,6 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 EXAMPLE ?= examples/oh6a_instrument_panel.isoproj
-export QT_QPA_PLATFORM ?= offscreen
 
 .PHONY: run test venv bench clean
 
@@ -17,12 +16,12 @@ venv: $(VENV)/.installed
 
 # the main job: the GUI on a bundled example project
 run: venv
-	QT_QPA_PLATFORM= $(VENV)/bin/isolab gui $(EXAMPLE)
+	$(VENV)/bin/isolab gui $(EXAMPLE)
 
 # the whole test suite (the README's test command; .ci/run calls it)
 test: venv
 	$(VENV)/bin/lint-imports
-	$(PY) -m pytest
+	QT_QPA_PLATFORM=offscreen $(PY) -m pytest
 
 bench: venv
 	$(PY) bench/bench_analysis.py
