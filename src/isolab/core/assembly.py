@@ -79,7 +79,7 @@ def isolator_global_stiffness(stiffness_n_per_m, orientation_rad) -> np.ndarray:
     """Kg = R.T @ diag(k) @ R for (..., 3) stiffness and angles; returns (..., 3, 3) [N/m]."""
     r = rotation_matrix(orientation_rad)
     k = np.asarray(stiffness_n_per_m, dtype=float)
-    return np.einsum("...ki,...k,...kj->...ij", r, k, r)
+    return (np.swapaxes(r, -1, -2) * k[..., None, :]) @ r
 
 
 @dataclass(frozen=True)
@@ -113,19 +113,33 @@ class SystemMatrices:
 
 
 def assemble(arrays: MountArrays) -> SystemMatrices:
-    """Assemble K, K_eta and the per-isolator pieces for (batched) mount arrays."""
+    """Assemble K, K_eta and the per-isolator pieces for (batched) mount arrays.
+
+    With ``S = skew(a)`` the isolator term is ``T^T Kg T = [[Kg, -Kg S], [S Kg, -S Kg S]]``
+    (``S Kg = -(Kg S)^T`` as Kg is symmetric): two batched 3×3 products per isolator.
+    """
     kg = isolator_global_stiffness(arrays.stiffness_n_per_m, arrays.orientation_rad)
-    t = point_transfer(arrays.positions_m)
-    k_each = np.einsum("...nki,...nkl,...nlj->...nij", t, kg, t)
-    k = k_each.sum(axis=-3)
-    k_eta = np.einsum("...n,...nij->...ij", np.asarray(arrays.loss_factor, dtype=float), k_each)
-    # symmetrise exactly: downstream eigh and Cholesky assume it
-    k = 0.5 * (k + np.swapaxes(k, -1, -2))
-    k_eta = 0.5 * (k_eta + np.swapaxes(k_eta, -1, -2))
+    sk = skew(arrays.positions_m)
+    kg_s = kg @ sk
+    s_kg_s = sk @ kg_s
+    eta = np.asarray(arrays.loss_factor, dtype=float)[..., None, None]
+
+    def total(weight):
+        if weight is None:
+            a, b, c = kg.sum(axis=-3), kg_s.sum(axis=-3), s_kg_s.sum(axis=-3)
+        else:
+            a, b, c = (weight * kg).sum(axis=-3), (weight * kg_s).sum(axis=-3), (weight * s_kg_s).sum(axis=-3)
+        out = np.empty(a.shape[:-2] + (6, 6))
+        out[..., :3, :3] = a
+        out[..., :3, 3:] = -b
+        out[..., 3:, :3] = -np.swapaxes(b, -1, -2)
+        out[..., 3:, 3:] = -c
+        return 0.5 * (out + np.swapaxes(out, -1, -2))  # exactly symmetric for eigh / Cholesky
+
     return SystemMatrices(
         mass=np.asarray(arrays.mass_matrix, dtype=float),
-        stiffness=k,
-        damping_stiffness=k_eta,
+        stiffness=total(None),
+        damping_stiffness=total(eta),
         isolator_stiffness=kg,
-        isolator_transfer=t,
+        isolator_transfer=point_transfer(arrays.positions_m),
     )
