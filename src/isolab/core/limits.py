@@ -8,7 +8,7 @@ evaluation.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -71,6 +71,11 @@ class LimitCheck:
 
     ``value`` and ``limit`` are in SI (``scale`` converts them to ``unit``);
     ``margin`` is the fraction of the limit still free (negative = violated).
+    ``entries`` (..., E) holds every individual value the limit applies to (each
+    point, axis, tone, isolator; ``value`` is their maximum) so that a gradient
+    optimizer can constrain each one smoothly. Limits on a single value (the first
+    natural frequency) and the PSD envelope (one ratio per grid frequency, which
+    moves with the grid) keep just ``value[..., None]``.
     """
 
     name: str
@@ -81,6 +86,7 @@ class LimitCheck:
     limit: float
     value: np.ndarray
     where: str = ""
+    entries: np.ndarray | None = field(default=None, compare=False, repr=False)
 
     @property
     def margin(self) -> np.ndarray:
@@ -92,6 +98,15 @@ class LimitCheck:
     @property
     def ok(self) -> np.ndarray:
         return self.margin >= -1e-9
+
+    @property
+    def entry_margins(self) -> np.ndarray:
+        """(..., E) margin of every entry (negative = that entry violates the limit)."""
+        entries = self.value[..., None] if self.entries is None else self.entries
+        lim = self.limit if self.limit != 0 else 1.0
+        if self.sense == "max":
+            return (self.limit - entries) / abs(lim)
+        return (entries - self.limit) / abs(lim)
 
     @property
     def display_value(self):
@@ -110,13 +125,23 @@ def _argmax_where(values, labels):
     return ", ".join(lab[i] for lab, i in zip(labels, idx) if lab is not None)
 
 
-def psd_envelope_excess(envelope: AccelerationPsd, random: RandomResult) -> np.ndarray:
-    """Thesis Eq. 73: sum over the grid of the response PSD above the envelope [g²/Hz], (...)."""
+def psd_envelope_excess(envelope: AccelerationPsd, random: RandomResult, integrate: bool = False) -> np.ndarray:
+    """Thesis Eq. 73: sum over the grid of the response PSD above the envelope [g²/Hz], (...).
+
+    With ``integrate=True`` the excess is integrated over frequency instead
+    (trapezoid rule on the grid, [g²]), which does not depend on the grid density.
+    """
     f = random.frequencies_hz
     inside = (f >= envelope.f_min) & (f <= envelope.f_max)
     env = envelope(f[inside])
     resp = random.acceleration_psd_g2_per_hz[..., inside, :, :]
-    return np.maximum(resp - env[:, None, None], 0.0).sum(axis=(-3, -2, -1))
+    excess = np.maximum(resp - env[:, None, None], 0.0).sum(axis=(-2, -1))
+    if not integrate:
+        return excess.sum(axis=-1)
+    fi = f[inside]
+    if fi.size < 2:
+        return np.zeros(excess.shape[:-1])
+    return (0.5 * (excess[..., 1:] + excess[..., :-1]) * np.diff(fi)).sum(axis=-1)
 
 
 def evaluate_limits(
@@ -138,41 +163,43 @@ def evaluate_limits(
     batched = modal.frequencies_hz.ndim > 1
     axes = ("x", "y", "z")
 
-    def add(name, limit, value, where=""):
+    def add(name, limit, value, where="", entries=None):
         label, unit, scale, sense = _TABLE[name]
-        checks.append(LimitCheck(name, label, unit, scale, sense, float(limit), np.asarray(value, dtype=float),
-                                 "" if batched else where))
+        value = np.asarray(value, dtype=float)
+        entries = value[..., None] if entries is None else entries
+        checks.append(LimitCheck(name, label, unit, scale, sense, float(limit), value,
+                                 "" if batched else where, entries))
 
     def worst(arr, n_axes, labels):
         flat = np.abs(arr).reshape(arr.shape[: arr.ndim - n_axes] + (-1,))
         value = flat.max(axis=-1)
         where = "" if batched else _argmax_where(np.abs(arr), labels)
-        return value, where
+        return value, where, flat
 
     pts = list(point_names) if point_names is not None else None
     isos = list(isolator_names) if isolator_names is not None else None
     if random is not None:
         if limits.random_acceleration_grms is not None:
-            v, w = worst(random.acceleration_grms, 2, (pts, axes))
-            add("random_acceleration_grms", limits.random_acceleration_grms, v, w)
+            v, w, e = worst(random.acceleration_grms, 2, (pts, axes))
+            add("random_acceleration_grms", limits.random_acceleration_grms, v, w, e)
         if limits.random_displacement_m_rms is not None:
-            v, w = worst(random.displacement_rms_m, 2, (pts, axes))
-            add("random_displacement_mm_rms", limits.random_displacement_m_rms, v, w)
+            v, w, e = worst(random.displacement_rms_m, 2, (pts, axes))
+            add("random_displacement_mm_rms", limits.random_displacement_m_rms, v, w, e)
     if harmonic is not None:
         tones = [f"{f:g} Hz" for f in harmonic.frequencies_hz]
         if limits.harmonic_acceleration_g is not None:
-            v, w = worst(harmonic.acceleration_g, 3, (tones, pts, axes))
-            add("harmonic_acceleration_g", limits.harmonic_acceleration_g, v, w)
+            v, w, e = worst(harmonic.acceleration_g, 3, (tones, pts, axes))
+            add("harmonic_acceleration_g", limits.harmonic_acceleration_g, v, w, e)
         if limits.harmonic_displacement_m is not None:
-            v, w = worst(harmonic.displacement_m, 3, (tones, pts, axes))
-            add("harmonic_displacement_mm", limits.harmonic_displacement_m, v, w)
+            v, w, e = worst(harmonic.displacement_m, 3, (tones, pts, axes))
+            add("harmonic_displacement_mm", limits.harmonic_displacement_m, v, w, e)
     if static is not None:
         if limits.static_deflection_m is not None:
-            v, w = worst(static.isolator_deflection_m, 2, (isos, axes))
-            add("static_deflection_mm", limits.static_deflection_m, v, w)
+            v, w, e = worst(static.isolator_deflection_m, 2, (isos, axes))
+            add("static_deflection_mm", limits.static_deflection_m, v, w, e)
         if limits.static_rotation_rad is not None:
-            v, w = worst(static.rotation_rad, 1, (("about x", "about y", "about z"),))
-            add("static_rotation_deg", limits.static_rotation_rad, v, w)
+            v, w, e = worst(static.rotation_rad, 1, (("about x", "about y", "about z"),))
+            add("static_rotation_deg", limits.static_rotation_rad, v, w, e)
     if random is not None and limits.psd_envelope is not None:
         f = random.frequencies_hz
         inside = (f >= limits.psd_envelope.f_min) & (f <= limits.psd_envelope.f_max)
@@ -181,7 +208,7 @@ def evaluate_limits(
             ratio = random.acceleration_psd_g2_per_hz[..., inside, :, :] / env[:, None, None]
         ratio = np.where(np.isfinite(ratio), ratio, np.where(env[:, None, None] > 0, 0.0, np.inf))
         freqs = [f"{x:.4g} Hz" for x in f[inside]]
-        v, w = worst(ratio, 3, (freqs, pts, axes))
+        v, w, e = worst(ratio, 3, (freqs, pts, axes))
         add("psd_envelope_g2_per_hz", 1.0, v, w)
     first = modal.frequencies_hz[..., 0]
     if limits.alignment_min_hz is not None:

@@ -325,6 +325,27 @@ class Project:
             psd_envelope=envelope,
         )
 
+    def montecarlo_settings(self, samples=None, seed=None):
+        """The ``montecarlo`` section as core settings in SI (mm -> m, deg -> rad).
+
+        Without a section the schema's defaults apply; ``samples`` / ``seed`` override
+        the file (e.g. from the command line).
+        """
+        from ..core.montecarlo import MonteCarloSettings
+        from .schema import MonteCarloModel
+
+        mc = self.model.montecarlo or MonteCarloModel()
+        return MonteCarloSettings(
+            samples=mc.samples if samples is None else samples,
+            seed=mc.seed if seed is None else seed,
+            stiffness_pct=mc.stiffness_pct,
+            loss_factor_pct=mc.loss_factor_pct,
+            position_m=mc.position_mm * MM,
+            orientation_rad=math.radians(mc.orientation_deg),
+            point_m=mc.point_mm * MM,
+            distribution=mc.distribution,
+        )
+
     def with_model(self, model: ProjectModel) -> "Project":
         """A new validated project with ``model`` (raises ProjectError)."""
         return parse_project(model.model_dump(mode="python", exclude_none=True), str(self.path) if self.path else None)

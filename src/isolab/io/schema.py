@@ -24,6 +24,10 @@ __all__ = [
     "HarmonicModel",
     "RandomModel",
     "ExcitationModel",
+    "ProfileModel",
+    "HelicopterProfileModel",
+    "PropellerProfileModel",
+    "JetProfileModel",
     "AnalysisModel",
     "MonteCarloModel",
     "ObjectiveModel",
@@ -213,12 +217,125 @@ class RandomModel(_Strict):
     psd_g2_per_hz: Pairs
 
 
+def _amplitudes4(v):
+    """4 non-negative amplitudes [g] at 1P, nP, 2nP, 3nP."""
+    if not isinstance(v, (list, tuple)) or len(v) != 4:
+        raise ValueError(f"expected 4 amplitudes [g] for 1P, nP, 2nP, 3nP, got {v!r}")
+    out = []
+    for x in v:
+        x = float(_number(x))
+        if not math.isfinite(x) or x < 0:
+            raise ValueError(f"expected 4 non-negative amplitudes [g], got {v!r}")
+        out.append(x)
+    return out
+
+
+Amplitudes4 = Annotated[list, BeforeValidator(_amplitudes4)]
+BladeCount = Annotated[int, Field(ge=1, le=100)]
+
+
+class _ProfileModel(_Strict):
+    """Common to the generator records (each ends with ``note``: where the values come
+    from; the built-ins say "typical", never "quoted from the standard"): the core
+    generator must accept the values."""
+
+    @model_validator(mode="after")
+    def _generates(self):
+        from ..core.errors import ModelError
+
+        try:
+            self.generator()
+        except ModelError as exc:
+            raise ValueError(str(exc).removeprefix("profile.")) from None
+        return self
+
+
+class HelicopterProfileModel(_ProfileModel):
+    """Tones at 1P, nP, 2nP, 3nP of the main and tail rotors (isolab.core.profiles.HelicopterProfile)."""
+
+    kind: Literal["helicopter"]
+    main_rotor_hz: PositiveNumber
+    main_rotor_blades: BladeCount
+    main_amplitudes_g: Amplitudes4
+    #: none: no tail rotor
+    tail_rotor_hz: Optional[PositiveNumber] = None
+    tail_rotor_blades: BladeCount = 2
+    tail_amplitudes_g: Optional[Amplitudes4] = None
+    broadband_psd_g2_per_hz: Optional[Pairs] = None
+    note: str = ""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _tail_complete(cls, data):
+        if isinstance(data, dict) and data.get("tail_rotor_hz") is not None and data.get("tail_amplitudes_g") is None:
+            raise ValueError("tail_amplitudes_g: required with tail_rotor_hz (4 amplitudes [g] for 1P, nP, 2nP, 3nP)")
+        return data
+
+    def generator(self):
+        from ..core.profiles import HelicopterProfile
+        from ..core.psd import AccelerationPsd
+
+        bb = self.broadband_psd_g2_per_hz
+        return HelicopterProfile(
+            main_rotor_hz=self.main_rotor_hz, main_rotor_blades=self.main_rotor_blades,
+            tail_rotor_hz=self.tail_rotor_hz, tail_rotor_blades=self.tail_rotor_blades,
+            main_amplitudes_g=tuple(self.main_amplitudes_g),
+            tail_amplitudes_g=tuple(self.tail_amplitudes_g) if self.tail_amplitudes_g is not None else (0.0,) * 4,
+            broadband=None if bb is None else AccelerationPsd.from_pairs(bb, "profile.broadband_psd_g2_per_hz"),
+            note=self.note,
+        )
+
+
+class PropellerProfileModel(_ProfileModel):
+    """Broadband plus peaks at the blade-passage harmonics (isolab.core.profiles.PropellerProfile)."""
+
+    kind: Literal["propeller"]
+    blades: BladeCount
+    shaft_rpm: PositiveNumber
+    broadband_g2_per_hz: PositiveNumber
+    range_hz: Range
+    peak_levels_g2_per_hz: list[PositiveNumber] = []
+    peak_halfwidth_pct: Annotated[Number, Field(gt=0, lt=100)] = 5.0
+    note: str = ""
+
+    def generator(self):
+        from ..core.profiles import PropellerProfile
+
+        return PropellerProfile(
+            blades=self.blades, shaft_rpm=self.shaft_rpm, broadband_g2_per_hz=self.broadband_g2_per_hz,
+            range_hz=tuple(self.range_hz), peak_levels_g2_per_hz=tuple(self.peak_levels_g2_per_hz),
+            peak_halfwidth_pct=self.peak_halfwidth_pct, note=self.note,
+        )
+
+
+class JetProfileModel(_ProfileModel):
+    """A broadband PSD with editable breakpoints (isolab.core.profiles.JetProfile)."""
+
+    kind: Literal["jet"]
+    psd_g2_per_hz: Pairs
+    scale: PositiveNumber = 1.0
+    note: str = ""
+
+    def generator(self):
+        from ..core.profiles import JetProfile
+        from ..core.psd import AccelerationPsd
+
+        return JetProfile(breakpoints=AccelerationPsd.from_pairs(self.psd_g2_per_hz, "profile.psd_g2_per_hz"),
+                          scale=self.scale, note=self.note)
+
+
+ProfileModel = Annotated[
+    Union[HelicopterProfileModel, PropellerProfileModel, JetProfileModel], Field(discriminator="kind")
+]
+
+
 class ExcitationModel(_Strict):
     harmonic: Optional[HarmonicModel] = None
     random: Optional[RandomModel] = None
-    #: parameters of the generator that produced the tones / PSD (isolab.core.profiles);
-    #: kept so that a design is reproducible and editable
-    profile: Optional[dict] = None
+    #: parameters of the generator that produced the tones / PSD (isolab.core.profiles),
+    #: kept so that a design is reproducible and editable; isolab.io.profiles regenerates
+    #: the harmonic / random sections from it
+    profile: Optional[ProfileModel] = None
 
 
 class AnalysisModel(_Strict):
@@ -312,6 +429,8 @@ class SettingsModel(_Strict):
     workers: Annotated[int, Field(ge=1, le=64)] = 1
     polish: bool = True
     restarts: Annotated[int, Field(ge=0, le=100)] = 0
+    #: distinct designs the SLSQP polish starts from (multistart)
+    polish_starts: Annotated[int, Field(ge=1, le=100)] = 4
 
 
 class OptimizationModel(_Strict):

@@ -1,0 +1,321 @@
+"""The open project: one validated model, its file, undo history and analysis results.
+
+Every panel reads and writes through :class:`ProjectDocument`. An edit is a whole
+new project mapping; it is validated with the same code that loads files
+(:func:`isolab.io.project.parse_project`), so an invalid value never reaches the
+project: :meth:`ProjectDocument.apply` returns the problems instead, and the panel
+shows them next to the field. Valid edits go on a ``QUndoStack`` (whole models, so
+undo is exact) and schedule a debounced re-analysis.
+"""
+
+from __future__ import annotations
+
+import copy
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from PySide6.QtCore import QObject, QTimer, Signal
+from PySide6.QtGui import QUndoCommand, QUndoStack
+
+from ..core.analysis import AnalysisResult, analyze
+from ..core.errors import IsolabError
+from ..core.limits import LimitCheck, evaluate_limits
+from ..io.project import Project, ProjectError, load_project, parse_project, save_project
+from ..io.schema import ProjectModel
+
+__all__ = ["ProjectDocument", "Results", "default_model", "set_in", "get_in", "DELETE", "compute_results"]
+
+#: value for :func:`set_in` that removes the key (an optional setting left unset)
+DELETE = object()
+
+
+def get_in(data, path, default=None):
+    """``data[path[0]][path[1]]...`` or ``default`` when a step is missing."""
+    cur = data
+    for key in path:
+        try:
+            cur = cur[key]
+        except (KeyError, IndexError, TypeError):
+            return default
+        if cur is None:
+            return default
+    return cur
+
+
+def set_in(data: dict, path, value) -> dict:
+    """Set (or with :data:`DELETE` remove) ``value`` at ``path``, creating mappings on the way."""
+    cur = data
+    for key in path[:-1]:
+        if isinstance(cur, dict):
+            if cur.get(key) is None:
+                cur[key] = {}
+            cur = cur[key]
+        else:
+            cur = cur[key]
+    last = path[-1]
+    if value is DELETE:
+        if isinstance(cur, dict):
+            cur.pop(last, None)
+        else:
+            del cur[last]
+    else:
+        cur[last] = value
+    return data
+
+
+def default_model() -> ProjectModel:
+    """The File ▸ New project: a 2 kg box of 200 x 100 x 150 mm on four corner mounts."""
+    m, (a, b, c) = 2.0, (0.2, 0.1, 0.15)
+    inertia = {"xx": m * (b * b + c * c) / 12, "yy": m * (a * a + c * c) / 12, "zz": m * (a * a + b * b) / 12}
+    isolators = [
+        {"name": f"I{i + 1}", "position_mm": [x, -50.0, z], "stiffness_n_per_m": [10000.0, 10000.0, 10000.0],
+         "loss_factor": 0.2}
+        for i, (x, z) in enumerate([(-90.0, 65.0), (90.0, 65.0), (90.0, -65.0), (-90.0, -65.0)])
+    ]
+    return ProjectModel.model_validate({
+        "name": "Untitled",
+        "body": {"mass_kg": m, "inertia_kgm2": inertia, "dimensions_mm": [200.0, 100.0, 150.0]},
+        "isolators": isolators,
+        "excitation": {"random": {"psd_g2_per_hz": [[20.0, 0.01], [2000.0, 0.01]]}},
+    })
+
+
+@dataclass(frozen=True)
+class Results:
+    """Analysis of one project model (the one in :attr:`model`).
+
+    ``analysis`` is None when the layout cannot be analysed; ``error`` says why.
+    ``frequencies_hz`` / ``transmissibility`` (F, P, 3, 3) cover the project's
+    ``analysis.frequency_range_hz`` on a grid that resolves every peak.
+    """
+
+    model: ProjectModel
+    analysis: AnalysisResult | None = None
+    error: str | None = None
+    limits: list = field(default_factory=list)
+    frequencies_hz: np.ndarray | None = None
+    transmissibility: np.ndarray | None = None
+    elapsed_s: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        return self.analysis is not None
+
+
+def compute_results(project: Project) -> Results:
+    """Run :func:`isolab.core.analyze` and the limit checks for ``project``."""
+    t0 = time.perf_counter()
+    model = project.model
+    try:
+        system = project.system()
+        result = analyze(system, project.harmonic(), project.random())
+        checks: list[LimitCheck] = evaluate_limits(
+            project.limits(), result.modal, result.static, result.harmonic, result.random,
+            result.point_names, [iso.name for iso in system.isolators],
+        )
+        f, t = result.transmissibility(range_hz=tuple(model.analysis.frequency_range_hz))
+    except (IsolabError, np.linalg.LinAlgError) as exc:
+        return Results(model, None, str(exc), elapsed_s=time.perf_counter() - t0)
+    return Results(model, result, None, checks, f, t, time.perf_counter() - t0)
+
+
+class _ModelCommand(QUndoCommand):
+    """One edit: the whole project before and after."""
+
+    def __init__(self, document: "ProjectDocument", before: Project, after: Project, text: str):
+        super().__init__(text)
+        self._document = document
+        self._before = before
+        self._after = after
+
+    def redo(self):
+        self._document._set_project(self._after)
+
+    def undo(self):
+        self._document._set_project(self._before)
+
+
+class ProjectDocument(QObject):
+    """The open project (see the module docstring).
+
+    Signals
+    -------
+    project_changed : the model changed (edit, undo/redo, new, open)
+    results_ready : :attr:`results` now belong to the current model
+    dirty_changed(bool) : unsaved changes appeared or disappeared
+    path_changed : the file name changed (open, save as, new)
+    display_mode_changed(int) : the mode shape to show in the layout view (-1 = none)
+    studies_changed : a Monte Carlo or optimization result was stored (:meth:`set_study`)
+    """
+
+    project_changed = Signal()
+    results_ready = Signal()
+    dirty_changed = Signal(bool)
+    path_changed = Signal()
+    display_mode_changed = Signal(int)
+    studies_changed = Signal()
+
+    def __init__(self, parent=None, debounce_ms: int = 200):
+        super().__init__(parent)
+        self.undo_stack = QUndoStack(self)
+        self._project = Project(default_model(), None)
+        self._path: Path | None = None
+        self._results: Results | None = None
+        self._dirty = False
+        self._display_mode = -1
+        self._studies: dict = {}
+        self._snapshot = None
+        self._timer = QTimer(self)
+        self._timer.setSingleShot(True)
+        self._timer.setInterval(debounce_ms)
+        self._timer.timeout.connect(self.recompute_now)
+        self.undo_stack.cleanChanged.connect(self._update_dirty)
+        self.undo_stack.indexChanged.connect(self._update_dirty)
+
+    # -- state ---------------------------------------------------------------------------
+    @property
+    def model(self) -> ProjectModel:
+        return self._project.model
+
+    @property
+    def project(self) -> Project:
+        return self._project
+
+    @property
+    def path(self) -> Path | None:
+        return self._path
+
+    @property
+    def dirty(self) -> bool:
+        return self._dirty
+
+    @property
+    def results(self) -> Results | None:
+        """The latest results; they may lag one pending re-analysis behind the model."""
+        return self._results
+
+    @property
+    def results_current(self) -> bool:
+        return self._results is not None and self._results.model is self.model
+
+    @property
+    def analysis_pending(self) -> bool:
+        return self._timer.isActive()
+
+    @property
+    def display_mode(self) -> int:
+        return self._display_mode
+
+    def set_display_mode(self, index: int) -> None:
+        if index != self._display_mode:
+            self._display_mode = index
+            self.display_mode_changed.emit(index)
+
+    def set_study(self, name: str, result, model: ProjectModel) -> None:
+        """Keep the latest ``"montecarlo"`` / ``"optimization"`` result and the model it ran on."""
+        self._studies[name] = (model, result)
+        self.studies_changed.emit()
+
+    def study(self, name: str, current_only: bool = False):
+        """The latest result of a study (None if none, or if ``current_only`` and the model changed)."""
+        model, result = self._studies.get(name, (None, None))
+        if current_only and model is not self.model:
+            return None
+        return result
+
+    def snapshot(self) -> dict:
+        """The project as a plain mapping (file keys), cached per model: read it, never change it."""
+        if self._snapshot is None or self._snapshot[0] is not self.model:
+            self._snapshot = (self.model, self.model.model_dump(mode="python", exclude_none=True))
+        return self._snapshot[1]
+
+    def data(self) -> dict:
+        """A deep, mutable copy of the project as a plain mapping (file keys), to edit."""
+        return copy.deepcopy(self.snapshot())
+
+    # -- editing ---------------------------------------------------------------------------
+    def validate(self, data) -> tuple[Project | None, list[str]]:
+        """``(project, [])`` for a valid mapping/model, ``(None, problems)`` otherwise."""
+        if isinstance(data, ProjectModel):
+            data = data.model_dump(mode="python", exclude_none=True)
+        try:
+            return parse_project(data, None), []
+        except ProjectError as exc:
+            return None, exc.problems
+
+    def apply(self, data, text: str = "Edit") -> list[str]:
+        """Replace the project by ``data`` (undoably) if it is valid; else return its problems."""
+        project, problems = self.validate(data)
+        if project is None:
+            return problems
+        if project.model == self.model:
+            return []
+        self.undo_stack.push(_ModelCommand(self, self._project, Project(project.model, self._path), text))
+        return []
+
+    def edit(self, path, value, text: str | None = None) -> list[str]:
+        """Set one key (``path`` of keys/indices; ``value`` may be :data:`DELETE`)."""
+        data = set_in(self.data(), tuple(path), value)
+        return self.apply(data, text or f"Edit {'.'.join(str(p) for p in path)}")
+
+    def _set_project(self, project: Project) -> None:
+        self._project = project
+        self.project_changed.emit()
+        self._timer.start()
+
+    def _update_dirty(self, *_):
+        dirty = not self.undo_stack.isClean()
+        if dirty != self._dirty:
+            self._dirty = dirty
+            self.dirty_changed.emit(dirty)
+
+    # -- files -----------------------------------------------------------------------------
+    def _replace(self, project: Project, path: Path | None) -> None:
+        self._timer.stop()
+        self.undo_stack.clear()
+        self.undo_stack.setClean()
+        self._project = project
+        self._path = path
+        self._studies = {}
+        self._update_dirty()
+        self.set_display_mode(-1)
+        self.path_changed.emit()
+        self.project_changed.emit()
+        self.recompute_now()
+
+    def new(self, model: ProjectModel | None = None) -> None:
+        self._replace(Project(model or default_model(), None), None)
+
+    def load(self, path) -> None:
+        """Open a project file; raises :class:`ProjectError` and changes nothing if it is invalid."""
+        path = Path(path)
+        project = load_project(path)
+        self._replace(project, path.resolve())
+
+    def save(self, path=None) -> Path:
+        """Save (atomically) to ``path`` or the current file; the document becomes clean."""
+        target = Path(path) if path is not None else self._path
+        if target is None:
+            raise ValueError("the project has no file name yet; use Save As")
+        save_project(self.model, target)
+        changed = self._path != target.resolve()
+        self._path = target.resolve()
+        self._project = Project(self.model, self._path)
+        self.undo_stack.setClean()
+        self._update_dirty()
+        if changed:
+            self.path_changed.emit()
+        return self._path
+
+    # -- analysis --------------------------------------------------------------------------
+    def schedule_analysis(self) -> None:
+        self._timer.start()
+
+    def recompute_now(self) -> Results:
+        """Analyse the current model now (normally the debounce timer does this)."""
+        self._timer.stop()
+        self._results = compute_results(self._project)
+        self.results_ready.emit()
+        return self._results

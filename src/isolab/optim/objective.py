@@ -1,0 +1,258 @@
+"""Objective (thesis Eq. 70/71), limits and penalties of a whole population at once.
+
+.. math::
+
+    f = \\frac{\\sum_j K_j (r_{x,j} + r_{y,j} + r_{z,j})}{\\sum_j K_j}
+
+over the CG and the points of interest, with ``r`` the RMS response (random) or the
+sum over tones of the amplitudes (harmonic) of acceleration [g] or displacement
+[mm]. Every limit is checked by :func:`isolab.core.limits.evaluate_limits`.
+
+For the global search the limits become penalties (thesis Eq. 72):
+
+.. math::
+
+    \\mathrm{score} = f + \\sum_i p_i, \\qquad
+    p_i = P\\,(1 + v_i) \\ \\text{if limit } i \\text{ is violated, else } 0
+
+``P`` is the objective of the rigidly mounted body (the objective's natural scale, so
+that a violated limit always costs more than any isolation gains) and ``v_i`` the
+relative violation (``-margin``) that leads the search back to feasibility. For the
+PSD envelope ``v`` is the gradual penalty of Eq. 73, the response PSD above the
+envelope integrated over frequency relative to the envelope's own integral.
+Designs with a rigid-body mode score ``P (L + 2)`` for L limits.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.analysis import MountModel, random_grid
+from ..core.limits import LimitCheck, evaluate_limits, psd_envelope_excess
+from .problem import OptimizationProblem
+
+__all__ = ["Evaluation", "Evaluator", "FEASIBILITY_TOLERANCE"]
+
+#: a limit holds when its margin is at least -this (as LimitCheck.ok)
+FEASIBILITY_TOLERANCE = 1e-9
+MM = 1e3
+
+
+@dataclass
+class Evaluation:
+    """Scores of a batch of S designs.
+
+    Attributes
+    ----------
+    X : (S, D) the designs (repaired: integers rounded, no shared location)
+    objective : (S,) Eq. 70/71 [g, g-rms, mm or mm-rms]; inf for an unstable layout
+    checks : list of LimitCheck, values (S,)
+    stable : (S,) bool — no rigid-body mode
+    penalties : (S, L) penalty of every limit (zero exactly where it holds)
+    violation : (S, L) relative violation max(0, -margin) (zero exactly where it holds)
+    score : (S,) objective + penalties — what the global search minimises
+    grid_size : int — random-analysis frequencies used (0 without random)
+    """
+
+    X: np.ndarray
+    objective: np.ndarray
+    checks: list
+    stable: np.ndarray
+    penalties: np.ndarray
+    violation: np.ndarray
+    score: np.ndarray
+    grid_size: int = 0
+
+    @property
+    def limit_names(self) -> list:
+        return [c.name for c in self.checks]
+
+    @property
+    def feasible(self) -> np.ndarray:
+        return self.stable & ~np.any(self.violation > 0, axis=1)
+
+    @property
+    def n_violated(self) -> np.ndarray:
+        """Limits violated per design; a layout with a rigid-body mode counts as violating all."""
+        return np.where(self.stable, np.sum(self.violation > 0, axis=1), len(self.checks))
+
+
+class Evaluator:
+    """Batched evaluation of designs of an :class:`OptimizationProblem`.
+
+    Parameters
+    ----------
+    problem : OptimizationProblem
+    density : float — random-analysis grid density (1 = :func:`isolab.core.analyze`'s);
+        0.5 keeps RMS values within ~1e-4 for the search, polish and final analysis use
+        finer grids
+    workers : int — threads that evaluate slices of a batch
+    max_grid : int — a batch whose common grid would be longer (default: twice the grid of
+        one design) is split into groups of similar natural frequencies, each with its own
+        grid, so that lightly damped populations with spread frequencies stay cheap
+    """
+
+    def __init__(self, problem: OptimizationProblem, density=0.5, workers=1, max_grid=None):
+        self.problem = problem
+        self.density = float(density)
+        self.workers = int(workers)
+        self.penalty_scale = problem.unisolated_objective()
+        self.unstable_score = self.penalty_scale * (len(self._limit_names_guess()) + 2)
+        self.loss_min = float(np.min(problem.base.loss_factor)) if problem.base.loss_factor.size else 0.1
+        self.max_grid = max_grid
+        self.designs_evaluated = 0
+        self._pool = ThreadPoolExecutor(self.workers) if self.workers > 1 else None
+        self._envelope_area = None
+        if problem.limits.psd_envelope is not None:
+            self._envelope_area = problem.limits.psd_envelope.mean_square_g2()
+
+    def close(self):
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
+            self._pool = None
+
+    def _limit_names_guess(self):
+        lim = self.problem.limits
+        return [k for k in lim.__dataclass_fields__ if getattr(lim, k) is not None]
+
+    # ---------------------------------------------------------------------------------------------
+
+    @property
+    def needs_random(self) -> bool:
+        p = self.problem
+        lim = p.limits
+        return p.random is not None and (
+            p.excitation == "random"
+            or lim.random_acceleration_grms is not None
+            or lim.random_displacement_m_rms is not None
+            or lim.psd_envelope is not None
+        )
+
+    @property
+    def needs_harmonic(self) -> bool:
+        p = self.problem
+        lim = p.limits
+        return p.harmonic is not None and (
+            p.excitation == "harmonic" or lim.harmonic_acceleration_g is not None or lim.harmonic_displacement_m is not None
+        )
+
+    def grid_for(self, X, density=None):
+        """The random-analysis grid that resolves the resonances of every design in X."""
+        p = self.problem
+        model = MountModel.build(p.decode(np.atleast_2d(X)))
+        f = model.modal.frequencies_hz[model.modal.stable]
+        return random_grid(p.random, f, self.loss_min, density=self.density if density is None else density)
+
+    def evaluate(self, X, grid=None, density=None) -> Evaluation:
+        """Objective, limits and penalties of designs X (S, D).
+
+        ``grid`` fixes the random-analysis frequencies (the polish uses one grid for
+        all its finite-difference steps); otherwise each batch gets its own.
+        """
+        X = self.problem.repair(np.atleast_2d(np.asarray(X, dtype=float)))
+        S = X.shape[0]
+        self.designs_evaluated += S
+        if self._pool is not None and S >= 2 * self.workers and grid is None:
+            parts = np.array_split(np.arange(S), self.workers)
+            results = list(self._pool.map(lambda idx: self._evaluate(X[idx], None, density), parts))
+            return _concatenate(X, results)
+        return self._evaluate(X, grid, density)
+
+    def _evaluate(self, X, grid, density) -> Evaluation:
+        p = self.problem
+        density = self.density if density is None else density
+        with np.errstate(all="ignore"):
+            arrays = p.decode(X)
+            model = MountModel.build(arrays)
+            stable = np.asarray(model.modal.stable).copy()
+            random = harmonic = None
+            if self.needs_random:
+                if grid is None:
+                    f = model.modal.frequencies_hz[stable]
+                    grid = random_grid(p.random, f, self.loss_min, density=density)
+                    limit = self.max_grid or 2 * random_grid(
+                        p.random, f[:1] if f.size else f, self.loss_min, density=density).size
+                    if grid.size > limit and X.shape[0] > 8:
+                        return self._split(X, model, density)
+                random = model.random(p.point_positions_m, p.random, grid, isolators=False)
+            if self.needs_harmonic:
+                harmonic = model.harmonic(p.point_positions_m, p.harmonic, isolators=False)
+            static = model.static()
+            checks = evaluate_limits(p.limits, model.modal, static, harmonic, random)
+            objective = self._objective(random, harmonic)
+            excess = None
+            if random is not None and p.limits.psd_envelope is not None:
+                excess = psd_envelope_excess(p.limits.psd_envelope, random, integrate=True) / self._envelope_area
+        return self._score(X, objective, checks, stable, excess, 0 if grid is None else len(grid))
+
+    def _split(self, X, model, density):
+        """Evaluate groups of similar natural frequencies, each on its own (short) grid."""
+        f = model.modal.frequencies_hz
+        key = np.where(np.isfinite(f), f, 0.0).mean(axis=-1)
+        order = np.argsort(key, kind="stable")
+        halves = np.array_split(order, 2)
+        parts = [self._evaluate(X[idx], None, density) for idx in halves]
+        ev = _concatenate(X[order], parts)
+        inverse = np.empty_like(order)
+        inverse[order] = np.arange(order.size)
+        return _take(ev, inverse)
+
+    def _objective(self, random, harmonic):
+        p = self.problem
+        if p.excitation == "random":
+            r = random.acceleration_grms if p.quantity == "acceleration" else random.displacement_rms_m * MM
+        else:
+            r = harmonic.acceleration_sum_g if p.quantity == "acceleration" else harmonic.displacement_sum_m * MM
+        return np.einsum("...pi,p->...", r, p.weights)
+
+    def _score(self, X, objective, checks, stable, excess, grid_size) -> Evaluation:
+        S = X.shape[0]
+        L = len(checks)
+        penalties = np.zeros((S, L))
+        violation = np.zeros((S, L))
+        finite = np.isfinite(objective)
+        for i, c in enumerate(checks):
+            margin = np.asarray(c.margin, dtype=float)
+            finite &= np.isfinite(margin)
+            v = np.where(margin < -FEASIBILITY_TOLERANCE, -margin, 0.0)
+            v = np.where(np.isfinite(v), v, 0.0)
+            violation[:, i] = v
+            gradual = v
+            if c.name == "psd_envelope_g2_per_hz" and excess is not None:
+                gradual = excess
+            penalties[:, i] = np.where(v > 0, self.penalty_scale * (1.0 + gradual), 0.0)
+        stable = stable & finite
+        objective = np.where(stable, objective, np.inf)
+        score = np.where(stable, objective + penalties.sum(axis=1), self.penalty_scale * (L + 2))
+        return Evaluation(X, objective, checks, stable, penalties, violation, score, grid_size)
+
+
+def _concatenate(X, parts) -> Evaluation:
+    """One Evaluation from evaluations of consecutive slices of X."""
+    checks = []
+    for i, c in enumerate(parts[0].checks):
+        values = np.concatenate([p.checks[i].value for p in parts])
+        entries = [p.checks[i].entries for p in parts]
+        same = all(e is not None and e.shape[1:] == entries[0].shape[1:] for e in entries)
+        checks.append(LimitCheck(c.name, c.label, c.unit, c.scale, c.sense, c.limit, values, "",
+                                 np.concatenate(entries) if same else values[:, None]))
+    return Evaluation(
+        X=X,
+        objective=np.concatenate([p.objective for p in parts]),
+        checks=checks,
+        stable=np.concatenate([p.stable for p in parts]),
+        penalties=np.concatenate([p.penalties for p in parts]),
+        violation=np.concatenate([p.violation for p in parts]),
+        score=np.concatenate([p.score for p in parts]),
+        grid_size=max(p.grid_size for p in parts),
+    )
+
+
+def _take(ev: Evaluation, idx) -> Evaluation:
+    checks = [LimitCheck(c.name, c.label, c.unit, c.scale, c.sense, c.limit, c.value[idx], "",
+                         None if c.entries is None else c.entries[idx]) for c in ev.checks]
+    return Evaluation(ev.X[idx], ev.objective[idx], checks, ev.stable[idx], ev.penalties[idx],
+                      ev.violation[idx], ev.score[idx], ev.grid_size)

@@ -1,0 +1,685 @@
+"""The hybrid solver: differential evolution, then SLSQP with the limits as constraints.
+
+1. **Global search** — :func:`scipy.optimize.differential_evolution` with
+   ``vectorized=True``: each generation, the whole population is one batched
+   :class:`~isolab.core.analysis.MountModel` evaluation. Grid indices, regions and
+   candidate choices are integer variables; a location already taken is repaired
+   to the nearest free one. Limits are penalties (:mod:`isolab.optim.objective`).
+   The project's own design and any ``initial`` designs are members of the first
+   population, so the search never ends worse than they are.
+2. **Polish** — from the best few distinct designs, SLSQP on the continuous
+   variables (discrete ones held) minimises the objective with every limit entry
+   as a real inequality constraint; gradients are central differences computed as
+   one batch.
+3. **Neighbourhood search** — for discrete locations: moves of one isolator by 1, 2
+   or 4 grid steps, of two isolators by a step each, to another region or candidate,
+   and swaps of two isolators, screened as one batch; the most promising are
+   polished, until no move improves.
+4. The design is re-analysed with :func:`isolab.core.analyze`; the objective and
+   limits reported are that analysis's.
+
+With the same settings and seed the result is the same, unless the time limit
+cuts a phase short.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, fields
+
+import numpy as np
+from scipy.optimize import differential_evolution, minimize
+from scipy.stats import qmc
+
+from ..core.analysis import analyze
+from ..core.cancel import report_progress
+from ..core.errors import ModelError
+from ..core.limits import evaluate_limits
+from ..core.model import Isolator
+from .objective import Evaluator
+from .problem import OptimizationProblem
+from .result import OptimizationResult, limit_status
+
+__all__ = ["SolverSettings", "optimize", "optimize_project", "objective_of"]
+
+MM = 1e-3
+#: share of the time limit for the global search when a polish follows
+_GLOBAL_SHARE = 0.7
+#: SLSQP keeps each limit entry this far inside (relative); random-response limits
+#: a little more, for the difference between the polish grid and analyze's
+_CONSTRAINT_MARGIN = 1e-7
+_RANDOM_CONSTRAINT_MARGIN = 5e-4
+_RANDOM_LIMITS = ("random_acceleration_grms", "random_displacement_mm_rms", "psd_envelope_g2_per_hz")
+
+
+@dataclass(frozen=True)
+class SolverSettings:
+    """Settings of :func:`optimize` (``optimization.settings`` of a project).
+
+    Attributes
+    ----------
+    seed : int — seeds the initial population and the search
+    population : int — members of the differential-evolution population (at least 5)
+    generations : int — at most this many generations per run
+    stall_generations : int — stop a run when the best score improved by less than
+        1e-6 (relative) over this many generations
+    time_limit_s : float [s] — for the whole optimization; the global search stops at
+        70 % of it when a polish follows
+    mutation : float or (min, max) — differential weight (dithered when a range)
+    crossover : float — crossover probability
+    workers : int — threads evaluating slices of each population
+    polish : bool — run the SLSQP polish and neighbourhood search
+    restarts : int — further global runs, each with its own random stream from the seed;
+        their best designs all compete in the polish
+    polish_starts : int — distinct designs the polish starts from (multistart)
+    """
+
+    seed: int = 1
+    population: int = 30
+    generations: int = 300
+    stall_generations: int = 30
+    time_limit_s: float = 120.0
+    mutation: float | tuple = (0.5, 1.0)
+    crossover: float = 0.7
+    workers: int = 1
+    polish: bool = True
+    restarts: int = 0
+    polish_starts: int = 4
+
+    @classmethod
+    def from_model(cls, model, **overrides) -> "SolverSettings":
+        """From a :class:`~isolab.io.schema.SettingsModel`; ``overrides`` that are None are ignored."""
+        values = {}
+        names = {f.name for f in fields(cls)}
+        if model is not None:
+            for name in names:
+                if hasattr(model, name):
+                    values[name] = getattr(model, name)
+        for k, v in overrides.items():
+            if v is not None:
+                if k not in names:
+                    raise TypeError(f"unknown setting {k!r}")
+                values[k] = v
+        if isinstance(values.get("mutation"), list):
+            values["mutation"] = tuple(values["mutation"])
+        return cls(**values)
+
+
+class _Stop(Exception):
+    """Internal: the time limit or the cancel token stopped a phase."""
+
+
+class _Tracker:
+    """Bookkeeping across phases: best designs, limit history, evaluations, progress."""
+
+    def __init__(self, problem, evaluator, settings, progress, cancel, t0):
+        self.problem = problem
+        self.evaluator = evaluator
+        self.settings = settings
+        self.progress = progress
+        self.cancel = cancel
+        self.t0 = t0
+        self.deadline = t0 + settings.time_limit_s
+        self.phase_deadline = self.deadline
+        self.history = []
+        self.generations = 0
+        self.cancelled = False
+        self.timed_out = False
+        self.archive_x = np.zeros((0, problem.size))
+        self.archive_score = np.zeros(0)
+        self.best = None  # (score, x, objective, n_violated)
+        self.ever_ok = {}
+        self.archive_size = max(64, 8 * settings.polish_starts)
+        self._last_report = -np.inf
+        self._last_phase = None
+
+    def elapsed(self):
+        return time.perf_counter() - self.t0
+
+    def check(self):
+        if self.cancel is not None and self.cancel.cancelled:
+            self.cancelled = True
+            raise _Stop()
+        if time.perf_counter() > self.phase_deadline:
+            self.timed_out = True
+            raise _Stop()
+
+    def evaluate(self, X, **kw):
+        self.check()
+        ev = self.evaluator.evaluate(X, **kw)
+        self.record(ev)
+        return ev
+
+    def record(self, ev):
+        for i, name in enumerate(ev.limit_names):
+            self.ever_ok[name] = self.ever_ok.get(name, False) or bool(np.any(ev.stable & (ev.violation[:, i] == 0)))
+        i = int(np.argmin(ev.score))
+        if self.best is None or ev.score[i] < self.best[0]:
+            self.best = (float(ev.score[i]), ev.X[i].copy(), float(ev.objective[i]), int(ev.n_violated[i]))
+        x = np.concatenate([self.archive_x, ev.X])
+        s = np.concatenate([self.archive_score, ev.score])
+        order = np.argsort(s, kind="stable")
+        keep = []
+        seen = set()
+        for j in order:
+            key = np.round(x[j], 9).tobytes()
+            if key in seen:
+                continue
+            seen.add(key)
+            keep.append(j)
+            if len(keep) >= self.archive_size:
+                break
+        self.archive_x, self.archive_score = x[keep], s[keep]
+
+    def log(self, phase, fraction, generation=None):
+        score, _, objective, violated = self.best
+        entry = {
+            "phase": phase,
+            "generation": generation,
+            "evaluations": int(self.evaluator.designs_evaluated),
+            "elapsed_s": round(self.elapsed(), 4),
+            "best_score": score,
+            "best_objective": objective,
+            "violated": violated,
+        }
+        self.history.append(entry)
+        now = time.perf_counter()
+        # at most ten reports a second (a GUI redraws on each), but every phase change
+        if self.progress is None or (now - self._last_report < 0.1 and phase == self._last_phase):
+            return
+        self._last_report, self._last_phase = now, phase
+        unit = self.problem.objective_unit
+        gen = f"generation {generation}" if generation is not None else phase
+        report_progress(self.progress, min(max(fraction, 0.0), 1.0),
+                        f"{gen}: best {objective:.5g} {unit}, {violated} limit(s) violated")
+
+
+def _initial_population(problem, n, rng, seeds):
+    """Latin hypercube over the bounds, with the seed designs as the first members."""
+    sampler = qmc.LatinHypercube(d=problem.size, rng=rng)
+    u = sampler.random(n)
+    lo, hi = problem.lower.astype(float), problem.upper.astype(float)
+    ii = problem.integrality
+    lo_w, hi_w = lo.copy(), hi.copy()
+    lo_w[ii] -= 0.5 - 1e-9  # integers: every value equally likely
+    hi_w[ii] += 0.5 - 1e-9
+    pop = lo_w + u * (hi_w - lo_w)
+    pop[:, ii] = np.clip(np.rint(pop[:, ii]), lo[ii], hi[ii])
+    for i, s in enumerate(seeds[:n]):
+        pop[i] = s
+    return pop
+
+
+def _global_search(tracker, problem, settings, seeds, run, budget_end, n_runs):
+    """One differential-evolution run; returns when done, stalled, out of time or cancelled."""
+    rng = np.random.default_rng([settings.seed, run])
+    pop = _initial_population(problem, max(5, settings.population), rng, seeds)
+    best_hist = []
+    t_start = time.perf_counter()
+    tracker.phase_deadline = budget_end
+    G = settings.generations
+
+    def func(xt):
+        ev = tracker.evaluate(xt.T)
+        return ev.score
+
+    def callback(intermediate_result):
+        tracker.generations += 1
+        best_hist.append(float(intermediate_result.fun))
+        g = len(best_hist)
+        span = max(budget_end - t_start, 1e-9)
+        frac_run = max(g / G, (time.perf_counter() - t_start) / span)
+        share = _GLOBAL_SHARE if settings.polish else 1.0
+        tracker.log("global", share * (run + min(frac_run, 1.0)) / n_runs, generation=tracker.generations)
+        if tracker.cancel is not None and tracker.cancel.cancelled:
+            tracker.cancelled = True
+            return True
+        if time.perf_counter() > budget_end:
+            tracker.timed_out = True
+            return True
+        k = settings.stall_generations
+        if g > k and best_hist[-k - 1] - best_hist[-1] <= 1e-6 * max(abs(best_hist[-1]), 1e-12):
+            return True
+        return False
+
+    mutation = settings.mutation
+    if isinstance(mutation, (list, tuple)):
+        mutation = tuple(float(m) for m in mutation)
+        if mutation[0] == mutation[1]:
+            mutation = mutation[0]
+    try:
+        differential_evolution(
+            func,
+            problem.bounds,
+            maxiter=G,
+            popsize=1,
+            tol=0.0,
+            atol=0.0,
+            mutation=mutation,
+            recombination=settings.crossover,
+            rng=rng,
+            callback=callback,
+            polish=False,
+            init=pop,
+            updating="deferred",
+            vectorized=True,
+            integrality=problem.integrality if np.any(problem.integrality) else None,
+        )
+    except _Stop:
+        pass
+
+
+class _Polisher:
+    """SLSQP on the continuous variables of a design, discrete ones held."""
+
+    def __init__(self, tracker, problem, evaluator):
+        self.tracker = tracker
+        self.problem = problem
+        self.evaluator = evaluator
+        self.cont = np.flatnonzero(problem.continuous)
+        lo, hi = problem.lower[self.cont], problem.upper[self.cont]
+        self.lo, self.span = lo, hi - lo
+
+    def __call__(self, x0, rounds=2):
+        if self.cont.size == 0:
+            return x0
+        x = np.array(x0, dtype=float)
+        for _ in range(rounds):
+            x_new = self._run(x)
+            moved = np.max(np.abs((x_new - x)[self.cont] / self.span)) if self.cont.size else 0
+            x = x_new
+            if moved < 1e-6 or not self.evaluator.needs_random:
+                break  # the grid (built around the start) is only rebuilt for random
+        return x
+
+    def _run(self, x0):
+        ev_ = self.evaluator
+        grid = ev_.grid_for(x0, density=1.0) if ev_.needs_random else None
+        n = self.cont.size
+        h = 1e-6
+        values, grads = {}, {}
+
+        def designs(Z):
+            X = np.repeat(x0[None, :], Z.shape[0], axis=0)
+            X[:, self.cont] = self.lo + Z * self.span
+            return X
+
+        def measure(Z):
+            ev = self.tracker.evaluate(designs(Z), grid=grid)
+            f = ev.objective / f_scale
+            margins = []
+            for c in ev.checks:
+                eps = _RANDOM_CONSTRAINT_MARGIN if c.name in _RANDOM_LIMITS else _CONSTRAINT_MARGIN
+                margins.append(c.entry_margins - eps)
+            cons = np.concatenate(margins, axis=1) if margins else np.zeros((Z.shape[0], 0))
+            bad = ~ev.stable
+            f = np.where(bad, 1e6, f)
+            cons = np.where(bad[:, None], -1.0, cons)
+            return f, np.nan_to_num(cons, nan=-1.0, posinf=1e6, neginf=-1e6)
+
+        def value(z):
+            key = z.tobytes()
+            if key not in values:
+                f, c = measure(z[None, :])
+                values.clear()
+                values[key] = (f[0], c[0])
+            return values[key]
+
+        def gradient(z):
+            # central differences of the objective and every constraint, one batch
+            key = z.tobytes()
+            if key not in grads:
+                Z = np.repeat(z[None, :], 2 * n, axis=0)
+                Z[:n] += h * np.eye(n)
+                Z[n:] -= h * np.eye(n)
+                f, c = measure(Z)
+                grads.clear()
+                grads[key] = ((f[:n] - f[n:]) / (2 * h), ((c[:n] - c[n:]) / (2 * h)).T)
+            return grads[key]
+
+        ev0 = self.tracker.evaluate(x0[None, :], grid=grid)
+        f_scale = float(ev0.objective[0]) if np.isfinite(ev0.objective[0]) and ev0.objective[0] > 0 else 1.0
+        z0 = np.clip((x0[self.cont] - self.lo) / self.span, 0.0, 1.0)
+        constraints = []
+        if ev0.checks:
+            constraints = [{"type": "ineq", "fun": lambda z: value(z)[1], "jac": lambda z: gradient(z)[1]}]
+        res = minimize(
+            lambda z: value(z)[0],
+            z0,
+            jac=lambda z: gradient(z)[0],
+            method="SLSQP",
+            bounds=[(0.0, 1.0)] * n,
+            constraints=constraints,
+            options={"maxiter": 100, "ftol": 1e-12},
+        )
+        x = np.array(x0, dtype=float)
+        x[self.cont] = self.lo + np.clip(res.x, 0.0, 1.0) * self.span
+        return x
+
+
+def _better(a, b):
+    """Is evaluation row a better than b? Feasible beats infeasible, then objective, else score."""
+    fa, fb = a[0], b[0]
+    if fa != fb:
+        return fa
+    return a[1] < b[1] - 1e-12 * max(abs(b[1]), 1.0)
+
+
+def _rank(ev, i):
+    """(feasible, objective or score) of evaluation row i."""
+    feas = bool(ev.feasible[i])
+    return (feas, float(ev.objective[i]) if feas else float(ev.score[i]))
+
+
+def _distinct_starts(problem, xs, scores, k):
+    """Up to k designs, best first, that differ in their discrete part or by > 5 % of the box."""
+    chosen = []
+    span = np.where(problem.upper > problem.lower, problem.upper - problem.lower, 1.0)
+    for x in xs[np.argsort(scores, kind="stable")]:
+        key = problem.discrete_key(x)
+        far = True
+        for c in chosen:
+            if problem.discrete_key(c) == key and np.max(np.abs((x - c) / span)[problem.continuous], initial=0) < 0.05:
+                far = False
+                break
+        if far:
+            chosen.append(x)
+        if len(chosen) >= k:
+            break
+    return chosen
+
+
+def _neighbours(problem, x):
+    """Designs one move away from x on the discrete locations.
+
+    Moves: one isolator by one grid step (diagonals included) or by 2 or 4 steps
+    along an axis; two isolators by one step each; an isolator to another region or
+    to one of the nearest free candidates; two isolators swapping places (which
+    matters when their stiffness differs).
+    """
+    lay = problem.layout
+    loc = problem.location
+    n = problem.n_isolators
+    x = problem.repair(x)
+    moves = []  # arrays of new designs
+    if loc is None:
+        return np.zeros((0, problem.size))
+    A = lay.loc_cols.shape[1]
+    if loc.kind == "discrete" and A:
+        unit = np.array(np.meshgrid(*[[-1, 0, 1]] * A, indexing="ij")).reshape(A, -1).T
+        unit = unit[np.any(unit != 0, axis=1)]
+        far = np.concatenate([s * k * np.eye(A, dtype=int) for k in (2, 4) for s in (-1, 1)])
+        for i in range(n):
+            for d in np.concatenate([unit, far]):
+                y = x.copy()
+                y[lay.loc_cols[i]] += d
+                moves.append(y)
+        for i in range(n):
+            for j in range(i + 1, n):
+                for di in unit:
+                    for dj in unit:
+                        y = x.copy()
+                        y[lay.loc_cols[i]] += di
+                        y[lay.loc_cols[j]] += dj
+                        moves.append(y)
+    for i in range(n):
+        if lay.region_cols[i] >= 0:
+            for r in range(loc.n_regions):
+                if r != int(x[lay.region_cols[i]]):
+                    y = x.copy()
+                    y[lay.region_cols[i]] = r
+                    moves.append(y)
+        if loc.kind == "candidates":
+            c = lay.loc_cols[i][0]
+            used = {int(x[lay.loc_cols[j][0]]) for j in range(n)}
+            current = loc.candidates[int(x[c])]
+            free = [k for k in range(loc.n_points) if k not in used]
+            free.sort(key=lambda k: np.linalg.norm(loc.candidates[k] - current))
+            for k in free[:12]:
+                y = x.copy()
+                y[c] = k
+                moves.append(y)
+    cols = [np.concatenate(([lay.region_cols[i]] if lay.region_cols[i] >= 0 else [], lay.loc_cols[i])).astype(int)
+            for i in range(n)]
+    for i in range(n):
+        for j in range(i + 1, n):
+            y = x.copy()
+            y[cols[i]], y[cols[j]] = x[cols[j]], x[cols[i]]
+            moves.append(y)
+    if not moves:
+        return np.zeros((0, problem.size))
+    out = np.array(moves)
+    ii = problem.integrality
+    inside = np.all((out[:, ii] >= problem.lower[ii]) & (out[:, ii] <= problem.upper[ii]), axis=1)
+    out = problem.repair(out[inside])
+    keys = {tuple(np.rint(x[ii]).astype(int))}
+    uniq = []
+    for y in out:
+        k = tuple(np.rint(y[ii]).astype(int))
+        if k not in keys:
+            keys.add(k)
+            uniq.append(y)
+    return np.array(uniq).reshape(-1, problem.size)
+
+
+class _LocalState:
+    """Best design of the local phase (kept when the time limit interrupts it)."""
+
+    def __init__(self):
+        self.x = None
+        self.rank = None
+
+    def offer(self, ev, i=0):
+        r = _rank(ev, i)
+        if self.rank is None or _better(r, self.rank):
+            self.x, self.rank = ev.X[i].copy(), r
+            return True
+        return False
+
+
+def _local_phase(tracker, problem, evaluator, settings, seeds, state):
+    """Multistart polish, then the neighbourhood search on discrete locations.
+
+    Designs are compared as :func:`isolab.core.analyze` evaluates them (random
+    response on the design's own density-1 grid), so that the seeds and every
+    start can only be improved on.
+    """
+    polish = _Polisher(tracker, problem, evaluator)
+    starts = _distinct_starts(problem, tracker.archive_x, tracker.archive_score, settings.polish_starts)
+    keys = [np.round(x, 9).tobytes() for x in starts]
+    for s in seeds:
+        if np.round(s, 9).tobytes() not in keys:
+            starts.append(problem.repair(s))
+    for i, x0 in enumerate(starts):
+        state.offer(tracker.evaluate(x0[None, :], density=1.0))
+        x1 = polish(x0)
+        state.offer(tracker.evaluate(x1[None, :], density=1.0))
+        tracker.log("polish", _GLOBAL_SHARE + (1 - _GLOBAL_SHARE) * 0.5 * (i + 1) / len(starts))
+    if not problem.has_discrete_location:
+        return state.x
+    P = evaluator.penalty_scale
+    sweep = 0
+    while True:
+        sweep += 1
+        cand = _neighbours(problem, state.x)
+        if cand.shape[0] == 0:
+            break
+        ev = tracker.evaluate(cand)
+        soft = np.where(ev.stable, ev.objective + P * ev.violation.sum(axis=1), np.inf)
+        order = np.argsort(soft, kind="stable")
+        improved = False
+        tries = order[: (4 if polish.cont.size else order.size)]
+        for j in tries:
+            if not np.isfinite(soft[j]):
+                break
+            if state.rank[0] and soft[j] >= state.rank[1] + 0.05 * abs(state.rank[1]):
+                break  # polishing cannot bring it back below the best
+            x = polish(ev.X[j]) if polish.cont.size else ev.X[j]
+            if state.offer(tracker.evaluate(x[None, :], density=1.0)):
+                improved = True
+                break
+        tracker.log("neighbourhood", _GLOBAL_SHARE + (1 - _GLOBAL_SHARE) * min(0.5 + 0.02 * sweep, 0.99))
+        if not improved:
+            break
+    return state.x
+
+
+def objective_of(problem: OptimizationProblem, result) -> float:
+    """Eq. 70/71 from an :class:`~isolab.core.analysis.AnalysisResult` (CG first)."""
+    if problem.excitation == "random":
+        r = result.random.acceleration_grms if problem.quantity == "acceleration" else result.random.displacement_rms_m / MM
+    else:
+        h = result.harmonic
+        r = h.acceleration_sum_g if problem.quantity == "acceleration" else h.displacement_sum_m / MM
+    return float(np.einsum("pi,p->", r, problem.weights))
+
+
+def _system_from_design(problem, design):
+    isolators = [
+        Isolator(d["name"], np.array(d["position_mm"]) * MM, np.array(d["stiffness_n_per_m"]), d["loss_factor"],
+                 np.radians(d["orientation_deg"]))
+        for d in design
+    ]
+    return problem.system.with_isolators(isolators)
+
+
+def _seed_designs(problem, initial):
+    seeds = []
+    try:
+        seeds.append(problem.encode(problem.system.isolators))
+    except ModelError:
+        pass
+    for d in initial or ():
+        if isinstance(d, OptimizationResult):
+            d = d.design
+        seeds.append(problem.encode(d))
+    return seeds
+
+
+def optimize(problem: OptimizationProblem, settings: SolverSettings | None = None, *, initial=(),
+             progress=None, cancel=None) -> OptimizationResult:
+    """Minimise Eq. 70/71 subject to the limits; the hybrid method of the module docstring.
+
+    Parameters
+    ----------
+    problem : OptimizationProblem
+    settings : SolverSettings — defaults when None
+    initial : sequence of designs (lists of isolators as in :meth:`OptimizationProblem.encode`,
+        or OptimizationResults) — put into the first population, e.g. the optimum of a
+        case with less freedom
+    progress : callable ``progress(fraction, message)``, optional
+    cancel : :class:`~isolab.core.cancel.CancelToken`, optional — when cancelled, the
+        search stops and the best design so far is returned (``result.cancelled``)
+
+    Returns
+    -------
+    OptimizationResult
+    """
+    settings = settings or SolverSettings()
+    t0 = time.perf_counter()
+    evaluator = Evaluator(problem, density=0.5, workers=settings.workers)
+    tracker = _Tracker(problem, evaluator, settings, progress, cancel, t0)
+    seeds = _seed_designs(problem, initial)
+    state = _LocalState()
+    try:
+        n_runs = 1 + settings.restarts
+        share = _GLOBAL_SHARE if settings.polish else 1.0
+        for run in range(n_runs):
+            if tracker.cancelled:
+                break
+            end = t0 + settings.time_limit_s * share * (run + 1) / n_runs
+            _global_search(tracker, problem, settings, seeds, run, end, n_runs)
+        if settings.polish and not tracker.cancelled and tracker.best is not None:
+            tracker.phase_deadline = tracker.deadline
+            try:
+                _local_phase(tracker, problem, evaluator, settings, seeds, state)
+            except _Stop:
+                pass
+    finally:
+        evaluator.close()
+    if state.x is not None:
+        x_best = state.x
+    elif tracker.best is not None:
+        x_best = tracker.best[1]
+    else:
+        x_best = seeds[0] if seeds else 0.5 * (problem.lower + problem.upper)
+    return _finish(problem, tracker, evaluator, x_best, settings, t0)
+
+
+def _finish(problem, tracker, evaluator, x, settings, t0) -> OptimizationResult:
+    x = problem.repair(np.asarray(x, dtype=float))
+    design = problem.isolator_dicts(x)
+    system = _system_from_design(problem, design)
+    try:
+        analysis = analyze(system, problem.harmonic, problem.random)
+    except ModelError:
+        analysis = None
+    if analysis is None:
+        objective, limits = float("inf"), []
+        feasible = False
+    else:
+        objective = objective_of(problem, analysis)
+        checks = evaluate_limits(problem.limits, analysis.modal, analysis.static, analysis.harmonic,
+                                 analysis.random, analysis.point_names, [iso.name for iso in system.isolators])
+        limits = [limit_status(c) for c in checks]
+        feasible = all(not s["violated"] for s in limits)
+    violations = [s for s in limits if s["violated"]]
+    active = [s["name"] for s in limits if s["active"]]
+    unit = problem.objective_unit
+    if tracker.cancelled:
+        status, message = 2, "cancelled: the best design found so far"
+    elif feasible:
+        status, message = 0, f"feasible design, objective {objective:.5g} {unit}"
+    else:
+        status = 1
+        never = [name for name, ok in tracker.ever_ok.items() if not ok]
+        parts = ["no feasible design found"]
+        if analysis is None:
+            parts.append("the best design found has a rigid-body mode (unstable layout)")
+        if never:
+            parts.append(f"no design evaluated meets: {', '.join(never)}")
+        if violations:
+            parts.append("the best design violates: " + "; ".join(
+                f"{v['name']} ({v['value']:.4g} {v['unit']} vs limit {v['limit']:.4g} {v['unit']})" for v in violations))
+        message = "; ".join(parts)
+    elapsed = time.perf_counter() - t0
+    report_progress(tracker.progress, 1.0, message)
+    return OptimizationResult(
+        x=x,
+        fun=objective,
+        objective=objective,
+        objective_unit=unit,
+        feasible=feasible,
+        success=bool(feasible and not tracker.cancelled),
+        cancelled=tracker.cancelled,
+        timed_out=tracker.timed_out,
+        status=status,
+        message=message,
+        limits=limits,
+        violations=violations,
+        active=active,
+        never_met=[name for name, ok in tracker.ever_ok.items() if not ok],
+        design=design,
+        history=tracker.history,
+        evaluations=int(evaluator.designs_evaluated),
+        nfev=int(evaluator.designs_evaluated),
+        nit=tracker.generations,
+        elapsed_s=elapsed,
+        seed=settings.seed,
+        settings=settings,
+        analysis=analysis,
+        problem=problem,
+    )
+
+
+def optimize_project(project, *, seed=None, time_limit_s=None, initial=(), progress=None, cancel=None,
+                     **overrides) -> OptimizationResult:
+    """Optimise an :class:`isolab.io.Project` with its ``optimization:`` section.
+
+    ``seed``, ``time_limit_s`` and other :class:`SolverSettings` fields given here
+    override the project's settings.
+    """
+    problem = OptimizationProblem.from_project(project)
+    settings = SolverSettings.from_model(project.model.optimization.settings, seed=seed,
+                                         time_limit_s=time_limit_s, **overrides)
+    return optimize(problem, settings, initial=initial, progress=progress, cancel=cancel)

@@ -1,0 +1,74 @@
+"""CSV report: one file per table and per plotted curve set, units in the headers.
+
+Every file has one header row (``frequency [Hz]``, ``dy [mm]``) and then data rows
+at full precision, so it reads straight into a spreadsheet, numpy or pandas;
+``index.csv`` lists the files with their titles and notes. All files are written
+atomically together: a failed report leaves the previous files untouched.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+from ..core.analysis import AnalysisResult
+from ._atomic import write_files_atomically
+from ._text import csv_number
+from .curves import curve_tables, transmissibility
+from .montecarlo_tables import montecarlo_curves, montecarlo_tables
+from .optimization_tables import optimization_curves, optimization_tables
+from .tables import Table, analysis_tables
+
+__all__ = ["write_csv_report", "csv_tables", "table_to_csv"]
+
+
+def table_to_csv(table: Table) -> str:
+    buf = io.StringIO()
+    writer = csv.writer(buf)
+    writer.writerow(table.headers)
+    for row in table.rows:
+        writer.writerow([csv_number(v) for v in row])
+    return buf.getvalue()
+
+
+def csv_tables(project, result: AnalysisResult, *, montecarlo=None, optimization=None) -> list[Table]:
+    """Every table and curve set of the report, in file order."""
+    tables = list(analysis_tables(project, result).values())
+    tables += list(curve_tables(project, result, transmissibility(project, result)).values())
+    tables += montecarlo_tables(montecarlo)
+    tables += list(montecarlo_curves(montecarlo).values())
+    tables += optimization_tables(project, result, optimization)
+    tables += list(optimization_curves(optimization).values())
+    return tables
+
+
+def write_csv_report(project, result: AnalysisResult, directory, *, montecarlo=None, optimization=None) -> list[Path]:
+    """Write the report's tables and curves as CSV files into ``directory`` (created if missing).
+
+    Returns
+    -------
+    list of Path — the files written, ``index.csv`` first
+
+    Raises
+    ------
+    NotADirectoryError / OSError
+        when ``directory`` is a file or cannot be written; previous files are kept.
+    """
+    directory = Path(directory)
+    if directory.exists() and not directory.is_dir():
+        raise NotADirectoryError(f"CSV report: {str(directory)!r} is a file, expected a folder")
+    tables = csv_tables(project, result, montecarlo=montecarlo, optimization=optimization)
+    keys = [t.key for t in tables]
+    if len(set(keys)) != len(keys):
+        raise RuntimeError(f"CSV report: duplicate table names {sorted({k for k in keys if keys.count(k) > 1})}")
+    index_text = io.StringIO()
+    w = csv.writer(index_text)
+    w.writerow(["file", "title", "rows", "note"])
+    for t in tables:
+        w.writerow([f"{t.key}.csv", t.title, len(t.rows), t.note])
+    contents = {directory / "index.csv": index_text.getvalue().encode("utf-8")}
+    for t in tables:
+        contents[directory / f"{t.key}.csv"] = table_to_csv(t).encode("utf-8")
+    directory.mkdir(parents=True, exist_ok=True)
+    return write_files_atomically(contents)

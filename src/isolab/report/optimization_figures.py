@@ -1,0 +1,119 @@
+"""Optimization plots: convergence history and the design before and after."""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.ticker import MaxNLocator
+
+from ..core.excitation import AXES
+from .figures import AXIS_COLORS, new_figure
+from .optimization_tables import objective_before
+
+__all__ = ["optimization_figures"]
+
+
+def _convergence(opt, width_in):
+    history = list(getattr(opt, "history", None) or [])
+    if not history:
+        return None
+    unit = getattr(opt, "objective_unit", "")
+    ev = np.array([h.get("evaluations", i) for i, h in enumerate(history)], dtype=float)
+    obj = np.array([h.get("best_objective", np.nan) for h in history], dtype=float)
+    violated = np.array([h.get("violated", 0) or 0 for h in history], dtype=float)
+    phases = [h.get("phase", "") for h in history]
+    fig = new_figure(width_in, 2.5)
+    ax = fig.subplots()
+    # the objective of the best design so far (the penalised score that ranks designs in the
+    # global phase is an internal number: not drawn)
+    ax.step(ev, obj, where="post", color="#1f5fbf", lw=1.1, label="objective of the best design so far")
+    ax.plot(ev, obj, ls="", marker="o", ms=2, color="#1f5fbf")
+    change = [i for i in range(1, len(phases)) if phases[i] != phases[i - 1]]
+    for i in change:
+        ax.axvline(ev[i], color="0.5", ls=":", lw=0.8)
+        ax.text(ev[i], 0.98, f" {phases[i]}", transform=ax.get_xaxis_transform(), va="top", fontsize=6, color="0.3")
+    ax.set_xlabel("designs evaluated")
+    ax.set_ylabel(f"objective [{unit}]")
+    ax.set_title(f"convergence ({phases[0] if phases else ''} search first)", loc="left")
+    if np.any(violated > 0):
+        ax2 = ax.twinx()
+        ax2.step(ev, violated, where="post", color="#c8102e", lw=0.8, ls="--", label="limits violated by it")
+        ax2.set_ylabel("violated limits", color="#c8102e")
+        ax2.set_ylim(-0.2, max(violated.max(), 1) + 0.5)
+        ax2.yaxis.set_major_locator(MaxNLocator(integer=True))
+        ax2.grid(False)
+        h2, l2 = ax2.get_legend_handles_labels()
+    else:
+        h2, l2 = [], []
+    h1, l1 = ax.get_legend_handles_labels()
+    fig.legend(h1 + h2, l1 + l2, loc="outside upper center", ncol=2)
+    return fig, ("Optimization convergence: best design so far against the number of designs evaluated "
+                 "(dotted lines: phase changes).")
+
+
+def _before_after(project, result, opt, width_in):
+    after = getattr(opt, "analysis", None)
+    problem = getattr(opt, "problem", None)
+    if after is None:
+        return None
+    fig = new_figure(width_in, 2.6)
+    a1, a2 = fig.subplots(1, 2, width_ratios=[1, 1.6])
+    modes = np.arange(1, 7)
+    a1.plot(modes - 0.08, result.modal.frequencies_hz, "o", color="0.5", ms=4, label="before")
+    a1.plot(modes + 0.08, after.modal.frequencies_hz, "s", color="#1f5fbf", ms=4, label="after")
+    a1.set_xticks(modes)
+    a1.set_xlabel("mode")
+    a1.set_ylabel("natural frequency [Hz]")
+    a1.set_title("natural frequencies", loc="left")
+    a1.legend(loc="upper left")
+    excitation = getattr(problem, "excitation", "random" if result.random is not None else "harmonic")
+    quantity = getattr(problem, "quantity", "acceleration")
+    pick = None
+    if excitation == "random" and result.random is not None and after.random is not None:
+        if quantity == "acceleration":
+            pick = (result.random.acceleration_grms, after.random.acceleration_grms, "random RMS acceleration", "g-rms")
+        else:
+            pick = (result.random.displacement_rms_m * 1e3, after.random.displacement_rms_m * 1e3,
+                    "random RMS displacement", "mm-rms")
+    elif result.harmonic is not None and after.harmonic is not None:
+        if quantity == "acceleration":
+            pick = (result.harmonic.acceleration_sum_g, after.harmonic.acceleration_sum_g,
+                    "harmonic acceleration, sum over tones", "g")
+        else:
+            pick = (result.harmonic.displacement_sum_m * 1e3, after.harmonic.displacement_sum_m * 1e3,
+                    "harmonic displacement, sum over tones", "mm")
+    if pick is None:
+        a2.set_visible(False)
+    else:
+        before_v, after_v, title, unit = pick
+        names = list(result.point_names)
+        x = np.arange(len(names))
+        w = 0.13
+        for i, a in enumerate(AXES):
+            off = (i - 1) * 2.2 * w
+            a2.bar(x + off - w / 2, before_v[:, i], w, color=AXIS_COLORS[a], alpha=0.35, edgecolor=AXIS_COLORS[a],
+                   lw=0.5, label=f"{a} before")
+            a2.bar(x + off + w / 2, after_v[:, i], w, color=AXIS_COLORS[a], label=f"{a} after")
+        a2.set_xticks(x, names)
+        a2.set_ylabel(f"[{unit}]")
+        a2.set_title(title + " (objective quantity)", loc="left")
+        a2.grid(False, axis="x")
+        a2.legend(ncol=3, loc="upper right", fontsize=6)
+        top = max(float(np.max(before_v)), float(np.max(after_v)))
+        a2.set_ylim(0, top * 1.45)
+    b = objective_before(opt, result)
+    a = getattr(opt, "objective", None)
+    unit = getattr(opt, "objective_unit", "")
+    text = "Design before (pale) and after (solid) the optimization"
+    if b is not None and a is not None:
+        text += f"; objective {b:.4g} -> {a:.4g} {unit}"
+    return fig, text + "."
+
+
+def optimization_figures(project, result, opt, width_in=6.8) -> list:
+    if opt is None:
+        return []
+    out = []
+    for item in (_convergence(opt, width_in), _before_after(project, result, opt, width_in)):
+        if item is not None:
+            out.append(item)
+    return out

@@ -1,0 +1,180 @@
+"""Optimization results (isolab.optim.OptimizationResult) as report tables and curves.
+
+Before = the project's design (the analysis the report is about); after = the
+optimum (``optimization.analysis``). Attributes are read defensively, so a
+cancelled run or a run that found no feasible design still reports what it has.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core.analysis import AnalysisResult
+from .tables import Column, Table, limit_checks
+
+__all__ = ["objective_before", "optimization_tables", "optimization_curves", "optimized_project"]
+
+XYZ = ("x", "y", "z")
+PQR = ("p", "q", "r")
+
+
+def objective_before(opt, result: AnalysisResult):
+    """Eq. 70/71 of the project's own design, or None when it cannot be computed."""
+    problem = getattr(opt, "problem", None)
+    if problem is None:
+        return None
+    try:
+        from ..optim.solver import objective_of
+
+        return float(objective_of(problem, result))
+    except Exception:  # noqa: BLE001 - the before value is informative only
+        return None
+
+
+def optimized_project(project, opt):
+    """The project with the optimum's isolators (a validated Project), or None."""
+    try:
+        return project.with_model(opt.apply_to(project.model))
+    except Exception:  # noqa: BLE001 - e.g. no design in a failed run
+        return None
+
+
+def _summary(project, result, opt) -> Table:
+    unit = getattr(opt, "objective_unit", "")
+    after = getattr(opt, "objective", getattr(opt, "fun", None))
+    before = objective_before(opt, result)
+    problem = getattr(opt, "problem", None)
+    rows = [("scenario", getattr(problem, "scenario", ""), "thesis Table 2.1"),
+            ("result", getattr(opt, "message", ""), "")]
+    rows.append(("feasible (every limit met)", "yes" if getattr(opt, "feasible", False) else "no", ""))
+    if getattr(opt, "cancelled", False):
+        rows.append(("run", "cancelled: best design so far", ""))
+    if problem is not None:
+        rows.append(("objective", f"{getattr(problem, 'quantity', '')}, {getattr(problem, 'excitation', '')}",
+                     "thesis Eq. 70/71: weighted mean over points of (x + y + z)"))
+    n_before = sum(1 for c in limit_checks(project, result) if not bool(np.all(c.ok)))
+    rows.append(("objective before", before, unit))
+    rows.append(("limits violated before", n_before, "by the project's design"))
+    rows.append(("objective after", None if after is None else float(after), unit))
+    if before and after is not None and np.isfinite(after):
+        rows.append(("change", (float(after) - before) / before * 100.0, "%"))
+    for key, label, u in (("evaluations", "designs evaluated", ""), ("nit", "generations", ""),
+                          ("elapsed_s", "elapsed", "s"), ("seed", "seed", "")):
+        v = getattr(opt, key, None)
+        if v is not None:
+            rows.append((label, round(float(v), 3) if key == "elapsed_s" else int(v), u))
+    return Table("optimization_summary", "Optimization: summary",
+                 (Column("quantity", "", "s"), Column("value", "", ".6g"), Column("unit / note", "", "s")), rows)
+
+
+def _variables(opt) -> Table | None:
+    problem = getattr(opt, "problem", None)
+    variables = list(getattr(problem, "variables", None) or [])
+    x = getattr(opt, "x", None)
+    if not variables or x is None:
+        return None
+    x = np.asarray(x, dtype=float).reshape(-1)
+    rows = []
+    for v, value in zip(variables, x):
+        at_bound = ""
+        span = v.upper - v.lower
+        if span > 0 and min(value - v.lower, v.upper - value) <= 1e-6 * span:
+            at_bound = "at bound"
+        rows.append((v.name, float(v.lower), float(v.upper), float(value), v.unit or "", at_bound,
+                     "integer" if v.integer else "continuous"))
+    return Table("optimization_variables", "Optimization: design variables",
+                 (Column("variable", "", "s"), Column("lower", "", ".6g"), Column("upper", "", ".6g"),
+                  Column("optimum", "", ".6g"), Column("unit", "", "s"), Column("bound", "", "s"), Column("kind", "", "s")),
+                 rows)
+
+
+def _design(opt) -> Table | None:
+    design = getattr(opt, "design", None)
+    if not design:
+        return None
+    rows = [(d["name"], *map(float, d["position_mm"]), *map(float, d["stiffness_n_per_m"]), float(d["loss_factor"]),
+             *map(float, d.get("orientation_deg", (0.0, 0.0, 0.0)))) for d in design]
+    return Table(
+        "optimization_design", "Optimization: optimized isolators",
+        (Column("isolator", "", "s"),) + tuple(Column(a, "mm", ".6g") for a in XYZ)
+        + tuple(Column(f"k{a}", "N/m", ".6g") for a in PQR) + (Column("loss factor eta", "-", ".4g"),)
+        + tuple(Column(f"r{a}", "deg", ".4g") for a in XYZ),
+        rows, "As in a project file (isolab optimize --save writes them).",
+    )
+
+
+def _comparison(project, result, opt) -> Table | None:
+    after = getattr(opt, "analysis", None)
+    if after is None:
+        return None
+    rows = []
+    for i, (b, a) in enumerate(zip(result.modal.frequencies_hz, after.modal.frequencies_hz)):
+        rows.append((f"natural frequency {i + 1}", float(b), float(a), "Hz"))
+    b_st = np.abs(result.static.isolator_deflection_m).max() * 1e3
+    a_st = np.abs(after.static.isolator_deflection_m).max() * 1e3
+    rows.append(("largest static isolator deflection", float(b_st), float(a_st), "mm"))
+    if result.random is not None and after.random is not None:
+        for p, name in enumerate(result.point_names):
+            for i, ax in enumerate(XYZ):
+                rows.append((f"random {name} {ax}", float(result.random.acceleration_grms[p, i]),
+                             float(after.random.acceleration_grms[p, i]), "g-rms"))
+    if result.harmonic is not None and after.harmonic is not None:
+        for p, name in enumerate(result.point_names):
+            for i, ax in enumerate(XYZ):
+                rows.append((f"harmonic sum {name} {ax}", float(result.harmonic.acceleration_sum_g[p, i]),
+                             float(after.harmonic.acceleration_sum_g[p, i]), "g"))
+    rows = [(label, b, a, u, (a - b) / b * 100.0 if b else None) for label, b, a, u in rows]
+    return Table("optimization_comparison", "Optimization: before and after",
+                 (Column("quantity", "", "s"), Column("before", "", ".5g"), Column("after", "", ".5g"),
+                  Column("unit", "", "s"), Column("change", "%", "+.1f")), rows,
+                 "Before: the project's design; after: the optimum, analysed with the same settings.")
+
+
+def _limits(project, result, opt) -> Table | None:
+    statuses = list(getattr(opt, "limits", None) or [])
+    if not statuses:
+        return None
+    before = {c.name: c for c in limit_checks(project, result)}
+    rows, hl = [], set()
+    for s in statuses:
+        b = before.get(s.get("name"))
+        if s.get("violated"):
+            state = "VIOLATED"
+            hl.add((len(rows), 7))
+        elif s.get("active"):
+            state = "active"
+        else:
+            state = "met"
+        rows.append((s.get("label", s.get("name")), s.get("sense", ""), s.get("limit"),
+                     None if b is None else float(b.display_value), s.get("value"), s.get("unit", ""),
+                     None if s.get("margin") is None else float(s["margin"]) * 100.0, state))
+    return Table("optimization_limits", "Optimization: limits before and after",
+                 (Column("limit", "", "s"), Column("sense", "", "s"), Column("limit value", "", ".4g"),
+                  Column("before", "", ".4g"), Column("after", "", ".4g"), Column("unit", "", "s"),
+                  Column("margin after", "%", "+.1f"), Column("state after", "", "s")),
+                 rows, "Active: the optimum sits on the limit (margin below 0.1 %).", frozenset(hl))
+
+
+def optimization_tables(project, result: AnalysisResult, opt) -> list[Table]:
+    if opt is None:
+        return []
+    out = [_summary(project, result, opt)]
+    for t in (_variables(opt), _design(opt), _comparison(project, result, opt), _limits(project, result, opt)):
+        if t is not None:
+            out.append(t)
+    return out
+
+
+def optimization_curves(opt) -> dict:
+    """The convergence history, for the CSV files."""
+    history = list(getattr(opt, "history", None) or []) if opt is not None else []
+    if not history:
+        return {}
+    unit = getattr(opt, "objective_unit", "")
+    rows = [(h.get("phase", ""), h.get("generation"), h.get("evaluations"), h.get("elapsed_s"), h.get("best_score"),
+             h.get("best_objective"), h.get("violated")) for h in history]
+    return {"optimization_history": Table(
+        "optimization_history", "Optimization convergence",
+        (Column("phase", "", "s"), Column("generation", "", "d"), Column("evaluations", "", "d"),
+         Column("elapsed", "s", ".4g"), Column("best score", unit, ".6g"), Column("best objective", unit, ".6g"),
+         Column("violated limits", "", "d")), rows)}

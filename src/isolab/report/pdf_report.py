@@ -1,0 +1,242 @@
+"""The PDF report: design, results, limits and plots, for a design review.
+
+Text, numbers and tables are real PDF text (selectable, searchable); every plot is
+a vector figure (:mod:`isolab.report.pdf_vector`). The file is written atomically:
+a failed report leaves any previous file untouched.
+
+Contents: title block and summary (the pass/fail of every limit); 1 design (body,
+isolators, points, layout views, excitation, limits); 2 results (modes and kinetic
+energy, transmissibility, static deflection, harmonic and random response,
+isolation performance, dynamic isolator deflection); 3 Monte Carlo and
+4 optimization when those results are given.
+"""
+
+from __future__ import annotations
+
+from datetime import datetime
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+
+from .. import __version__
+from ..core.analysis import AnalysisResult
+from ._atomic import require_folder, write_files_atomically
+from .curves import excited_axes, transmissibility
+from .figures import STYLE, psd_figures, transmissibility_figures
+from .layout import layout_figure
+from .montecarlo_figures import montecarlo_figures
+from .montecarlo_tables import montecarlo_tables
+from .optimization_figures import optimization_figures
+from .optimization_tables import objective_before, optimization_tables, optimized_project
+from .pdf_page import build_document
+from .pdf_story import Story
+from .pdf_style import register_fonts
+from .tables import analysis_tables, limit_checks
+
+__all__ = ["write_pdf_report", "build_pdf_report"]
+
+
+def write_pdf_report(project, result: AnalysisResult, path, *, montecarlo=None, optimization=None) -> Path:
+    """Write the PDF report of ``result`` (and optional Monte Carlo / optimization results) to ``path``.
+
+    Parameters
+    ----------
+    project : isolab.io.Project — the analysed project
+    result : AnalysisResult — its nominal analysis
+    path : str or Path — the PDF file; its folder must exist
+    montecarlo : MonteCarloResult, optional — adds the Monte Carlo section
+    optimization : OptimizationResult, optional — adds the optimization section
+
+    Raises
+    ------
+    FileNotFoundError / IsADirectoryError / OSError
+        when the folder does not exist, ``path`` is a folder or the file cannot be
+        written; any previous file at ``path`` is left as it was.
+    """
+    path = Path(path)
+    require_folder(path, "PDF report")
+    data = build_pdf_report(project, result, montecarlo=montecarlo, optimization=optimization)
+    write_files_atomically({path: data})
+    return path
+
+
+def build_pdf_report(project, result: AnalysisResult, *, montecarlo=None, optimization=None) -> bytes:
+    """The report as PDF bytes (see :func:`write_pdf_report`)."""
+    register_fonts()
+    checks = limit_checks(project, result)
+    tables = analysis_tables(project, result, checks)
+    story = Story()
+    with matplotlib.rc_context(STYLE):
+        _title_and_summary(story, project, result, tables, montecarlo, optimization)
+        _design(story, project, result, tables)
+        _results(story, project, result, tables, checks)
+        number = 3
+        if montecarlo is not None:
+            _montecarlo(story, montecarlo, number)
+            number += 1
+        if optimization is not None:
+            _optimization(story, project, result, optimization, number)
+        now = _now()
+        pdf = build_document(
+            story.flowables, title=f"isolab report — {project.name}", subject="Vibration isolation analysis report",
+            header=project.name, footer=f"{Path(project.path).name if project.path else '(unsaved project)'} — {now}",
+        )
+        return story.sheet.merge(pdf)  # renders the figures: inside the figure style
+
+
+def _now() -> str:
+    return datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z").strip()
+
+
+# --------------------------------------------------------------------------- sections
+
+def _title_and_summary(story, project, result, tables, mc, opt):
+    story.text(project.name, "title")
+    story.text("Vibration isolation analysis report", "subtitle")
+    analyses = ["modal", "static"]
+    if result.harmonic is not None:
+        analyses.append(f"harmonic ({len(result.harmonic.frequencies_hz)} tones)")
+    if result.random is not None:
+        analyses.append(f"random ({result.random.input_grms:.4f} g-rms)")
+    if mc is not None:
+        analyses.append("Monte Carlo")
+    if opt is not None:
+        analyses.append("optimization")
+    system = result.system
+    story.info([
+        ("Project file", str(project.path) if project.path else "(not saved)"),
+        ("Description", project.model.description or "—"),
+        ("Report date", _now()),
+        ("isolab version", __version__),
+        ("Model", f"{system.body.mass_kg:g} kg rigid body on {len(system.isolators)} isolators; "
+                  f"{len(result.point_names)} reported points ({', '.join(result.point_names)})"),
+        ("Analyses", ", ".join(analyses)),
+    ])
+    story.heading("Summary")
+    story.bullets(_key_results(result))
+    story.table(tables["limits"])
+    story.bullets(_extra_summary(result, mc, opt))
+
+
+def _design(story, project, result, tables):
+    story.heading("1 Design")
+    story.heading("1.1 Body, isolators and points", 2)
+    for key in ("body", "isolators", "points"):
+        story.table(tables.get(key))
+    story.figures(layout_figure(project, result))
+    story.heading("1.2 Excitation", 2)
+    if "tones" not in tables and "input_psd" not in tables:
+        story.text("The project defines no excitation; only modal and static results follow.")
+    story.table(tables.get("tones"))
+    story.table(tables.get("input_psd"))
+    story.heading("1.3 Limits", 2)
+    if "limit_settings" in tables:
+        story.table(tables["limit_settings"])
+    else:
+        story.text("The project sets no limits (optimization.limits).")
+
+
+def _results(story, project, result, tables, checks):
+    story.heading("2 Results")
+    story.heading("2.1 Natural frequencies and modes", 2)
+    story.table(tables["energy_distribution"])
+    story.checks(checks, ("alignment_min_hz", "stability_min_hz"))
+    tones = result.harmonic.frequencies_hz if result.harmonic is not None else ()
+    story.figures(transmissibility_figures(transmissibility(project, result), result.modal.frequencies_hz,
+                                           excited_axes(project), tones))
+    story.heading("2.2 Static deflection under gravity", 2)
+    for key in ("static_body", "static_isolators", "static_isolator_forces"):
+        story.table(tables[key])
+    story.checks(checks, ("static_deflection_mm", "static_rotation_deg"))
+    section = 3
+    if result.harmonic is not None:
+        story.heading(f"2.{section} Harmonic response", 2)
+        story.table(tables["harmonic_points"])
+        story.checks(checks, ("harmonic_acceleration_g", "harmonic_displacement_mm"))
+        story.table(tables["harmonic_sum"])
+        story.table(tables["harmonic_isolators"])
+        section += 1
+    if result.random is not None:
+        story.heading(f"2.{section} Random response", 2)
+        story.table(tables["random_points"])
+        story.checks(checks, ("random_acceleration_grms", "random_displacement_mm_rms", "psd_envelope_g2_per_hz"))
+        story.figures(psd_figures(result, envelope=project.limits().psd_envelope))
+        story.table(tables["random_isolators"])
+
+
+def _montecarlo(story, mc, number):
+    story.heading(f"{number} Monte Carlo tolerance analysis")
+    for t in montecarlo_tables(mc):
+        per_tone = t.key.startswith("montecarlo_harmonic_") and not t.key.endswith(("_sum_g", "_sum_m"))
+        if not per_tone:  # the per-tone statistics are in the CSV files
+            story.table(t)
+    story.figures(montecarlo_figures(mc))
+
+
+def _optimization(story, project, result, opt, number):
+    story.heading(f"{number} Optimization")
+    for t in optimization_tables(project, result, opt):
+        story.table(t)
+    story.figures(optimization_figures(project, result, opt))
+    after = getattr(opt, "analysis", None)
+    if after is not None and _layout_changed(project, opt):
+        optimum = optimized_project(project, opt)
+        if optimum is not None:
+            story.figures((fig, "Optimized design. " + caption) for fig, caption in layout_figure(optimum, after))
+
+
+# --------------------------------------------------------------------------- summary lines
+
+def _key_results(result: AnalysisResult) -> list:
+    lines = ["Natural frequencies: " + ", ".join(f"{x:.4f}" for x in result.modal.frequencies_hz) + " Hz"]
+    st = result.static
+    defl = np.abs(st.isolator_deflection_m) * 1e3
+    i, a = np.unravel_index(int(np.argmax(defl)), defl.shape)
+    names = [iso.name for iso in result.system.isolators]
+    lines.append(f"Largest static isolator deflection: {defl[i, a]:.5g} mm ({names[i]}, {'xyz'[a]}); "
+                 f"largest body rotation {np.max(np.abs(np.degrees(st.rotation_rad))):.4g} deg")
+    h = result.harmonic
+    if h is not None:
+        acc = h.acceleration_g
+        t, p, a = np.unravel_index(int(np.argmax(acc)), acc.shape)
+        lines.append(f"Harmonic ({len(h.frequencies_hz)} tones): largest single-tone amplitude {acc[t, p, a]:.4g} g "
+                     f"({result.point_names[p]}, {'xyz'[a]}, {h.frequencies_hz[t]:g} Hz)")
+    r = result.random
+    if r is not None:
+        acc = r.acceleration_grms
+        p, a = np.unravel_index(int(np.argmax(acc)), acc.shape)
+        lines.append(f"Random (input {r.input_grms:.4f} g-rms per axis): largest response {acc[p, a]:.4g} g-rms "
+                     f"({result.point_names[p]}, {'xyz'[a]}); isolation performance "
+                     + ", ".join(f"{n} {v:.1f} %" for n, v in zip(result.point_names, r.isolation_performance_pct)))
+    return lines
+
+
+def _extra_summary(result, mc, opt) -> list:
+    lines = []
+    if mc is not None:
+        prob = getattr(mc, "exceed_probability", None) or {}
+        labels = {c.name: c.label for c in getattr(mc, "limit_checks", None) or []}
+        text = f"Monte Carlo ({getattr(mc, 'samples', '?')} samples)"
+        risky = [(labels.get(k, k), v) for k, v in prob.items() if v]
+        if prob:
+            text += ": probability of violating " + (", ".join(f"{n} {v * 100:.1f} %" for n, v in risky)
+                                                     if risky else "any limit 0 %")
+        lines.append(text)
+    if opt is not None:
+        before = objective_before(opt, result)
+        after = getattr(opt, "objective", None)
+        text = f"Optimization: {getattr(opt, 'message', '')}"
+        if before is not None and after is not None:
+            text += f" (objective {before:.4g} -> {float(after):.4g} {getattr(opt, 'objective_unit', '')})"
+        lines.append(text)
+    return lines
+
+
+def _layout_changed(project, opt) -> bool:
+    """True when the optimum moved or turned an isolator (then its layout is drawn)."""
+    for iso, d in zip(project.model.isolators, getattr(opt, "design", None) or []):
+        if not (np.allclose(iso.position_mm, d.get("position_mm", iso.position_mm))
+                and np.allclose(iso.orientation_deg, d.get("orientation_deg", iso.orientation_deg))):
+            return True
+    return False

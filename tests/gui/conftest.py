@@ -1,0 +1,69 @@
+"""GUI tests: real widgets under the offscreen Qt platform (set before Qt is imported)."""
+
+import os
+
+os.environ["QT_QPA_PLATFORM"] = "offscreen"
+
+from pathlib import Path  # noqa: E402
+
+import pytest  # noqa: E402
+
+from isolab.io.project import example_paths  # noqa: E402
+
+SCREENSHOTS = Path(__file__).resolve().parents[2] / "docs" / "screenshots"
+
+
+def example(stem_part: str) -> Path:
+    """The bundled example whose file name contains ``stem_part``."""
+    matches = [p for p in example_paths() if stem_part in p.stem]
+    assert matches, f"no example matching {stem_part!r}"
+    return matches[0]
+
+
+@pytest.fixture
+def window(qtbot, tmp_path):
+    """The main window with its own settings file; closing never prompts."""
+    from PySide6.QtCore import QSettings
+    from PySide6.QtWidgets import QMessageBox
+
+    from isolab.gui.main_window import MainWindow
+
+    settings = QSettings(str(tmp_path / "isolab-settings.ini"), QSettings.Format.IniFormat)
+    w = MainWindow(settings=settings)
+    w.ask_save_changes = lambda: QMessageBox.StandardButton.Discard
+    qtbot.addWidget(w)
+    w.show()
+    qtbot.waitExposed(w)
+    yield w
+    w.shutdown()
+
+
+@pytest.fixture(scope="module")
+def shared_window(qapp, tmp_path_factory):
+    """One window for a module's tests that only open projects (keeps the suite quick)."""
+    from PySide6.QtCore import QSettings
+    from PySide6.QtWidgets import QMessageBox
+
+    from isolab.gui.main_window import MainWindow
+
+    path = tmp_path_factory.mktemp("settings") / "isolab-settings.ini"
+    w = MainWindow(settings=QSettings(str(path), QSettings.Format.IniFormat))
+    w.ask_save_changes = lambda: QMessageBox.StandardButton.Discard
+    w.show()
+    yield w
+    w.shutdown()
+    w.close()
+    w.deleteLater()
+
+
+@pytest.fixture
+def opened(window, qtbot):
+    """A function opening an example in the window and waiting for its analysis."""
+
+    def open_example(stem_part):
+        path = example(stem_part)
+        with qtbot.waitSignal(window.document.results_ready, timeout=10000):
+            assert window.open_path(path)
+        return path
+
+    return open_example

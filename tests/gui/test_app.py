@@ -1,0 +1,119 @@
+"""The application as a whole: reports, screenshots of every panel, the Qt boundary."""
+
+import subprocess
+import sys
+
+from PySide6.QtCore import Qt
+
+from .conftest import SCREENSHOTS
+from .test_editing import type_into
+
+
+def test_export_pdf_report_and_csv(window, qtbot, opened, tmp_path):
+    opened("thesis_ch3_inclined")
+    mc = window.show_panel("montecarlo")
+    type_into(qtbot, mc.samples.line, "30")
+    with qtbot.waitSignal(mc.runner.finished, timeout=30000):
+        mc.run()
+    pdf = tmp_path / "report.pdf"
+    with qtbot.waitSignal(window.report_written, timeout=60000) as blocker:
+        window.export_report(pdf)
+    assert blocker.args == [str(pdf)]
+    assert pdf.read_bytes()[:5] == b"%PDF-" and pdf.stat().st_size > 10000
+    out = tmp_path / "csv"
+    with qtbot.waitSignal(window.report_written, timeout=60000):
+        window.export_csv(out)
+    files = sorted(p.name for p in out.glob("*.csv"))
+    assert "index.csv" in files and len(files) > 5
+
+
+def test_screenshots_of_every_panel(window, qtbot, opened):
+    """Saves docs/screenshots/<panel>.png (look at them after a GUI change)."""
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    window.resize(1500, 940)
+    opened("thesis_ch3_inclined")
+    mc = window.show_panel("montecarlo")
+    type_into(qtbot, mc.samples.line, "150")
+    with qtbot.waitSignal(mc.runner.finished, timeout=30000):
+        mc.run()
+    mc.env_point.setCurrentText("Corner")
+    window.document.set_display_mode(3)
+    window.layout_view.animate_box.setChecked(False)
+    window.layout_view.set_phase(1.2)
+    saved = []
+    for key in window.panels:
+        if key == "optimization":
+            continue
+        window.show_panel(key)
+        if key == "transmissibility":
+            window.panels[key].point.setCurrentText("Corner")
+        qtbot.waitUntil(lambda: window.panels[key].isVisible(), timeout=2000)
+        image = window.grab()
+        path = SCREENSHOTS / f"{len(saved) + 1:02d}_{key}.png"
+        assert image.save(str(path))
+        saved.append(path)
+    # the optimization page after a run, on its own example
+    opened("thesis_case1_single_fixed")
+    opt = window.show_panel("optimization")
+    type_into(qtbot, opt.generations.line, "8")
+    with qtbot.waitSignal(opt.runner.finished, timeout=60000):
+        qtbot.mouseClick(opt.run_button, Qt.MouseButton.LeftButton)
+    path = SCREENSHOTS / f"{len(saved) + 1:02d}_optimization.png"
+    assert window.grab().save(str(path))
+    saved.append(path)
+    # vibration profile tabs and Monte Carlo result tabs, on their own
+    window.show_panel("vibration").tabs.setCurrentIndex(2)
+    assert window.grab().save(str(SCREENSHOTS / "extra_profile_generator.png"))
+    opened("c130b")
+    vib = window.show_panel("vibration")
+    assert vib.tabs.currentIndex() == 1  # the example has a PSD only
+    assert window.grab().save(str(SCREENSHOTS / "extra_random_psd.png"))
+    mc = window.show_panel("montecarlo")
+    with qtbot.waitSignal(mc.runner.finished, timeout=30000):
+        mc.run()
+    for i, name in ((1, "histogram"), (2, "psd_envelopes"), (4, "limits")):
+        mc.tabs.setCurrentIndex(i)
+        assert window.grab().save(str(SCREENSHOTS / f"extra_montecarlo_{name}.png"))
+    assert len(saved) == len(window.panels)
+    assert all(p.stat().st_size > 20000 for p in saved)
+
+
+def test_core_optim_io_report_do_not_import_qt():
+    code = (
+        "import sys\n"
+        "import isolab.core, isolab.core.montecarlo, isolab.core.profiles, isolab.optim, isolab.io, "
+        "isolab.io.profiles, isolab.report, isolab.report.pdf_report, isolab.report.csv_report, isolab.cli\n"
+        "import isolab.cli.gui\n"
+        "bad = sorted(m for m in sys.modules if m.split('.')[0] in ('PySide6', 'pyqtgraph', 'shiboken6') "
+        "or m.startswith('isolab.gui'))\n"
+        "print(bad)\n"
+        "sys.exit(1 if bad else 0)\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_gui_command_opens_the_window(monkeypatch, qtbot, tmp_path):
+    """``isolab gui PROJECT`` reaches isolab.gui.app.run with the path; the window opens it."""
+    import isolab.gui.app as app_module
+    from isolab.cli import main
+
+    from .conftest import example
+
+    seen = {}
+
+    class Probe(app_module.MainWindow):
+        def __init__(self):
+            from PySide6.QtCore import QSettings
+
+            super().__init__(settings=QSettings(str(tmp_path / "s.ini"), QSettings.Format.IniFormat))
+            seen["window"] = self
+            qtbot.addWidget(self)
+
+    monkeypatch.setattr(app_module, "MainWindow", Probe)
+    monkeypatch.setattr(app_module.QApplication, "exec", lambda self: 0)
+    path = example("oh6a_instrument")
+    assert main(["gui", str(path)]) == 0
+    w = seen["window"]
+    assert w.document.path == path.resolve() and w.isVisible()
+    w.shutdown()
