@@ -154,7 +154,7 @@ def test_missing_folder_or_folder_target_is_a_clear_error(cases, tmp_path):
 
 def test_write_failure_at_the_file_system_keeps_the_previous_file(cases, tmp_path, monkeypatch):
     """Even when the final write fails (disk full), the old file stays and no temporary is left."""
-    from isolab.report import _atomic
+    from isolab.io import atomic as _atomic
 
     case = cases["thesis_ch3_orthogonal"]
     target = tmp_path / "r.pdf"

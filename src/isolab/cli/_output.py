@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import os
 import sys
-import tempfile
 from pathlib import Path
+
+from ..io.atomic import write_text_atomically
 
 __all__ = ["write_text", "Progress"]
 
@@ -17,17 +17,8 @@ def write_text(target: str, text: str) -> None:
         sys.stdout.flush()
         return
     path = Path(target)
-    directory = path.parent if str(path.parent) else Path(".")
-    directory.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    (path.parent if str(path.parent) else Path(".")).mkdir(parents=True, exist_ok=True)
+    write_text_atomically(path, text)
 
 
 class Progress:

@@ -23,14 +23,13 @@ from __future__ import annotations
 import csv
 import io
 import math
-import os
 import re
-import tempfile
 from pathlib import Path
 
 from ..core.errors import IsolabError
 from ..core.excitation import Tone
 from ..core.psd import AccelerationPsd
+from .atomic import write_text_atomically
 from .schema import ToneModel
 
 __all__ = [
@@ -316,18 +315,7 @@ def tones_to_csv(tones, labels=None) -> str:
 
 
 def _write(path, text) -> Path:
-    path = Path(path)
-    directory = path.parent if str(path.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return write_text_atomically(path, text)
 
 
 def write_psd_csv(psd, path) -> Path:

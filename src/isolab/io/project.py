@@ -9,8 +9,6 @@ never destroys the previous file.
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,6 +21,7 @@ from ..core.limits import Limits
 from ..core.excitation import HarmonicExcitation, RandomExcitation, Tone
 from ..core.model import Isolator, MountSystem, PointOfInterest, RigidBody
 from ..core.psd import AccelerationPsd
+from .atomic import write_text_atomically
 from .schema import FORMAT, ProjectModel
 
 __all__ = [
@@ -230,22 +229,7 @@ def save_project(model, path) -> Path:
     text = dumps_project(model)
     # refuse to write what cannot be read back
     loads_project(text, str(path))
-    directory = path.parent if str(path.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        if path.exists():
-            os.chmod(tmp, path.stat().st_mode & 0o777)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+    write_text_atomically(path, text)
     return path
 
 

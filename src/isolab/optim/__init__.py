@@ -8,10 +8,10 @@ runs differential evolution and an SLSQP polish with the limits as constraints.
 
 from .objective import Evaluation, Evaluator
 from .problem import SCENARIOS, LocationSpace, OptimizationProblem, Variable
-from .result import OptimizationResult, apply_design, limit_status
+from .result import BestSoFar, OptimizationResult, apply_design, limit_status
 from .solver import SolverSettings, objective_of, optimize, optimize_project
 
 __all__ = [
-    "Evaluation", "Evaluator", "LocationSpace", "OptimizationProblem", "OptimizationResult", "SCENARIOS",
+    "BestSoFar", "Evaluation", "Evaluator", "LocationSpace", "OptimizationProblem", "OptimizationResult", "SCENARIOS",
     "SolverSettings", "Variable", "apply_design", "limit_status", "objective_of", "optimize", "optimize_project",
 ]

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.optimize import OptimizeResult
 
-__all__ = ["OptimizationResult", "LIMIT_ACTIVE_MARGIN", "apply_design", "limit_status"]
+__all__ = ["BestSoFar", "OptimizationResult", "LIMIT_ACTIVE_MARGIN", "apply_design", "limit_status"]
 
 #: a limit is "active" when its margin is within this fraction of the limit
 LIMIT_ACTIVE_MARGIN = 1e-3
@@ -40,7 +42,7 @@ def apply_design(model, design):
 
     if isinstance(model, Project):
         model = model.model
-    if isinstance(design, OptimizationResult):
+    if isinstance(design, (OptimizationResult, BestSoFar)):
         design = design.design
     isolators = [IsolatorModel.model_validate(d) for d in design]
     if len(isolators) != len(model.isolators):
@@ -48,6 +50,47 @@ def apply_design(model, design):
     data = model.model_dump(mode="python")
     data["isolators"] = [iso.model_dump(mode="python") for iso in isolators]
     return ProjectModel.model_validate(data)
+
+
+@dataclass(frozen=True)
+class BestSoFar:
+    """The design :func:`isolab.optim.optimize` would return if it stopped now.
+
+    Sent to ``optimize(..., on_best=)`` from the optimizer's thread whenever that design
+    improves (at most about ten a second, and always at the end of each phase). The last
+    snapshot of a run is the design of its :class:`OptimizationResult`
+    (``snapshot.design == result.design``); the result's objective and limits are then
+    recomputed by :func:`isolab.core.analyze`.
+
+    Attributes
+    ----------
+    objective : float — Eq. 70/71 as the optimizer scored the design: on the search's
+        coarser random-response grid in the global phase, on the design's own grid (as
+        ``analyze``) in the polish and neighbourhood phases; inf for an unstable layout
+    objective_unit : str
+    score : float — objective plus the penalties of the violated limits (Eq. 72)
+    n_violated : int — limits the design violates (all of them for an unstable layout)
+    feasible : bool — stable and every limit met
+    elapsed_s : float [s] — since the start of the optimization, when the design was found
+    evaluations : int — designs evaluated until then
+    phase : str — ``"global"``, ``"polish"`` or ``"neighbourhood"``: where it was found
+    design : list of dict — the isolators as in a project file (mm, N/m, deg), the form
+        of :attr:`OptimizationResult.design`
+    """
+
+    objective: float
+    objective_unit: str
+    score: float
+    n_violated: int
+    feasible: bool
+    elapsed_s: float
+    evaluations: int
+    phase: str
+    design: list
+
+    def apply_to(self, model):
+        """A copy of the project model with this design's isolators."""
+        return apply_design(model, self.design)
 
 
 class OptimizationResult(OptimizeResult):

@@ -38,7 +38,7 @@ from ..core.limits import evaluate_limits
 from ..core.model import Isolator
 from .objective import Evaluator
 from .problem import OptimizationProblem
-from .result import OptimizationResult, limit_status
+from .result import BestSoFar, OptimizationResult, limit_status
 
 __all__ = ["SolverSettings", "optimize", "optimize_project", "objective_of"]
 
@@ -50,6 +50,9 @@ _GLOBAL_SHARE = 0.7
 _CONSTRAINT_MARGIN = 1e-7
 _RANDOM_CONSTRAINT_MARGIN = 5e-4
 _RANDOM_LIMITS = ("random_acceleration_grms", "random_displacement_mm_rms", "psd_envelope_g2_per_hz")
+#: progress reports and best-so-far snapshots: at most one per this interval [s] within
+#: a phase (a GUI redraws on each); the end of a phase always reports
+_REPORT_INTERVAL_S = 0.1
 
 
 @dataclass(frozen=True)
@@ -112,7 +115,7 @@ class _Stop(Exception):
 class _Tracker:
     """Bookkeeping across phases: best designs, limit history, evaluations, progress."""
 
-    def __init__(self, problem, evaluator, settings, progress, cancel, t0):
+    def __init__(self, problem, evaluator, settings, progress, cancel, t0, on_best=None):
         self.problem = problem
         self.evaluator = evaluator
         self.settings = settings
@@ -127,7 +130,14 @@ class _Tracker:
         self.timed_out = False
         self.archive_x = np.zeros((0, problem.size))
         self.archive_score = np.zeros(0)
-        self.best = None  # (score, x, objective, n_violated)
+        self.best = None  # (score, x, objective, n_violated, feasible), lowest score evaluated
+        self.local = None  # the _LocalState once the local phase has offered a design
+        self.phase = "global"
+        self.on_best = on_best
+        self._best_key = None  # (x, score) of the design last seen by report_best
+        self._best_found = None  # (elapsed_s, evaluations, phase) when it became the best
+        self._best_pending = False
+        self._last_best = -np.inf
         self.ever_ok = {}
         self.archive_size = max(64, 8 * settings.polish_starts)
         self._last_report = -np.inf
@@ -148,14 +158,51 @@ class _Tracker:
         self.check()
         ev = self.evaluator.evaluate(X, **kw)
         self.record(ev)
+        self.report_best()
         return ev
+
+    def current(self):
+        """(x, score, objective, n_violated, feasible) of the design :func:`optimize` would
+        return now: the local phase's best once it has one, else the lowest score; or None."""
+        if self.local is not None and self.local.x is not None:
+            return self.local.values
+        return self.best
+
+    def report_best(self, force=False):
+        """Send ``on_best`` a :class:`BestSoFar` when the current design has changed.
+
+        At most one per ``_REPORT_INTERVAL_S``; a change held back is sent by a later
+        call (every evaluation makes one) or by ``force`` (the end of a phase).
+        """
+        if self.on_best is None:
+            return
+        cur = self.current()
+        if cur is None:
+            return
+        key = (cur[1].tobytes(), cur[0])
+        if key != self._best_key:
+            self._best_key = key
+            self._best_found = (self.elapsed(), int(self.evaluator.designs_evaluated), self.phase)
+            self._best_pending = True
+        now = time.perf_counter()
+        if not self._best_pending or (not force and now - self._last_best < _REPORT_INTERVAL_S):
+            return
+        self._best_pending, self._last_best = False, now
+        score, x, objective, violated, feasible = cur
+        elapsed, evaluations, phase = self._best_found
+        self.on_best(BestSoFar(
+            objective=objective, objective_unit=self.problem.objective_unit, score=score, n_violated=violated,
+            feasible=feasible, elapsed_s=elapsed, evaluations=evaluations, phase=phase,
+            design=self.problem.isolator_dicts(self.problem.repair(x)),
+        ))
 
     def record(self, ev):
         for i, name in enumerate(ev.limit_names):
             self.ever_ok[name] = self.ever_ok.get(name, False) or bool(np.any(ev.stable & (ev.violation[:, i] == 0)))
         i = int(np.argmin(ev.score))
         if self.best is None or ev.score[i] < self.best[0]:
-            self.best = (float(ev.score[i]), ev.X[i].copy(), float(ev.objective[i]), int(ev.n_violated[i]))
+            self.best = (float(ev.score[i]), ev.X[i].copy(), float(ev.objective[i]), int(ev.n_violated[i]),
+                         bool(ev.feasible[i]))
         x = np.concatenate([self.archive_x, ev.X])
         s = np.concatenate([self.archive_score, ev.score])
         order = np.argsort(s, kind="stable")
@@ -172,7 +219,7 @@ class _Tracker:
         self.archive_x, self.archive_score = x[keep], s[keep]
 
     def log(self, phase, fraction, generation=None):
-        score, _, objective, violated = self.best
+        score, _, objective, violated, _ = self.best
         entry = {
             "phase": phase,
             "generation": generation,
@@ -185,7 +232,7 @@ class _Tracker:
         self.history.append(entry)
         now = time.perf_counter()
         # at most ten reports a second (a GUI redraws on each), but every phase change
-        if self.progress is None or (now - self._last_report < 0.1 and phase == self._last_phase):
+        if self.progress is None or (now - self._last_report < _REPORT_INTERVAL_S and phase == self._last_phase):
             return
         self._last_report, self._last_phase = now, phase
         unit = self.problem.objective_unit
@@ -217,6 +264,7 @@ def _global_search(tracker, problem, settings, seeds, run, budget_end, n_runs):
     best_hist = []
     t_start = time.perf_counter()
     tracker.phase_deadline = budget_end
+    tracker.phase = "global"
     G = settings.generations
 
     def func(xt):
@@ -465,14 +513,21 @@ def _neighbours(problem, x):
 class _LocalState:
     """Best design of the local phase (kept when the time limit interrupts it)."""
 
-    def __init__(self):
+    def __init__(self, tracker=None):
+        self.tracker = tracker
         self.x = None
         self.rank = None
+        self.values = None  # (score, x, objective, n_violated, feasible), as _Tracker.best
 
     def offer(self, ev, i=0):
         r = _rank(ev, i)
         if self.rank is None or _better(r, self.rank):
             self.x, self.rank = ev.X[i].copy(), r
+            self.values = (float(ev.score[i]), self.x, float(ev.objective[i]), int(ev.n_violated[i]),
+                           bool(ev.feasible[i]))
+            if self.tracker is not None:
+                self.tracker.local = self
+                self.tracker.report_best()
             return True
         return False
 
@@ -485,6 +540,7 @@ def _local_phase(tracker, problem, evaluator, settings, seeds, state):
     start can only be improved on.
     """
     polish = _Polisher(tracker, problem, evaluator)
+    tracker.phase = "polish"
     starts = _distinct_starts(problem, tracker.archive_x, tracker.archive_score, settings.polish_starts)
     keys = [np.round(x, 9).tobytes() for x in starts]
     for s in seeds:
@@ -495,8 +551,10 @@ def _local_phase(tracker, problem, evaluator, settings, seeds, state):
         x1 = polish(x0)
         state.offer(tracker.evaluate(x1[None, :], density=1.0))
         tracker.log("polish", _GLOBAL_SHARE + (1 - _GLOBAL_SHARE) * 0.5 * (i + 1) / len(starts))
+    tracker.report_best(force=True)
     if not problem.has_discrete_location:
         return state.x
+    tracker.phase = "neighbourhood"
     P = evaluator.penalty_scale
     sweep = 0
     while True:
@@ -557,7 +615,7 @@ def _seed_designs(problem, initial):
 
 
 def optimize(problem: OptimizationProblem, settings: SolverSettings | None = None, *, initial=(),
-             progress=None, cancel=None) -> OptimizationResult:
+             progress=None, cancel=None, on_best=None) -> OptimizationResult:
     """Minimise Eq. 70/71 subject to the limits; the hybrid method of the module docstring.
 
     Parameters
@@ -570,6 +628,11 @@ def optimize(problem: OptimizationProblem, settings: SolverSettings | None = Non
     progress : callable ``progress(fraction, message)``, optional
     cancel : :class:`~isolab.core.cancel.CancelToken`, optional — when cancelled, the
         search stops and the best design so far is returned (``result.cancelled``)
+    on_best : callable ``on_best(snapshot)``, optional — called on this (the optimizer's)
+        thread with a :class:`~isolab.optim.result.BestSoFar` whenever the design that
+        would be returned now improves: at most ten a second, and always at the end of
+        each phase. The last snapshot's design is the result's design. (Nothing is sent
+        when no design was evaluated, e.g. cancelled before the first generation.)
 
     Returns
     -------
@@ -578,9 +641,9 @@ def optimize(problem: OptimizationProblem, settings: SolverSettings | None = Non
     settings = settings or SolverSettings()
     t0 = time.perf_counter()
     evaluator = Evaluator(problem, density=0.5, workers=settings.workers)
-    tracker = _Tracker(problem, evaluator, settings, progress, cancel, t0)
+    tracker = _Tracker(problem, evaluator, settings, progress, cancel, t0, on_best=on_best)
     seeds = _seed_designs(problem, initial)
-    state = _LocalState()
+    state = _LocalState(tracker)
     try:
         n_runs = 1 + settings.restarts
         share = _GLOBAL_SHARE if settings.polish else 1.0
@@ -589,18 +652,19 @@ def optimize(problem: OptimizationProblem, settings: SolverSettings | None = Non
                 break
             end = t0 + settings.time_limit_s * share * (run + 1) / n_runs
             _global_search(tracker, problem, settings, seeds, run, end, n_runs)
+            tracker.report_best(force=True)
         if settings.polish and not tracker.cancelled and tracker.best is not None:
             tracker.phase_deadline = tracker.deadline
             try:
                 _local_phase(tracker, problem, evaluator, settings, seeds, state)
             except _Stop:
                 pass
+            tracker.report_best(force=True)
     finally:
         evaluator.close()
-    if state.x is not None:
-        x_best = state.x
-    elif tracker.best is not None:
-        x_best = tracker.best[1]
+    current = tracker.current()
+    if current is not None:
+        x_best = current[1]
     else:
         x_best = seeds[0] if seeds else 0.5 * (problem.lower + problem.upper)
     return _finish(problem, tracker, evaluator, x_best, settings, t0)
@@ -673,13 +737,14 @@ def _finish(problem, tracker, evaluator, x, settings, t0) -> OptimizationResult:
 
 
 def optimize_project(project, *, seed=None, time_limit_s=None, initial=(), progress=None, cancel=None,
-                     **overrides) -> OptimizationResult:
+                     on_best=None, **overrides) -> OptimizationResult:
     """Optimise an :class:`isolab.io.Project` with its ``optimization:`` section.
 
     ``seed``, ``time_limit_s`` and other :class:`SolverSettings` fields given here
-    override the project's settings.
+    override the project's settings; ``progress``, ``cancel`` and ``on_best`` are those
+    of :func:`optimize`.
     """
     problem = OptimizationProblem.from_project(project)
     settings = SolverSettings.from_model(project.model.optimization.settings, seed=seed,
                                          time_limit_s=time_limit_s, **overrides)
-    return optimize(problem, settings, initial=initial, progress=progress, cancel=cancel)
+    return optimize(problem, settings, initial=initial, progress=progress, cancel=cancel, on_best=on_best)

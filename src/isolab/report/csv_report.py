@@ -13,7 +13,7 @@ import io
 from pathlib import Path
 
 from ..core.analysis import AnalysisResult
-from ._atomic import write_files_atomically
+from ..io.atomic import write_files_atomically
 from ._text import csv_number
 from .curves import curve_tables, transmissibility
 from .montecarlo_tables import montecarlo_curves, montecarlo_tables

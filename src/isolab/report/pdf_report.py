@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import __version__
 from ..core.analysis import AnalysisResult
-from ._atomic import require_folder, write_files_atomically
+from ..io.atomic import require_folder, write_files_atomically
 from .curves import excited_axes, transmissibility
 from .figures import STYLE, psd_figures, transmissibility_figures
 from .layout import layout_figure

@@ -11,7 +11,7 @@ import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["write_files_atomically", "require_folder"]
+__all__ = ["write_files_atomically", "write_text_atomically", "require_folder"]
 
 
 def require_folder(path: Path, what: str) -> Path:
@@ -52,3 +52,7 @@ def write_files_atomically(contents: dict) -> list[Path]:
         raise
     return [path for _, path in temps]
 
+
+def write_text_atomically(path, text: str) -> Path:
+    """Write one text file (UTF-8, line endings as in ``text``) atomically."""
+    return write_files_atomically({Path(path): text.encode("utf-8")})[0]
