@@ -71,6 +71,7 @@ __all__ = [
     "sample_designs",
     "BLOCK_SAMPLES",
     "QUANTITIES",
+    "QUANTITY_DISPLAY",
     "PERCENTILES",
 ]
 
@@ -92,6 +93,21 @@ QUANTITIES = {
     "harmonic_displacement_m": ("harmonic displacement amplitude (tone, point, axis)", "m"),
     "harmonic_acceleration_sum_g": ("harmonic acceleration, sum over tones (point, axis)", "g"),
     "harmonic_displacement_sum_m": ("harmonic displacement, sum over tones (point, axis)", "m"),
+}
+
+#: the same quantities for people: (title, display unit, SI -> display scale); used by
+#: the JSON writer, the reports and the GUI so that they label and scale alike
+QUANTITY_DISPLAY = {
+    "frequencies_hz": ("natural frequency", "Hz", 1.0),
+    "static_deflection_m": ("static isolator deflection", "mm", 1e3),
+    "static_rotation_rad": ("static body rotation", "deg", 180.0 / np.pi),
+    "random_acceleration_grms": ("random RMS acceleration", "g-rms", 1.0),
+    "random_displacement_rms_m": ("random RMS displacement", "mm-rms", 1e3),
+    "isolation_performance_pct": ("isolation performance (Eq. 74)", "%", 1.0),
+    "harmonic_acceleration_g": ("harmonic acceleration amplitude per tone", "g", 1.0),
+    "harmonic_displacement_m": ("harmonic displacement amplitude per tone", "mm", 1e3),
+    "harmonic_acceleration_sum_g": ("harmonic acceleration, sum over tones", "g", 1.0),
+    "harmonic_displacement_sum_m": ("harmonic displacement, sum over tones", "mm", 1e3),
 }
 
 _DISTRIBUTIONS = ("uniform", "normal")

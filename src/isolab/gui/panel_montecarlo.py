@@ -26,7 +26,7 @@ from PySide6.QtWidgets import (
 )
 
 from ..core.errors import IsolabError
-from ..core.montecarlo import MonteCarloResult, MonteCarloSettings, run_montecarlo
+from ..core.montecarlo import QUANTITY_DISPLAY, MonteCarloResult, MonteCarloSettings, run_montecarlo
 from ..io.schema import MonteCarloModel
 from .panels_model import Panel
 from .widgets import ChoiceField, CopyTable, ErrorLabel, IntField, NumberField, PlotView, fmt_num, form
@@ -36,18 +36,7 @@ __all__ = ["MonteCarloPanel", "settings_from_project", "quantity_choices"]
 
 AXES = ("x", "y", "z")
 #: per-sample key -> (label, display unit, SI -> display scale)
-_DISPLAY = {
-    "frequencies_hz": ("natural frequency", "Hz", 1.0),
-    "static_deflection_m": ("static deflection", "mm", 1e3),
-    "static_rotation_rad": ("static rotation", "deg", 180 / math.pi),
-    "random_acceleration_grms": ("random acceleration", "g-rms", 1.0),
-    "random_displacement_rms_m": ("random displacement", "mm-rms", 1e3),
-    "isolation_performance_pct": ("isolation performance", "%", 1.0),
-    "harmonic_acceleration_sum_g": ("harmonic acceleration, sum over tones", "g", 1.0),
-    "harmonic_displacement_sum_m": ("harmonic displacement, sum over tones", "mm", 1e3),
-    "harmonic_acceleration_g": ("harmonic acceleration", "g", 1.0),
-    "harmonic_displacement_m": ("harmonic displacement", "mm", 1e3),
-}
+_DISPLAY = QUANTITY_DISPLAY
 #: keep every sample's values (histograms) up to this many samples
 KEEP_SAMPLES_MAX = 20000
 PREVIEW_MIN_SAMPLES = 200

@@ -27,23 +27,24 @@ import math
 import numpy as np
 
 from .. import __version__
-from ..core.montecarlo import MonteCarloResult
+from ..core.montecarlo import QUANTITY_DISPLAY, MonteCarloResult
 
 __all__ = ["montecarlo_to_dict", "FILE_QUANTITIES"]
 
-#: core key -> (file key, unit, SI -> file scale)
-FILE_QUANTITIES = {
-    "frequencies_hz": ("frequencies_hz", "Hz", 1.0),
-    "static_deflection_m": ("static_deflection_mm", "mm", 1e3),
-    "static_rotation_rad": ("static_rotation_deg", "deg", 180.0 / math.pi),
-    "random_acceleration_grms": ("random_acceleration_grms", "g-rms", 1.0),
-    "random_displacement_rms_m": ("random_displacement_mm_rms", "mm-rms", 1e3),
-    "isolation_performance_pct": ("isolation_performance_pct", "%", 1.0),
-    "harmonic_acceleration_g": ("harmonic_acceleration_g", "g", 1.0),
-    "harmonic_displacement_m": ("harmonic_displacement_mm", "mm", 1e3),
-    "harmonic_acceleration_sum_g": ("harmonic_acceleration_sum_g", "g", 1.0),
-    "harmonic_displacement_sum_m": ("harmonic_displacement_sum_mm", "mm", 1e3),
+_FILE_KEYS = {
+    "frequencies_hz": "frequencies_hz",
+    "static_deflection_m": "static_deflection_mm",
+    "static_rotation_rad": "static_rotation_deg",
+    "random_acceleration_grms": "random_acceleration_grms",
+    "random_displacement_rms_m": "random_displacement_mm_rms",
+    "isolation_performance_pct": "isolation_performance_pct",
+    "harmonic_acceleration_g": "harmonic_acceleration_g",
+    "harmonic_displacement_m": "harmonic_displacement_mm",
+    "harmonic_acceleration_sum_g": "harmonic_acceleration_sum_g",
+    "harmonic_displacement_sum_m": "harmonic_displacement_sum_mm",
 }
+#: core key -> (file key, unit, SI -> file scale)
+FILE_QUANTITIES = {key: (_FILE_KEYS[key], unit, scale) for key, (_, unit, scale) in QUANTITY_DISPLAY.items()}
 
 
 def _list(a, scale=1.0):

@@ -12,23 +12,11 @@ import math
 import numpy as np
 
 from ..core.excitation import AXES
+from ..core.montecarlo import QUANTITY_DISPLAY
 from .tables import Column, Table
 
 __all__ = ["QUANTITY_DISPLAY", "entry_labels", "display_stats", "montecarlo_tables", "montecarlo_curves"]
 
-#: per-sample quantity key -> (title, display unit, SI -> display scale)
-QUANTITY_DISPLAY = {
-    "frequencies_hz": ("natural frequencies", "Hz", 1.0),
-    "static_deflection_m": ("static isolator deflection", "mm", 1e3),
-    "static_rotation_rad": ("static body rotation", "deg", 180.0 / math.pi),
-    "random_acceleration_grms": ("random RMS acceleration", "g-rms", 1.0),
-    "random_displacement_rms_m": ("random RMS displacement", "mm-rms", 1e3),
-    "isolation_performance_pct": ("isolation performance (Eq. 74)", "%", 1.0),
-    "harmonic_acceleration_g": ("harmonic acceleration amplitude per tone", "g", 1.0),
-    "harmonic_displacement_m": ("harmonic displacement amplitude per tone", "mm", 1e3),
-    "harmonic_acceleration_sum_g": ("harmonic acceleration, sum over tones", "g", 1.0),
-    "harmonic_displacement_sum_m": ("harmonic displacement, sum over tones", "mm", 1e3),
-}
 
 _STAT_FIELDS = ("nominal", "minimum", "p5", "median", "p95", "maximum", "mean", "std")
 
