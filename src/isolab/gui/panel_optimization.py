@@ -1,10 +1,12 @@
 """The optimization panel: design variables (thesis Table 2.1), solver settings, Run /
-Stop with a live convergence plot, the best design with every limit's margin, a
-before/after comparison and *Apply design* (one undoable edit).
+Stop with a live convergence plot and the best design so far, the final design with
+every limit's margin, a before/after comparison and *Apply design* (one undoable edit).
 
 The engine is :func:`isolab.optim.optimize_project` (differential evolution, then
-SLSQP with the limits as constraints); it runs on a worker thread. Objective and
-limits are set on the *Limits and objective* page.
+SLSQP with the limits as constraints); it runs on a worker thread. Its ``on_best``
+snapshots (:class:`isolab.optim.BestSoFar`) come back as the worker's ``partial``
+results, so a superseded run never shows its designs. Objective and limits are set on
+the *Limits and objective* page.
 """
 
 from __future__ import annotations
@@ -30,7 +32,7 @@ from PySide6.QtWidgets import (
 from ..core.errors import IsolabError
 from ..io.project import Project
 from ..io.schema import SettingsModel, VariablesModel
-from ..optim import OptimizationProblem, OptimizationResult, objective_of, optimize_project
+from ..optim import BestSoFar, OptimizationProblem, OptimizationResult, objective_of, optimize_project
 from .document import DELETE, compute_results
 from .panels_model import Panel
 from .tables import RecordTable, pair_column, vector_column
@@ -52,6 +54,9 @@ __all__ = ["OptimizationPanel", "LocationEditor", "parse_progress"]
 
 VAR = ("optimization", "variables")
 SET = ("optimization", "settings")
+#: BestSoFar.phase as the Best design tab names it
+PHASES = {"global": "global search", "polish": "SLSQP polish", "neighbourhood": "neighbourhood search"}
+_CHANGED = "Values changed from the project's are blue."
 _BEST = re.compile(r"best\s+([-+0-9.eE]+|inf|nan)")
 _VIOLATED = re.compile(r"(\d+)\s+limit")
 
@@ -100,12 +105,12 @@ class LocationEditor(QWidget):
         lay.addLayout(f)
         self.regions = RecordTable(document, VAR + ("location", "regions"), REGION_COLUMNS,
                                    new_record=self._new_region, edit_text="Edit region",
-                                   title="Regions (boxes; equal min and max make a plane)")
+                                   title="Regions (boxes; min = max: a plane)", compact=True)
         self.regions.view.setMinimumHeight(110)
         lay.addWidget(self.regions)
         self.candidates = RecordTable(document, VAR + ("location", "candidates_mm"), CANDIDATE_COLUMNS,
                                       new_record=lambda recs: list(recs[-1]) if recs else [0.0, 0.0, 0.0],
-                                      edit_text="Edit candidate", title="Candidate points")
+                                      edit_text="Edit candidate", title="Candidate points", compact=True)
         self.candidates.view.setMinimumHeight(110)
         lay.addWidget(self.candidates)
         self.error = ErrorLabel()
@@ -243,8 +248,16 @@ class OptimizationPanel(Panel):
         self.tabs = QTabWidget()
         self.convergence = PlotView("Convergence", "elapsed time [s]", "best objective")
         self.tabs.addTab(self.convergence, "Convergence")
+        page = QWidget()
+        page_lay = QVBoxLayout(page)
+        page_lay.setContentsMargins(4, 4, 4, 4)
+        self.design_summary = QLabel("No design yet: run the optimization.")
+        self.design_summary.setWordWrap(True)
+        self.design_summary.setTextFormat(Qt.TextFormat.RichText)
+        page_lay.addWidget(self.design_summary)
         self.design_table = CopyTable()
-        self.tabs.addTab(self.design_table, "Best design")
+        page_lay.addWidget(self.design_table, 1)
+        self.tabs.addTab(page, "Best design")
         self.limits_table = CopyTable()
         self.tabs.addTab(self.limits_table, "Limits")
         self.compare_table = CopyTable()
@@ -252,12 +265,14 @@ class OptimizationPanel(Panel):
         self.tabs.setMinimumHeight(320)
         self.add(self.tabs, 1)
         self.result: OptimizationResult | None = None
+        self.best: BestSoFar | None = None  # the latest snapshot of the running optimization
         self.live: list[tuple[float, float, int]] = []
         self._run_project: Project | None = None
         self._run_results = None
         self._t0 = 0.0
         self.runner = TaskRunner(self)
         self.runner.progress.connect(self._progress)
+        self.runner.partial.connect(self._best_so_far)
         self.runner.finished.connect(self._done)
         self.runner.cancelled.connect(self._cancelled)
         self.runner.failed.connect(self._failed)
@@ -303,11 +318,15 @@ class OptimizationPanel(Panel):
         self.live = []
         self._t0 = time.perf_counter()
         self.result = None
+        self.best = None
         self.apply_button.setEnabled(False)
         self.progress.setValue(0)
         self.message.setText("Starting…")
         self.convergence.clear()
-        return self.runner.start(lambda progress, cancel: optimize_project(project, progress=progress, cancel=cancel))
+        self.design_table.fill([], [])
+        self.design_summary.setText("Running: the best design so far appears here.")
+        return self.runner.start(lambda progress, cancel: optimize_project(
+            project, progress=progress, cancel=cancel, on_best=progress.partial))
 
     def stop(self):
         self.runner.stop()
@@ -327,6 +346,22 @@ class OptimizationPanel(Panel):
             self.live.append((time.perf_counter() - self._t0, parsed[0], parsed[1]))
             self.draw_convergence()
 
+    def _best_so_far(self, snapshot):
+        """A :class:`BestSoFar` of the running optimization: the Best design tab follows it."""
+        if not isinstance(snapshot, BestSoFar) or self.result is not None:
+            return
+        self.best = snapshot
+        self._summarise_best("running")
+        self.fill_design(snapshot.design)
+
+    def _summarise_best(self, when):
+        b = self.best
+        state = "every limit met" if b.feasible else f"{b.n_violated} limit(s) violated"
+        self.design_summary.setText(
+            f"<b>Best so far</b> ({when}): objective {fmt_num(b.objective)} {b.objective_unit}, {state} — "
+            f"found by the {PHASES.get(b.phase, b.phase)} after {b.evaluations} designs, {b.elapsed_s:.3g} s. "
+            f"{_CHANGED}")
+
     def _done(self, result):
         self.progress.setValue(1000)
         self.show_result(result)
@@ -336,10 +371,14 @@ class OptimizationPanel(Panel):
             self.show_result(partial)
         else:
             self.message.setText("Stopped.")
+            if self.best is not None:
+                self._summarise_best("stopped")
 
     def _failed(self, message):
         self.error.show_problems([f"Optimization failed: {message}"])
         self.message.setText("Failed.")
+        if self.best is not None:
+            self._summarise_best("the run failed")
 
     # -- results ---------------------------------------------------------------------------
     def show_result(self, result: OptimizationResult):
@@ -356,7 +395,11 @@ class OptimizationPanel(Panel):
         self.message.setTextFormat(Qt.TextFormat.RichText)
         self.apply_button.setEnabled(result.analysis is not None)
         self.draw_convergence()
-        self.fill_design()
+        state = "every limit met" if result.feasible else f"{len(result.violations)} limit(s) violated"
+        self.design_summary.setText(
+            f"<b>{'Stopped' if result.cancelled else 'Final'} design</b>: objective {fmt_num(result.objective)} "
+            f"{result.objective_unit}, {state} (analysed). {_CHANGED}")
+        self.fill_design(result.design)
         self.fill_limits()
         self.fill_compare()
         if self._run_project is not None:
@@ -387,13 +430,13 @@ class OptimizationPanel(Panel):
         self.convergence.set_labels(y_label=f"best objective [{unit}]" if unit else "best objective")
         self.convergence.autorange()
 
-    def fill_design(self):
-        r = self.result
+    def fill_design(self, design):
+        """The Best design table: one row per isolator (project-file dicts, mm, N/m, deg)."""
         before = {iso.name: iso for iso in self._run_project.model.isolators} if self._run_project else {}
         headers = ["Isolator", "x [mm]", "y [mm]", "z [mm]", "kp [N/m]", "kq [N/m]", "kr [N/m]", "η [-]",
                    "rx [deg]", "ry [deg]", "rz [deg]"]
         rows, colors = [], {}
-        for i, d in enumerate(r.design):
+        for i, d in enumerate(design):
             vals = list(d["position_mm"]) + list(d["stiffness_n_per_m"]) + [d.get("loss_factor", 0.0)] + list(
                 d.get("orientation_deg", [0.0, 0.0, 0.0]))
             old = before.get(d["name"])
