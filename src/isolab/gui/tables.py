@@ -260,7 +260,7 @@ class RecordTable(QWidget):
         header.setStretchLastSection(stretch_last)
         self.view.verticalHeader().setDefaultSectionSize(24)
         for i, col in enumerate(self.model.columns):
-            self.view.setColumnWidth(i, col.width or max(70, 8 * len(col.header) + 16))
+            self.view.setColumnWidth(i, col.width or max(56, 7 * len(col.header) + 12))
         self.error = ErrorLabel()
         self.model.problems.connect(self.error.show_problems)
         lay = QVBoxLayout(self)
