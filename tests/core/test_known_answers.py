@@ -264,3 +264,22 @@ def test_collinear_isolators_leave_a_rotation_free():
     isos = [Isolator(f"I{i}", [x, 0, 0], [1000, 1000, 1000], 0.1) for i, x in enumerate([-0.1, 0.0, 0.1])]
     with pytest.raises(UnstableLayoutError):
         analyze(MountSystem(body, isos))
+
+
+def test_uncorrelated_axes_superpose_and_coherent_axes_add_in_phase():
+    system = chapter3_system(True)
+    psd = AccelerationPsd.from_pairs([[10, 0.05], [60, 0.02]])
+    model = MountModel.build(system.arrays())
+    _, pts = response_points(system)
+    grid = random_grid(RandomExcitation(psd), model.modal.frequencies_hz, 0.2)
+    every = model.random(pts, RandomExcitation(psd, ("x", "y", "z")), grid=grid)
+    single = [model.random(pts, RandomExcitation(psd, (a,)), grid=grid) for a in "xyz"]
+    # uncorrelated inputs: mean squares add
+    assert every.acceleration_grms**2 == pytest.approx(sum(s.acceleration_grms**2 for s in single), rel=1e-12)
+    assert every.isolator_deflection_rms_m**2 == pytest.approx(
+        sum(s.isolator_deflection_rms_m**2 for s in single), rel=1e-12)
+    # coherent inputs: the complex responses add before squaring
+    coherent = model.random(pts, RandomExcitation(psd, ("x", "y", "z"), "coherent"), grid=grid)
+    t = direct_transmissibility(model.matrices, pts, grid)
+    expected = np.abs(t.sum(axis=-1)) ** 2 * psd(grid)[:, None, None]
+    assert coherent.acceleration_psd_g2_per_hz == pytest.approx(expected, rel=1e-9, abs=1e-14)
