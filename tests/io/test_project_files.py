@@ -77,6 +77,8 @@ def test_tone_given_as_displacement():
         (("mass_kg: 2.0", "mass_kg: 2.0\n  colour: red"), "body.colour: unknown key"),
         (("format: isolab-project/1", "format: isolab-project/9"), "format: unknown format 'isolab-project/9'"),
         (("name: Minimal\n", ""), "name: required key is missing"),
+        (("name: Minimal", 'name: ""'), "name: expected a non-empty text"),
+        (("isolators:\n", "isolators: []\nunused:\n"), "isolators: expected at least 1 item, got 0"),
         (("{name: B,", "{name: A,"), "isolators[1].name: the name 'A' is used twice"),
         (("loss_factor: 0.1}\n  - {name: B", "loss_factor: 5}\n  - {name: B"),
          "isolators[0].loss_factor: Input should be less than or equal to 2"),

@@ -119,6 +119,13 @@ def _message(err) -> str:
         return "unknown key (check the spelling; see the project file reference)"
     if kind == "missing":
         return "required key is missing"
+    if kind == "string_too_short":
+        return "expected a non-empty text"
+    if kind == "too_short":
+        ctx = err.get("ctx", {})
+        n = ctx.get("min_length", 1)
+        what = "characters" if isinstance(err.get("input"), str) else ("item" if n == 1 else "items")
+        return f"expected at least {n} {what}, got {ctx.get('actual_length', 0)}"
     if kind == "literal_error":
         expected = err.get("ctx", {}).get("expected", "")
         return f"expected {expected}, got {err.get('input')!r}"
