@@ -7,7 +7,9 @@ uncorrelated in x, y, z), 10 % / 2 mm / 2 deg deviations. The loop runs the nomi
 both are timed in the same run, several times, and the best of each is reported
 (the machine is shared: the best time is the least disturbed one).
 
-    .venv/bin/python bench/bench_montecarlo.py [--samples N] [--loop N] [--repeat R] [--batch B]
+    .venv/bin/python bench/bench_montecarlo.py [--samples N] [--loop N] [--repeat R] [--batch B] [--isolators]
+
+``--isolators`` adds the dynamic isolator deflections (what the CLI and the GUI compute).
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ def main(argv=None):
     ap.add_argument("--loop", type=int, default=60, help="core.analyze calls per timed loop")
     ap.add_argument("--repeat", type=int, default=7, help="timed runs of each; the best is reported")
     ap.add_argument("--batch", type=int, default=256, help="Monte Carlo batch size")
+    ap.add_argument("--isolators", action="store_true", help="also the dynamic isolator deflections")
     args = ap.parse_args(argv)
 
     oh6a = load_project(EXAMPLES_DIR / "oh6a_instrument_panel.isoproj")
@@ -46,7 +49,8 @@ def main(argv=None):
             analyze(system, harmonic, random)
         loop_times.append((time.perf_counter() - t) / args.loop)
         t = time.perf_counter()
-        result = run_montecarlo(system, settings, harmonic, random, limits, batch_size=args.batch)
+        result = run_montecarlo(system, settings, harmonic, random, limits, batch_size=args.batch,
+                                isolators=args.isolators)
         mc_times.append((time.perf_counter() - t) / args.samples)
     loop, mc = min(loop_times), min(mc_times)
     grid = result.psd_envelope.frequencies_hz.size
@@ -55,7 +59,7 @@ def main(argv=None):
     print(f"loop of core.analyze : {loop * 1e3:8.3f} ms/sample  {1 / loop:10.0f} samples/s"
           f"   (all runs: {', '.join(f'{x * 1e3:.2f}' for x in loop_times)} ms)")
     print(f"run_montecarlo       : {mc * 1e3:8.3f} ms/sample  {1 / mc:10.0f} samples/s"
-          f"   ({args.samples} samples, batch {args.batch}; all runs: "
+          f"   ({args.samples} samples, batch {args.batch}{', isolators' if args.isolators else ''}; all runs: "
           f"{', '.join(f'{x * 1e6:.0f}' for x in mc_times)} us)")
     print(f"speed-up             : {loop / mc:8.1f} x  (goal >= 50 x; BLAS threads: "
           f"{os.environ.get('OMP_NUM_THREADS', 'default')}, load average {os.getloadavg()[0]:.1f})")

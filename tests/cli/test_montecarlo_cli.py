@@ -36,6 +36,17 @@ def test_json_holds_samples_statistics_and_limits(tmp_path, capsys):
     assert np.array(sd["max"]) == pytest.approx(ref.stats["static_deflection_m"].maximum * 1e3, rel=1e-12)
     assert np.array(doc["statistics"]["harmonic_acceleration_g"]["min"]).shape == (8, 2, 3)
     assert np.array(doc["statistics"]["random_displacement_mm_rms"]["p50"]).shape == (2, 3)
+    # dynamic isolator deflections (the CLI computes them), mm
+    iso = run_montecarlo(project.system(), project.montecarlo_settings(samples=40, seed=3), project.harmonic(),
+                         project.random(), project.limits(), isolators=True)
+    for name, key, shape in (("random_isolator_deflection_mm_rms", "random_isolator_deflection_rms_m", (4, 3)),
+                             ("random_isolator_deflection_mm_3sigma", "random_isolator_deflection_3sigma_m", (4, 3)),
+                             ("harmonic_isolator_deflection_mm", "harmonic_isolator_deflection_m", (8, 4, 3)),
+                             ("harmonic_isolator_deflection_sum_mm", "harmonic_isolator_deflection_sum_m", (4, 3))):
+        got = doc["statistics"][name]
+        assert got["shape"] == list(shape) and got["unit"].startswith("mm")
+        assert np.array(got["p95"]) == pytest.approx(iso.stats[key].p95 * 1e3, rel=1e-12)
+        assert np.array(got["nominal"]) == pytest.approx(iso.stats[key].nominal * 1e3, rel=1e-12)
     env = doc["psd_envelope"]
     assert np.array(env["acceleration_g2_per_hz"]["max"]).shape == (len(env["frequencies_hz"]), 2, 3)
     limits = {x["name"]: x for x in doc["limits"]}
@@ -53,6 +64,7 @@ def test_samples_json_and_stdout(capsys):
     assert len(ps["valid"]) == 12 and all(ps["valid"])
     assert np.array(ps["frequencies_hz"]).shape == (12, 6)
     assert np.array(ps["harmonic_displacement_mm"]).shape == (12, 8, 2, 3)
+    assert np.array(ps["harmonic_isolator_deflection_mm"]).shape == (12, 8, 4, 3)
     assert np.array(ps["designs"]["stiffness_n_per_m"]).shape == (12, 4, 3)
     assert np.array(ps["limits"]["stability_min_hz"]) == pytest.approx(np.array(ps["frequencies_hz"])[:, 0])
 

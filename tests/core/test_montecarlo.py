@@ -42,7 +42,7 @@ def test_zero_deviations_reproduce_the_nominal_analysis(oh6a, correlation):
     system, harmonic, random, limits = oh6a
     random = RandomExcitation(random.psd, ("x", "y", "z"), correlation)
     mc = run_montecarlo(system, MonteCarloSettings(samples=7, **ZERO), harmonic, random, limits, keep_samples=True,
-                        batch_size=3)
+                        batch_size=3, isolators=True)
     nominal = analyze(system, harmonic, random)
     ps = mc.per_sample
     s = 7
@@ -57,6 +57,19 @@ def test_zero_deviations_reproduce_the_nominal_analysis(oh6a, correlation):
     for key, ref in (("random_acceleration_grms", nominal.random.acceleration_grms),
                      ("random_displacement_rms_m", nominal.random.displacement_rms_m)):
         np.testing.assert_allclose(ps[key], np.broadcast_to(ref, (s, 2, 3)), rtol=1e-12, atol=0)
+    # dynamic isolator deflections (relative motion): the core's values to rounding
+    rms = nominal.random.isolator_deflection_rms_m
+    np.testing.assert_allclose(ps["random_isolator_deflection_rms_m"], np.broadcast_to(rms, (s, 4, 3)), rtol=1e-12)
+    np.testing.assert_allclose(ps["random_isolator_deflection_3sigma_m"], np.broadcast_to(3 * rms, (s, 4, 3)),
+                               rtol=1e-12)
+    amp = nominal.harmonic.isolator_deflection_m
+    np.testing.assert_allclose(ps["harmonic_isolator_deflection_m"], np.broadcast_to(amp, (s, 8, 4, 3)), rtol=1e-13)
+    np.testing.assert_allclose(ps["harmonic_isolator_deflection_sum_m"], np.broadcast_to(amp.sum(axis=0), (s, 4, 3)),
+                               rtol=1e-13)
+    for key, ref in (("random_isolator_deflection_rms_m", rms), ("harmonic_isolator_deflection_m", amp)):
+        st = mc.stats[key]
+        assert np.array_equal(st.nominal, ref) and st.count == s
+        np.testing.assert_allclose(st.median, ref, rtol=1e-12)
     for curve in (env.acceleration_min_g2_per_hz, env.acceleration_median_g2_per_hz, env.acceleration_max_g2_per_hz,
                   env.nominal_acceleration_g2_per_hz):
         np.testing.assert_allclose(curve, nominal.random.acceleration_psd_g2_per_hz, rtol=1e-9,
@@ -167,6 +180,13 @@ def test_samples_agree_with_the_core_random_response_on_the_same_grid(oh6a):
                                    atol=1e-12 * core.acceleration_psd_g2_per_hz.max())
         hc = model.harmonic(points, harmonic, isolators=False)
         assert np.array_equal(mc.per_sample["harmonic_acceleration_g"], hc.acceleration_g)
+        assert not any(k.startswith(("random_isolator", "harmonic_isolator")) for k in mc.per_sample)  # off by default
+        iso = run_montecarlo(system, settings, harmonic, rnd, keep_samples=True, isolators=True).per_sample
+        core = model.random(points, rnd, mc.psd_envelope.frequencies_hz, isolators=True)
+        np.testing.assert_allclose(iso["random_isolator_deflection_rms_m"], core.isolator_deflection_rms_m, rtol=1e-10)
+        np.testing.assert_allclose(iso["harmonic_isolator_deflection_m"],
+                                   model.harmonic(points, harmonic).isolator_deflection_m, rtol=1e-12)
+        assert np.array_equal(iso["random_acceleration_grms"], mc.per_sample["random_acceleration_grms"])
         np.testing.assert_allclose(mc.psd_envelope.acceleration_max_g2_per_hz,
                                    core.acceleration_psd_g2_per_hz.max(axis=0), rtol=1e-8,
                                    atol=1e-12 * core.acceleration_psd_g2_per_hz.max())
@@ -176,10 +196,13 @@ def test_undamped_isolators_use_the_direct_path(oh6a):
     system = oh6a[0]
     undamped = system.with_isolators([dataclasses.replace(i, loss_factor=0.0) for i in system.isolators])
     random = RandomExcitation(AccelerationPsd([30.0, 300.0], [0.01, 0.01]))  # above the resonances
-    mc = run_montecarlo(undamped, MonteCarloSettings(samples=3, **ZERO), None, random, keep_samples=True)
+    mc = run_montecarlo(undamped, MonteCarloSettings(samples=3, **ZERO), None, random, keep_samples=True,
+                        isolators=True)
     nominal = analyze(undamped, None, random)
     np.testing.assert_allclose(mc.per_sample["random_acceleration_grms"],
                                np.broadcast_to(nominal.random.acceleration_grms, (3, 2, 3)), rtol=1e-12)
+    np.testing.assert_allclose(mc.per_sample["random_isolator_deflection_rms_m"],
+                               np.broadcast_to(nominal.random.isolator_deflection_rms_m, (3, 4, 3)), rtol=1e-12)
 
 
 def test_thesis_5_4_2_shape_first_frequency_within_a_few_percent(oh6a):
@@ -333,3 +356,25 @@ def test_reusing_the_first_pass_changes_nothing(oh6a, monkeypatch):
     again = run_montecarlo(system, settings, harmonic, random, limits, keep_samples=True, batch_size=32)
     _same(kept.per_sample, again.per_sample)
     assert np.array_equal(kept.psd_samples, again.psd_samples)
+
+
+def test_isolator_deflection_statistics(oh6a):
+    system, harmonic, random, _ = oh6a
+    settings = MonteCarloSettings(samples=120, seed=6)
+    mc = run_montecarlo(system, settings, harmonic, random, keep_samples=True, isolators=True, batch_size=50)
+    shapes = {"random_isolator_deflection_rms_m": (4, 3), "random_isolator_deflection_3sigma_m": (4, 3),
+              "harmonic_isolator_deflection_m": (8, 4, 3), "harmonic_isolator_deflection_sum_m": (4, 3)}
+    for key, shape in shapes.items():
+        v = mc.per_sample[key]
+        assert v.shape == (120,) + shape and np.all(v > 0)
+        st = mc.stats[key]
+        assert st.count == 120 and st.minimum.shape == shape
+        assert np.all(st.minimum <= st.p5) and np.all(st.p5 <= st.median) and np.all(st.median <= st.p95)
+        assert np.all(st.p95 <= st.maximum)
+        assert np.array_equal(st.maximum, v.max(axis=0)) and np.array_equal(st.median, np.median(v, axis=0))
+        # the deviations spread the deflections around the nominal design
+        assert np.all(st.minimum < st.nominal) and np.all(st.nominal < st.maximum)
+    np.testing.assert_allclose(mc.per_sample["random_isolator_deflection_3sigma_m"],
+                               3 * mc.per_sample["random_isolator_deflection_rms_m"], rtol=1e-15)
+    np.testing.assert_allclose(mc.per_sample["harmonic_isolator_deflection_sum_m"],
+                               mc.per_sample["harmonic_isolator_deflection_m"].sum(axis=1), rtol=1e-15)

@@ -48,6 +48,19 @@ def test_montecarlo_runs_to_completion(window, qtbot, opened):
     # statistics and limits tables
     assert mc.stats_table.cell_text(0, 0) == "natural frequency f1"
     assert float(mc.stats_table.cell_text(0, 3)) == float(f"{ref.stats['frequencies_hz'].minimum[0]:.5g}")
+    # the dynamic isolator deflections: statistics rows and histogram choices per isolator and axis
+    iso = run_montecarlo(p.system(), settings, p.harmonic(), p.random(), p.limits(), isolators=True)
+    labels = [mc.stats_table.cell_text(i, 0) for i in range(mc.stats_table.rowCount())]
+    name = r.isolator_names[0]
+    row = labels.index(f"random isolator deflection, 3-sigma {name} y")
+    assert mc.stats_table.cell_text(row, 1) == "mm"
+    assert float(mc.stats_table.cell_text(row, 7)) == float(
+        f"{iso.stats['random_isolator_deflection_3sigma_m'].maximum[0, 1] * 1e3:.5g}")
+    assert f"random RMS isolator deflection {name} z" in labels
+    assert f"harmonic isolator deflection, sum over tones {name} x" in labels
+    assert not any(lab.startswith("harmonic isolator deflection amplitude per tone") for lab in labels)
+    choices = [mc.hist_quantity.itemText(i) for i in range(mc.hist_quantity.count())]
+    assert f"random isolator deflection, 3-sigma {name} y [mm]" in choices
     assert window.document.study("montecarlo", current_only=True) is r
 
 

@@ -31,4 +31,5 @@ def montecarlo_of(case, keep_samples=True, samples=None):
         distribution=m.distribution,
     )
     p = case.project
-    return run_montecarlo(p.system(), settings, p.harmonic(), p.random(), p.limits(), keep_samples=keep_samples)
+    return run_montecarlo(p.system(), settings, p.harmonic(), p.random(), p.limits(), keep_samples=keep_samples,
+                          isolators=True)  # as the CLI and the GUI run it

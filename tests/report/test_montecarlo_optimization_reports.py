@@ -51,6 +51,17 @@ def test_montecarlo_sections(cases, mc_c130, tmp_path):
     assert np.array_equal(got, env.acceleration_max_g2_per_hz[:, 1, 1])
     d = column(folder / "montecarlo_static_deflection_m.csv", "median [mm]")
     assert np.allclose(d, mc.stats["static_deflection_m"].median.ravel() * 1e3, rtol=1e-15, atol=0)
+    # dynamic isolator deflections: statistics per isolator and axis, and every sample
+    iso = mc.isolator_names[1]
+    head, rows = read(folder / "montecarlo_random_isolator_deflection_3sigma_m.csv")
+    items = [r[0] for r in rows]
+    assert items[:3] == [f"{mc.isolator_names[0]} {a}" for a in "xyz"] and f"{iso} y" in items
+    st = mc.stats["random_isolator_deflection_3sigma_m"]
+    p95 = column(folder / "montecarlo_random_isolator_deflection_3sigma_m.csv", "95 % [mm]")
+    np.testing.assert_allclose(p95, st.p95.ravel() * 1e3, rtol=1e-12)
+    rms = column(folder / "montecarlo_samples_random_isolator_deflection_rms_m.csv", f"{iso} y [mm-rms]")
+    np.testing.assert_allclose(rms, mc.per_sample["random_isolator_deflection_rms_m"][:, 1, 1] * 1e3, rtol=1e-12)
+    assert "dynamic isolator deflection" in words
 
 
 def test_montecarlo_without_kept_samples_and_harmonic(cases, tmp_path):
@@ -63,6 +74,13 @@ def test_montecarlo_without_kept_samples_and_harmonic(cases, tmp_path):
     files = write_csv_report(case.project, case.result, tmp_path / "csv", montecarlo=mc)
     stems = {f.stem for f in files}
     assert "montecarlo_harmonic_acceleration_g" in stems  # per tone, in the CSV only
+    assert "Monte Carlo: harmonic isolator deflection, sum over tones" in words
+    head, rows = read(tmp_path / "csv" / "montecarlo_harmonic_isolator_deflection_m.csv")
+    tones, isos = mc.tone_frequencies_hz, mc.isolator_names
+    assert len(rows) == len(tones) * len(isos) * 3
+    assert rows[4][0] == f"{tones[0]:g} Hz, {isos[1]} y"
+    st = mc.stats["harmonic_isolator_deflection_m"]
+    assert float(rows[4][head.index("max [mm]")]) == pytest.approx(st.maximum[0, 1, 1] * 1e3, rel=1e-12)
     assert "montecarlo_samples_static_deflection_m" not in stems  # not kept
 
 

@@ -37,10 +37,10 @@ def register(sub) -> None:
 
 def run(project: Project, samples=None, seed=None, *, progress=None, cancel=None,
         keep_samples=False) -> MonteCarloResult:
-    """Monte Carlo of a project with its excitation and limits."""
+    """Monte Carlo of a project with its excitation and limits (dynamic isolator deflections included)."""
     settings = project.montecarlo_settings(samples=samples, seed=seed)
     return run_montecarlo(project.system(), settings, project.harmonic(), project.random(), project.limits(),
-                          progress=progress, cancel=cancel, keep_samples=keep_samples)
+                          progress=progress, cancel=cancel, keep_samples=keep_samples, isolators=True)
 
 
 def _cmd_montecarlo(args) -> int:

@@ -37,7 +37,8 @@ Memory: response PSDs are reduced per batch (running min/max, and the first
 ``median_samples`` samples kept for the median envelope). The per-sample scalar
 results (frequencies, sag, RMS values, tone amplitudes, limit values:
 ≈ 8·(9 + 3n + 13P + 6TP + L) bytes per sample for n isolators, P points, T tones
-and L limits: 1.2 kB for the OH-6A example) are
+and L limits: 1.2 kB for the OH-6A example; with ``isolators=True`` another
+8·(9n + 3Tn) bytes for the dynamic isolator deflections) are
 collected for exact percentiles; the result keeps the frequencies and limit values
 always and the rest only with ``keep_samples=True``.
 """
@@ -51,7 +52,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .analysis import AnalysisResult, MountModel, analyze, random_grid, response_points
-from .assembly import assemble
+from .assembly import assemble, point_transfer
 from .cancel import report_progress
 from .errors import Cancelled, ModelError
 from .excitation import HarmonicExcitation, RandomExcitation
@@ -72,6 +73,7 @@ __all__ = [
     "BLOCK_SAMPLES",
     "QUANTITIES",
     "QUANTITY_DISPLAY",
+    "ISOLATOR_QUANTITIES",
     "PERCENTILES",
 ]
 
@@ -89,11 +91,23 @@ QUANTITIES = {
     "random_acceleration_grms": ("random RMS acceleration (point, axis)", "g-rms"),
     "random_displacement_rms_m": ("random RMS displacement (point, axis)", "m-rms"),
     "isolation_performance_pct": ("isolation performance, thesis Eq. 74 (point)", "%"),
+    "random_isolator_deflection_rms_m": ("random RMS dynamic isolator deflection, relative motion "
+                                         "(isolator, global axis)", "m-rms"),
+    "random_isolator_deflection_3sigma_m": ("random dynamic isolator deflection, 3 x RMS (isolator, global axis)",
+                                            "m"),
     "harmonic_acceleration_g": ("harmonic acceleration amplitude (tone, point, axis)", "g"),
     "harmonic_displacement_m": ("harmonic displacement amplitude (tone, point, axis)", "m"),
     "harmonic_acceleration_sum_g": ("harmonic acceleration, sum over tones (point, axis)", "g"),
     "harmonic_displacement_sum_m": ("harmonic displacement, sum over tones (point, axis)", "m"),
+    "harmonic_isolator_deflection_m": ("harmonic dynamic isolator deflection amplitude, relative motion "
+                                       "(tone, isolator, global axis)", "m"),
+    "harmonic_isolator_deflection_sum_m": ("harmonic dynamic isolator deflection, sum over tones "
+                                           "(isolator, global axis)", "m"),
 }
+
+#: the isolator quantities (dynamic deflections): computed with ``run_montecarlo(..., isolators=True)``
+ISOLATOR_QUANTITIES = ("random_isolator_deflection_rms_m", "random_isolator_deflection_3sigma_m",
+                       "harmonic_isolator_deflection_m", "harmonic_isolator_deflection_sum_m")
 
 #: the same quantities for people: (title, display unit, SI -> display scale); used by
 #: the JSON writer, the reports and the GUI so that they label and scale alike
@@ -104,10 +118,14 @@ QUANTITY_DISPLAY = {
     "random_acceleration_grms": ("random RMS acceleration", "g-rms", 1.0),
     "random_displacement_rms_m": ("random RMS displacement", "mm-rms", 1e3),
     "isolation_performance_pct": ("isolation performance (Eq. 74)", "%", 1.0),
+    "random_isolator_deflection_rms_m": ("random RMS isolator deflection", "mm-rms", 1e3),
+    "random_isolator_deflection_3sigma_m": ("random isolator deflection, 3-sigma", "mm", 1e3),
     "harmonic_acceleration_g": ("harmonic acceleration amplitude per tone", "g", 1.0),
     "harmonic_displacement_m": ("harmonic displacement amplitude per tone", "mm", 1e3),
     "harmonic_acceleration_sum_g": ("harmonic acceleration, sum over tones", "g", 1.0),
     "harmonic_displacement_sum_m": ("harmonic displacement, sum over tones", "mm", 1e3),
+    "harmonic_isolator_deflection_m": ("harmonic isolator deflection amplitude per tone", "mm", 1e3),
+    "harmonic_isolator_deflection_sum_m": ("harmonic isolator deflection, sum over tones", "mm", 1e3),
 }
 
 _DISTRIBUTIONS = ("uniform", "normal")
@@ -403,8 +421,13 @@ def sample_designs(system: MountSystem, settings: MonteCarloSettings, start: int
 # --------------------------------------------------------------------------- random response, fast
 
 
-def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, work=None) -> np.ndarray:
+def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, work=None, isolator_modal=None,
+                 w_isolator=None):
     """(B, 3P, F) response power per unit input level, ``diag(T S_in T^H) / S``, by partial fractions.
+
+    With ``isolator_modal`` (B, n, 3, 6) (:func:`_isolator_modal`) and ``w_isolator`` (F,)
+    (see :func:`_quadrature`) it also returns the (B, 3n) mean-square relative deflections
+    across the isolators [m²], else None.
 
     With the modal receptance ``y_j(ω) = Σ_r M_rj g_r``, ``g_r = 1/(μ_r − ω²)`` and
     ``g_r ḡ_s = (g_r − ḡ_s) / (μ̄_s − μ_r)``, the diagonal of ``T S_in T^H`` per unit
@@ -418,6 +441,12 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
 
     (``C = r r^H`` with ``r = Σ_j R_j`` for coherent axes): per sample one real
     (3P × 12)·(12 × F) product instead of complex sums over the grid.
+
+    Isolator deflections: the rigid body follows a static base, ``T(0) = Σ_r L_r R_r / μ_r = I``,
+    so ``T(ω) − I = ω² Σ_r (L_r / μ_r) R_r g_r`` (no cancellation at low frequency) and
+    ``|T − I|²`` is the same form with ``L_r / μ_r`` and a factor ω⁴ that goes into the
+    quadrature weights. Only the RMS is needed: ``Σ_f w_f |T − I|²`` is the weights times
+    ``Σ_f g(f) w_f``, one (12 × F)·(F) product per sample.
     """
     rec = model.receptance
     mu = rec.poles  # (B, 6)
@@ -427,13 +456,18 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     if excitation.correlation == "coherent":
         right = right.sum(axis=-1, keepdims=True)
     h = np.einsum("...rj,...sj->...rs", right, right.conj()) / (mu.conj()[..., None, :] - mu[..., :, None])
-    c = lp * np.einsum("...pis,...rs->...pir", lp.conj(), h)  # (B, P, 3, 6)
-    b, k = mu.shape[0], 3 * lp.shape[-3]
-    c = c.reshape(b, k, 6)
+    b = mu.shape[0]
     # g = 1/(α − ω² + iβ) with t = (α − ω²)/β and q = 1/(1 + t²): g = (t q − i q)/β, and
     # 2 Re(c g) = (2 c.re/β) t q + (2 c.im/β) q; the 1/β goes into the weights
     inv_beta = 1.0 / mu.imag  # (B, 6), > 0 (damped poles)
-    weights = np.concatenate([2.0 * c.real, 2.0 * c.imag], axis=-1) * np.tile(inv_beta, 2)[:, None, :]  # (B, K, 12)
+    inv_beta2 = np.tile(inv_beta, 2)[:, None, :]
+
+    def weights_of(left):  # (B, K, 12) weights of the power at the rows of ``left`` (B, P, 3, 6)
+        c = (left * np.einsum("...pis,...rs->...pir", left.conj(), h)).reshape(b, -1, 6)
+        return np.concatenate([2.0 * c.real, 2.0 * c.imag], axis=-1) * inv_beta2
+
+    weights = weights_of(lp)
+    k = weights.shape[1]
     w2 = (2 * np.pi * f) ** 2
     work = {} if work is None else work
     t = _buffer(work, "t", (b, 6, f.size))
@@ -446,7 +480,14 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     q += 1.0
     np.divide(1.0, q, out=q)
     np.multiply(t, q, out=tq)
-    return np.matmul(weights, g, out=_buffer(work, "power", (b, k, f.size)))
+    power = np.matmul(weights, g, out=_buffer(work, "power", (b, k, f.size)))
+    if isolator_modal is None:
+        return power, None
+    li = isolator_modal.reshape(b, -1, 6) / mu[:, None, :]  # (B, 3n, 6): L_r / μ_r
+    c = li * np.matmul(li.conj(), np.swapaxes(h, -1, -2))
+    wi = np.concatenate([2.0 * c.real, 2.0 * c.imag], axis=-1) * inv_beta2  # (B, 3n, 12)
+    ms = np.matmul(wi, np.matmul(g, w_isolator)[..., None])[..., 0]  # (B, 3n)
+    return power, ms
 
 
 def _buffer(work: dict, name: str, shape) -> np.ndarray:
@@ -458,27 +499,32 @@ def _buffer(work: dict, name: str, shape) -> np.ndarray:
 
 
 def _quadrature(excitation, f):
-    """(F, 2) weights of the mean-square acceleration [g²] and displacement [m²] per unit |T|², and S(f).
+    """(F, 2) weights of the mean-square acceleration [g²] and displacement [m²] per unit |T|², S(f), and
+    (F,) weights of the mean-square isolator deflection [m²] per unit ``|T − I|² / ω⁴``.
 
-    The core's quadrature: exact for the log-log input times |T|² linear between grid points.
+    The core's quadrature: exact for the log-log input times |T|² (or |T − I|²) linear
+    between grid points, as in :func:`~isolab.core.random_response.random_response`.
     """
     s = excitation.psd(f)
     w = np.stack([quadrature_weights(f, s),
                   quadrature_weights(f, s, extra_power=-4.0) * (STANDARD_GRAVITY / (2 * np.pi) ** 2) ** 2], axis=1)
-    return w, s
+    return w, s, w[:, 1] * (2 * np.pi * f) ** 4
 
 
 class _RandomBatch:
-    """Random results of a batch: |T|² per unit input (B, 3P, F), RMS values, PSDs on demand."""
+    """Random results of a batch: |T|² per unit input (B, 3P, F), RMS values, PSDs on demand;
+    ``isolator_deflection_rms_m`` (B, n, 3) when the isolators' mean squares (B, 3n) are given."""
 
-    def __init__(self, excitation, f, power_kf, quadrature=None):
+    def __init__(self, excitation, f, power_kf, quadrature=None, isolator_ms=None):
         self.excitation, self.f, self.power_kf = excitation, f, power_kf
-        w, self.s = _quadrature(excitation, f) if quadrature is None else quadrature
+        w, self.s, _ = _quadrature(excitation, f) if quadrature is None else quadrature
         b, k, _ = power_kf.shape
         ms = np.matmul(power_kf, w)  # (B, K, 2)
         np.maximum(ms, 0.0, out=ms)
         self.acceleration_grms = np.sqrt(ms[..., 0]).reshape(b, k // 3, 3)
         self.displacement_rms_m = np.sqrt(ms[..., 1]).reshape(b, k // 3, 3)
+        self.isolator_deflection_rms_m = (None if isolator_ms is None
+                                          else np.sqrt(np.maximum(isolator_ms, 0.0)).reshape(b, -1, 3))
 
     @property
     def power(self) -> np.ndarray:
@@ -508,19 +554,56 @@ class _RandomBatch:
         )
 
 
-def _random(model, points_m, excitation, f, quadrature=None, work=None) -> _RandomBatch:
+def _random(model, points_m, excitation, f, quadrature=None, work=None, isolator_modal=None) -> _RandomBatch:
+    """Random response of a batch; with ``isolator_modal`` (:func:`_isolator_modal`) also the
+    RMS isolator deflections."""
+    quadrature = _quadrature(excitation, f) if quadrature is None else quadrature
+    isolators = isolator_modal is not None
     # the partial fractions need damped poles (Im μ > 0 for every mode); with a
     # (nearly) undamped mode use the transmissibility directly
     mu = model.receptance.poles
     if np.all(mu.imag > 1e-6 * np.abs(mu)):
-        power = _power_batch(model, points_m, excitation, f, work)
+        power, iso_ms = _power_batch(model, points_m, excitation, f, work, isolator_modal, quadrature[2])
     else:
-        t = model.transmissibility(points_m, f)[..., np.flatnonzero(excitation.mask)]  # (B, F, P, 3, J)
-        if excitation.correlation == "coherent":
-            t = t.sum(axis=-1, keepdims=True)
-        power = (t.real**2 + t.imag**2).sum(axis=-1)
+        cols = np.flatnonzero(excitation.mask)
+
+        def power_of(t):  # (B, F, P, 3, 3) -> (B, F, P, 3) power per unit input level
+            t = t[..., cols]
+            if excitation.correlation == "coherent":
+                t = t.sum(axis=-1, keepdims=True)
+            return (t.real**2 + t.imag**2).sum(axis=-1)
+
+        power = power_of(model.transmissibility(points_m, f))
         power = np.ascontiguousarray(np.swapaxes(power.reshape(power.shape[0], f.size, -1), 1, 2))
-    return _RandomBatch(excitation, f, power, quadrature)
+        iso_ms = None
+        if isolators:
+            rel = power_of(model.receptance.relative_transmissibility(model.arrays.positions_m, f))  # (B, F, n, 3)
+            iso_ms = np.einsum("bfni,f->bni", rel, quadrature[0][:, 1]).reshape(rel.shape[0], -1)
+    return _RandomBatch(excitation, f, power, quadrature, iso_ms)
+
+
+# --------------------------------------------------------------------------- isolator deflections
+
+
+def _isolator_modal(model: MountModel) -> np.ndarray:
+    """(B, n, 3, 6) ``L = T(a_i) Φ V`` at the isolators (as ``ModalReceptance.point_modal``, as one matmul)."""
+    return np.matmul(point_transfer(model.arrays.positions_m), model.receptance.modal_left[..., None, :, :])
+
+
+def _harmonic_deflection(model: MountModel, isolator_modal, excitation: HarmonicExcitation) -> np.ndarray:
+    """(B, T, n, 3) amplitude of the relative displacement across each isolator [m].
+
+    :func:`~isolab.core.harmonic.harmonic_response`'s ``isolator_deflection_m``,
+    ``|(T_{a_i} − I) A e| g0 / ω²``, without the local axes and forces it also computes.
+    """
+    rec = model.receptance
+    f = excitation.frequencies_hz
+    base = excitation.amplitudes_g[:, None] * excitation.mask  # (T, 3) [g]
+    gr = rec.modal_factor(f) * np.einsum("...rj,tj->...tr", rec.modal_right, base)  # (B, T, 6)
+    b = gr.shape[0]
+    y = np.matmul(isolator_modal.reshape(b, -1, 6), np.swapaxes(gr, -1, -2))  # (B, 3n, T)
+    y = np.swapaxes(y, -1, -2).reshape(b, f.size, -1, 3) - base[:, None, :]
+    return np.abs(y) * (STANDARD_GRAVITY / (2 * np.pi * f) ** 2)[:, None, None]
 
 
 # --------------------------------------------------------------------------- the run
@@ -529,15 +612,20 @@ def _random(model, points_m, excitation, f, quadrature=None, work=None) -> _Rand
 class _Collector:
     """Per-sample arrays and PSD reductions, filled batch by batch."""
 
-    def __init__(self, s, layout, tones, has_random, limits_names, grid, median_samples, keep):
+    def __init__(self, s, layout, tones, has_random, limits_names, grid, median_samples, keep, isolators):
         n, p = layout.n, layout.p
         self.shapes = {"frequencies_hz": (6,), "static_deflection_m": (n, 3), "static_rotation_rad": (3,)}
         if has_random:
             self.shapes.update(random_acceleration_grms=(p, 3), random_displacement_rms_m=(p, 3),
                                isolation_performance_pct=(p,))
+            if isolators:
+                self.shapes.update(random_isolator_deflection_rms_m=(n, 3), random_isolator_deflection_3sigma_m=(n, 3))
         if tones:
             self.shapes.update(harmonic_acceleration_g=(tones, p, 3), harmonic_displacement_m=(tones, p, 3),
                                harmonic_acceleration_sum_g=(p, 3), harmonic_displacement_sum_m=(p, 3))
+            if isolators:
+                self.shapes.update(harmonic_isolator_deflection_m=(tones, n, 3),
+                                   harmonic_isolator_deflection_sum_m=(n, 3))
         self.data = {k: np.full((s,) + shape, np.nan) for k, shape in self.shapes.items()}
         self.valid = np.zeros(s, dtype=bool)
         self.limit_values = {name: np.full(s, np.nan) for name in limits_names}
@@ -675,11 +763,15 @@ def _nominal_values(nominal: AnalysisResult) -> dict:
     r = nominal.random
     if r is not None:
         out.update(random_acceleration_grms=r.acceleration_grms, random_displacement_rms_m=r.displacement_rms_m,
-                   isolation_performance_pct=r.isolation_performance_pct)
+                   isolation_performance_pct=r.isolation_performance_pct,
+                   random_isolator_deflection_rms_m=r.isolator_deflection_rms_m,
+                   random_isolator_deflection_3sigma_m=3.0 * r.isolator_deflection_rms_m)
     h = nominal.harmonic
     if h is not None:
         out.update(harmonic_acceleration_g=h.acceleration_g, harmonic_displacement_m=h.displacement_m,
-                   harmonic_acceleration_sum_g=h.acceleration_sum_g, harmonic_displacement_sum_m=h.displacement_sum_m)
+                   harmonic_acceleration_sum_g=h.acceleration_sum_g, harmonic_displacement_sum_m=h.displacement_sum_m,
+                   harmonic_isolator_deflection_m=h.isolator_deflection_m,
+                   harmonic_isolator_deflection_sum_m=h.isolator_deflection_m.sum(axis=-3))
     return out
 
 
@@ -717,6 +809,7 @@ def run_montecarlo(
     keep_samples: bool = False,
     batch_size: int = 256,
     median_samples: int = 1000,
+    isolators: bool = False,
 ) -> MonteCarloResult:
     """Monte Carlo tolerance analysis of a mount system.
 
@@ -735,6 +828,12 @@ def run_montecarlo(
         batch for a 500-point grid and two points); results do not depend on it
     median_samples : int — the median PSD envelope is taken over the first this
         many valid samples (min and max over all)
+    isolators : bool — also compute the dynamic isolator deflections
+        (:data:`ISOLATOR_QUANTITIES`: relative motion across each isolator, global axes:
+        RMS and 3σ under random excitation, amplitude per tone and sum over tones);
+        off by default because they cost about 14 % more time per sample (OH-6A bench,
+        4 isolators, 8 tones, 20 000 samples: 66 instead of 58 µs; about half of it is
+        the percentiles of the 132 more entries); the CLI and the GUI turn them on
 
     Raises
     ------
@@ -770,7 +869,7 @@ def run_montecarlo(
 
     def collector_for(grid):
         return _Collector(s, layout, tones, random is not None, [c.name for c in nominal_checks],
-                          grid, median_samples, keep_samples)
+                          grid, median_samples, keep_samples, isolators)
 
     # pass 1 (random only): the natural frequencies of every sample, for the common grid
     grid = nominal_psd = quadrature = None
@@ -827,17 +926,24 @@ def run_montecarlo(
             "static_rotation_rad": static.rotation_rad,
         }
         h = r = None
+        li = _isolator_modal(model) if isolators and (harmonic is not None or random is not None) else None
         if harmonic is not None:
             h = model.harmonic(pts, harmonic, isolators=False)
             values.update(harmonic_acceleration_g=h.acceleration_g, harmonic_displacement_m=h.displacement_m,
                           harmonic_acceleration_sum_g=h.acceleration_sum_g,
                           harmonic_displacement_sum_m=h.displacement_sum_m)
+            if li is not None:
+                defl = _harmonic_deflection(model, li, harmonic)
+                values.update(harmonic_isolator_deflection_m=defl, harmonic_isolator_deflection_sum_m=defl.sum(axis=-3))
         if random is not None:
             with np.errstate(all="ignore"):  # invalid samples may overflow; they are masked
-                r = _random(model, pts, random, grid, quadrature, work)
+                r = _random(model, pts, random, grid, quadrature, work, li)
             values.update(random_acceleration_grms=r.acceleration_grms, random_displacement_rms_m=r.displacement_rms_m,
                           isolation_performance_pct=isolation_performance_pct(
                               random.psd.grms(), random.mask, r.acceleration_grms))
+            if isolators:
+                values.update(random_isolator_deflection_rms_m=r.isolator_deflection_rms_m,
+                              random_isolator_deflection_3sigma_m=3.0 * r.isolator_deflection_rms_m)
         rr = None if r is None else r.result(with_psd=limits.psd_envelope is not None)
         checks = evaluate_limits(limits, model.modal, static, h, rr) if nominal_checks else []
         collector.add(a, b, batched, pts, valid, values, None if r is None else r.power_kf, checks)

@@ -37,6 +37,9 @@ __all__ = ["MonteCarloPanel", "settings_from_project", "quantity_choices"]
 AXES = ("x", "y", "z")
 #: per-sample key -> (label, display unit, SI -> display scale)
 _DISPLAY = QUANTITY_DISPLAY
+#: the per-tone quantities: too many entries for the statistics table and the histogram
+#: choices (the sums over tones are listed; the reports and the JSON have every tone)
+_PER_TONE = ("harmonic_acceleration_g", "harmonic_displacement_m", "harmonic_isolator_deflection_m")
 #: keep every sample's values (histograms) up to this many samples
 KEEP_SAMPLES_MAX = 20000
 PREVIEW_MIN_SAMPLES = 200
@@ -53,8 +56,11 @@ def _labels(key, shape, result: MonteCarloResult):
     tones = [] if result.tone_frequencies_hz is None else [f"{f:g} Hz" for f in result.tone_frequencies_hz]
     if key == "frequencies_hz":
         return [((i,), f"f{i + 1}") for i in range(shape[0])]
-    if key == "static_deflection_m":
+    if key == "static_deflection_m" or "isolator" in key and len(shape) == 2:  # (isolator, axis)
         return [((i, a), f"{isos[i]} {AXES[a]}") for i in range(shape[0]) for a in range(3)]
+    if key == "harmonic_isolator_deflection_m":
+        return [((t, i, a), f"{isos[i]} {AXES[a]} @ {tones[t]}") for t in range(shape[0]) for i in range(shape[1])
+                for a in range(3)]
     if key == "static_rotation_rad":
         return [((a,), f"about {AXES[a]}") for a in range(3)]
     if key == "isolation_performance_pct":
@@ -70,7 +76,7 @@ def quantity_choices(result: MonteCarloResult):
     out = []
     for key in _DISPLAY:
         values = result.per_sample.get(key)
-        if values is None or key in ("harmonic_acceleration_g", "harmonic_displacement_m"):
+        if values is None or key in _PER_TONE:
             continue
         name, unit, _ = _DISPLAY[key]
         for idx, lab in _labels(key, values.shape[1:], result):
@@ -219,11 +225,12 @@ class MonteCarloPanel(Panel):
             if n >= PREVIEW_MIN_SAMPLES:
                 k = max(n // 10, 20)
                 preview = run_montecarlo(system, replace(settings, samples=k), harmonic, random, limits,
-                                         keep_samples=keep, cancel=cancel,
+                                         keep_samples=keep, cancel=cancel, isolators=True,
                                          progress=lambda f, m: progress(0.1 * f, f"preview: {m}"))
                 progress.partial(preview)
                 start = 0.1
             return run_montecarlo(system, settings, harmonic, random, limits, keep_samples=keep, cancel=cancel,
+                                  isolators=True,
                                   progress=lambda f, m: progress(start + (1 - start) * f, m))
 
         return self.runner.start(task)
@@ -377,7 +384,7 @@ class MonteCarloPanel(Panel):
                    "Above nominal [%]"]
         rows = []
         for key, st in r.stats.items():
-            if key not in _DISPLAY or key in ("harmonic_acceleration_g", "harmonic_displacement_m"):
+            if key not in _DISPLAY or key in _PER_TONE:
                 continue
             name, unit, scale = _DISPLAY[key]
             below, above = st.deviation_pct

@@ -15,8 +15,10 @@ Layout::
      "per_sample": {"valid", quantity: [...], "designs": {...}}    (only when asked)}
 
 Statistics arrays have the quantity's shape: ``[6]`` frequencies,
-``[isolator][axis]`` static deflections, ``[point][axis]`` RMS values,
-``[tone][point][axis]`` harmonic amplitudes; the PSD envelopes are
+``[isolator][axis]`` static and dynamic isolator deflections (relative motion across
+each isolator, global axes; RMS and 3-sigma under random excitation),
+``[point][axis]`` RMS values, ``[tone][point][axis]`` harmonic amplitudes,
+``[tone][isolator][axis]`` harmonic isolator deflections; the PSD envelopes are
 ``[frequency][point][axis]``.
 """
 
@@ -38,10 +40,14 @@ _FILE_KEYS = {
     "random_acceleration_grms": "random_acceleration_grms",
     "random_displacement_rms_m": "random_displacement_mm_rms",
     "isolation_performance_pct": "isolation_performance_pct",
+    "random_isolator_deflection_rms_m": "random_isolator_deflection_mm_rms",
+    "random_isolator_deflection_3sigma_m": "random_isolator_deflection_mm_3sigma",
     "harmonic_acceleration_g": "harmonic_acceleration_g",
     "harmonic_displacement_m": "harmonic_displacement_mm",
     "harmonic_acceleration_sum_g": "harmonic_acceleration_sum_g",
     "harmonic_displacement_sum_m": "harmonic_displacement_sum_mm",
+    "harmonic_isolator_deflection_m": "harmonic_isolator_deflection_mm",
+    "harmonic_isolator_deflection_sum_m": "harmonic_isolator_deflection_sum_mm",
 }
 #: core key -> (file key, unit, SI -> file scale)
 FILE_QUANTITIES = {key: (_FILE_KEYS[key], unit, scale) for key, (_, unit, scale) in QUANTITY_DISPLAY.items()}

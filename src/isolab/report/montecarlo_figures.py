@@ -102,6 +102,17 @@ def montecarlo_figures(mc, width_in=6.8) -> list:
                     axs[r, c].set_visible(False)
         out.append((fig, f"Monte Carlo, {n} samples: response at each point and axis "
                          "(random RMS; harmonic amplitudes summed over the tones); symbols as above."))
+    keys = [k for k in ("random_isolator_deflection_3sigma_m", "harmonic_isolator_deflection_sum_m") if k in stats]
+    if keys:
+        fig = new_figure(width_in, 2.9)
+        axs = fig.subplots(1, 2, squeeze=False)[0]
+        for ax, key in zip(axs, keys):
+            _panel(ax, mc, key)
+        for ax in axs[len(keys):]:
+            ax.set_visible(False)
+        out.append((fig, f"Monte Carlo, {n} samples: dynamic isolator deflection (relative motion across each "
+                         "isolator, global axes: the sway space to leave free; random 3-sigma = 3 x RMS; harmonic "
+                         "amplitudes summed over the tones); symbols as above."))
     env = getattr(mc, "psd_envelope", None)
     if env is not None:
         out.extend(_envelope_figures(mc, env, width_in))

@@ -30,17 +30,19 @@ def entry_labels(mc, key, shape) -> list:
         return [f"mode {i + 1}" for i in range(shape[0])]
     if key == "static_rotation_rad":
         return [f"about {a}" for a in AXES[: shape[0]]]
-    if key == "static_deflection_m":
-        names = isolators if len(isolators) == shape[0] else [f"isolator {i + 1}" for i in range(shape[0])]
-        return [f"{n} {a}" for n in names for a in AXES]
     if key == "isolation_performance_pct":
         return points[: shape[0]]
-    if len(shape) == 3:  # (tone, point, axis)
+    if len(shape) in (2, 3):  # (item, axis) or (tone, item, axis); the items are isolators or points
+        m = shape[-2]
+        if "isolator" in key or key == "static_deflection_m":
+            items = isolators if len(isolators) == m else [f"isolator {i + 1}" for i in range(m)]
+        else:
+            items = points[:m]
+        if len(shape) == 2:
+            return [f"{p} {a}" for p in items for a in AXES]
         tl = [f"{f:g} Hz" for f in tones] if tones is not None and len(tones) == shape[0] else \
             [f"tone {i + 1}" for i in range(shape[0])]
-        return [f"{t}, {p} {a}" for t in tl for p in points[: shape[1]] for a in AXES]
-    if len(shape) == 2:
-        return [f"{p} {a}" for p in points[: shape[0]] for a in AXES]
+        return [f"{t}, {p} {a}" for t in tl for p in items for a in AXES]
     return [str(i + 1) for i in range(int(np.prod(shape)))]
 
 
