@@ -8,7 +8,6 @@ reproducible per index), shown while the rest runs; Stop keeps what was complete
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 
 import numpy as np

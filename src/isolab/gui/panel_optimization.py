@@ -12,8 +12,6 @@ the *Limits and objective* page.
 from __future__ import annotations
 
 import math
-import re
-import time
 
 import numpy as np
 from PySide6.QtCore import Qt
@@ -50,29 +48,13 @@ from .widgets import (
 )
 from .workers import TaskRunner
 
-__all__ = ["OptimizationPanel", "LocationEditor", "parse_progress"]
+__all__ = ["OptimizationPanel", "LocationEditor"]
 
 VAR = ("optimization", "variables")
 SET = ("optimization", "settings")
 #: BestSoFar.phase as the Best design tab names it
 PHASES = {"global": "global search", "polish": "SLSQP polish", "neighbourhood": "neighbourhood search"}
 _CHANGED = "Values changed from the project's are blue."
-_BEST = re.compile(r"best\s+([-+0-9.eE]+|inf|nan)")
-_VIOLATED = re.compile(r"(\d+)\s+limit")
-
-
-def parse_progress(message: str):
-    """(best objective, violated limits) from an optimizer progress message, or None."""
-    m = _BEST.search(message)
-    if not m:
-        return None
-    try:
-        best = float(m.group(1))
-    except ValueError:
-        return None
-    v = _VIOLATED.search(message)
-    return best, int(v.group(1)) if v else 0
-
 
 REGION_COLUMNS = [
     vector_column("x min [mm]", "x_mm", 0, default=(0.0, 0.0)), vector_column("x max [mm]", "x_mm", 1, default=(0.0, 0.0)),
@@ -269,7 +251,6 @@ class OptimizationPanel(Panel):
         self.live: list[tuple[float, float, int]] = []
         self._run_project: Project | None = None
         self._run_results = None
-        self._t0 = 0.0
         self.runner = TaskRunner(self)
         self.runner.progress.connect(self._progress)
         self.runner.partial.connect(self._best_so_far)
@@ -316,7 +297,6 @@ class OptimizationPanel(Panel):
         self._run_project = project
         self._run_results = compute_results(project)
         self.live = []
-        self._t0 = time.perf_counter()
         self.result = None
         self.best = None
         self.apply_button.setEnabled(False)
@@ -341,10 +321,6 @@ class OptimizationPanel(Panel):
     def _progress(self, fraction, message):
         self.progress.setValue(int(round(1000 * fraction)))
         self.message.setText(message)
-        parsed = parse_progress(message)
-        if parsed is not None and math.isfinite(parsed[0]):
-            self.live.append((time.perf_counter() - self._t0, parsed[0], parsed[1]))
-            self.draw_convergence()
 
     def _best_so_far(self, snapshot):
         """A :class:`BestSoFar` of the running optimization: the Best design tab follows it."""
@@ -353,6 +329,10 @@ class OptimizationPanel(Panel):
         self.best = snapshot
         self._summarise_best("running")
         self.fill_design(snapshot.design)
+        if math.isfinite(snapshot.objective):
+            # the best design changes only through these snapshots: they are the convergence curve
+            self.live.append((snapshot.elapsed_s, snapshot.objective, snapshot.n_violated))
+            self.draw_convergence()
 
     def _summarise_best(self, when):
         b = self.best
