@@ -72,3 +72,13 @@ def test_a_project_without_optimization_section_exits_2(tmp_path, capsys):
     save_project(variant(drop=["optimization"]), path)
     assert main(["optimize", str(path)]) == 2
     assert "optimization: the project has no optimization section" in capsys.readouterr().err
+
+
+def test_report_option_writes_the_optimization_section(tmp_path, capsys):
+    from pypdf import PdfReader
+
+    out = tmp_path / "opt.pdf"
+    assert main(["optimize", str(CASE1), "--seed", "1", "--quiet", "--report", str(out)]) == 0
+    text = " ".join(page.extract_text() or "" for page in PdfReader(str(out)).pages)
+    assert load_project(CASE1).name.split()[0] in text
+    assert "Optimization: optimized isolators" in text and "k_axial 10000 20000 12976.6 N/m" in text

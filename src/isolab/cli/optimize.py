@@ -1,4 +1,4 @@
-"""``isolab optimize PROJECT [--seed S] [--time-limit S] [--json OUT] [--save OUT.isoproj]``."""
+"""``isolab optimize PROJECT [--seed S] [--time-limit S] [--json OUT] [--save OUT.isoproj] [--report OUT.pdf]``."""
 
 from __future__ import annotations
 
@@ -23,6 +23,8 @@ def register(sub) -> None:
                    help="time limit in seconds (overrides optimization.settings.time_limit_s)")
     p.add_argument("--json", metavar="OUT", help="write the result as JSON to OUT ('-' = stdout)")
     p.add_argument("--save", metavar="OUT.isoproj", help="save the project with the optimised isolators")
+    p.add_argument("--report", metavar="OUT.pdf",
+                   help="write a PDF report of the project with the optimization section (before/after)")
     p.add_argument("--quiet", action="store_true", help="no summary on the terminal")
     p.set_defaults(func=_cmd_optimize)
 
@@ -47,6 +49,11 @@ def _cmd_optimize(args) -> int:
         write_text(args.json, to_json_text(result.to_dict()))
     if args.save:
         save_project(result.apply_to(project.model), args.save)
+    if args.report:
+        from ..report.pdf_report import write_pdf_report
+        from .analyze import run_analysis
+
+        write_pdf_report(project, run_analysis(project), args.report, optimization=result)
     if not args.quiet:
         stream = sys.stderr if args.json == "-" else sys.stdout
         stream.write(summary_text(project, result))
