@@ -27,9 +27,8 @@ from PySide6.QtWidgets import (
 from ..core.errors import IsolabError
 from ..core.montecarlo import QUANTITY_DISPLAY, MonteCarloResult, MonteCarloSettings, run_montecarlo
 from ..io.schema import MonteCarloModel
-from .panels_model import Panel
+from .study_panel import StudyPanel
 from .widgets import ChoiceField, CopyTable, ErrorLabel, IntField, NumberField, PlotView, fmt_num, form
-from .workers import TaskRunner
 
 __all__ = ["MonteCarloPanel", "settings_from_project", "quantity_choices"]
 
@@ -83,7 +82,7 @@ def quantity_choices(result: MonteCarloResult):
     return out
 
 
-class MonteCarloPanel(Panel):
+class MonteCarloPanel(StudyPanel):
     title = "Monte Carlo"
     intro = ("Scatter of the results when each isolator's stiffness, loss factor, position and angles, and the "
              "points' positions, deviate independently within the tolerances (uniform, or normal with the bound as "
@@ -188,15 +187,7 @@ class MonteCarloPanel(Panel):
         self.tabs.setMinimumHeight(420)
         self.add(self.tabs, 1)
         self.result: MonteCarloResult | None = None
-        self.runner = TaskRunner(self)
-        self.runner.progress.connect(self._progress)
-        self.runner.partial.connect(lambda r: self.show_result(r, preview=True))
-        self.runner.finished.connect(lambda r: self._done(r, "complete"))
-        self.runner.cancelled.connect(self._cancelled)
-        self.runner.failed.connect(self._failed)
-        self.runner.running_changed.connect(self._running)
-        self.run_button.clicked.connect(self.run)
-        self.stop_button.clicked.connect(self.stop)
+        self.connect_runner()
         self.hist_quantity.currentIndexChanged.connect(lambda *_: self.draw_histogram())
         for c in (self.env_point, self.env_axis, self.env_quantity):
             c.currentIndexChanged.connect(lambda *_: self.draw_envelope())
@@ -234,32 +225,24 @@ class MonteCarloPanel(Panel):
 
         return self.runner.start(task)
 
-    def stop(self):
-        self.runner.stop()
+    def _on_partial(self, preview):
+        self.show_result(preview, preview=True)
 
-    def shutdown(self):
-        self.runner.shutdown()
-
-    def _running(self, running):
-        self.run_button.setEnabled(not running)
-        self.stop_button.setEnabled(running)
-
-    def _progress(self, fraction, message):
-        self.progress.setValue(int(round(1000 * fraction)))
-        self.message.setText(message)
+    def _on_finished(self, result):
+        self._done(result, "complete")
 
     def _done(self, result, how):
         self.progress.setValue(1000 if how == "complete" else self.progress.value())
         self.show_result(result)
         self.document.set_study("montecarlo", result, self._run_model)
 
-    def _cancelled(self, partial):
+    def _on_cancelled(self, partial):
         if partial is None:
             self.message.setText("Stopped before any sample was completed.")
             return
         self._done(partial, "cancelled")
 
-    def _failed(self, message):
+    def _on_failed(self, message):
         self.error.show_problems([f"Monte Carlo failed: {message}"])
         self.message.setText("Failed.")
 

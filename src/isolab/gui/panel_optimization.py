@@ -32,7 +32,7 @@ from ..io.project import Project
 from ..io.schema import SettingsModel, VariablesModel
 from ..optim import BestSoFar, OptimizationProblem, OptimizationResult, objective_of, optimize_project
 from .document import DELETE, compute_results
-from .panels_model import Panel
+from .study_panel import StudyPanel
 from .tables import RecordTable, pair_column, vector_column
 from .widgets import (
     BoolField,
@@ -46,7 +46,6 @@ from .widgets import (
     fmt_num,
     form,
 )
-from .workers import TaskRunner
 
 __all__ = ["OptimizationPanel", "LocationEditor"]
 
@@ -143,7 +142,7 @@ class LocationEditor(QWidget):
             self.refresh()
 
 
-class OptimizationPanel(Panel):
+class OptimizationPanel(StudyPanel):
     title = "Optimization"
     intro = ("Finds the isolator stiffness, orientation and/or location that minimise the objective while meeting "
              "every limit (Limits and objective page): differential evolution, then an SLSQP polish with the "
@@ -251,15 +250,7 @@ class OptimizationPanel(Panel):
         self.live: list[tuple[float, float, int]] = []
         self._run_project: Project | None = None
         self._run_results = None
-        self.runner = TaskRunner(self)
-        self.runner.progress.connect(self._progress)
-        self.runner.partial.connect(self._best_so_far)
-        self.runner.finished.connect(self._done)
-        self.runner.cancelled.connect(self._cancelled)
-        self.runner.failed.connect(self._failed)
-        self.runner.running_changed.connect(self._running)
-        self.run_button.clicked.connect(self.run)
-        self.stop_button.clicked.connect(self.stop)
+        self.connect_runner()
         self.apply_button.clicked.connect(self.apply_design)
         document.project_changed.connect(self.refresh_problem)
         self.refresh_problem()
@@ -308,21 +299,7 @@ class OptimizationPanel(Panel):
         return self.runner.start(lambda progress, cancel: optimize_project(
             project, progress=progress, cancel=cancel, on_best=progress.partial))
 
-    def stop(self):
-        self.runner.stop()
-
-    def shutdown(self):
-        self.runner.shutdown()
-
-    def _running(self, running):
-        self.run_button.setEnabled(not running)
-        self.stop_button.setEnabled(running)
-
-    def _progress(self, fraction, message):
-        self.progress.setValue(int(round(1000 * fraction)))
-        self.message.setText(message)
-
-    def _best_so_far(self, snapshot):
+    def _on_partial(self, snapshot):
         """A :class:`BestSoFar` of the running optimization: the Best design tab follows it."""
         if not isinstance(snapshot, BestSoFar) or self.result is not None:
             return
@@ -342,11 +319,11 @@ class OptimizationPanel(Panel):
             f"found by the {PHASES.get(b.phase, b.phase)} after {b.evaluations} designs, {b.elapsed_s:.3g} s. "
             f"{_CHANGED}")
 
-    def _done(self, result):
+    def _on_finished(self, result):
         self.progress.setValue(1000)
         self.show_result(result)
 
-    def _cancelled(self, partial):
+    def _on_cancelled(self, partial):
         if isinstance(partial, OptimizationResult):
             self.show_result(partial)
         else:
@@ -354,7 +331,7 @@ class OptimizationPanel(Panel):
             if self.best is not None:
                 self._summarise_best("stopped")
 
-    def _failed(self, message):
+    def _on_failed(self, message):
         self.error.show_problems([f"Optimization failed: {message}"])
         self.message.setText("Failed.")
         if self.best is not None:
