@@ -24,6 +24,8 @@ from ..core.errors import IsolabError
 from ..core.limits import LimitCheck, evaluate_limits
 from ..io.project import Project, ProjectError, load_project, parse_project, save_project
 from ..io.schema import ProjectModel
+from .plausibility import model_warnings, result_warnings
+from .units import DisplayUnits
 
 __all__ = ["ProjectDocument", "Results", "default_model", "set_in", "get_in", "DELETE", "compute_results"]
 
@@ -87,27 +89,48 @@ class Results:
     """Analysis of one project model (the one in :attr:`model`).
 
     ``analysis`` is None when the layout cannot be analysed; ``error`` says why.
-    ``frequencies_hz`` / ``transmissibility`` (F, P, 3, 3) cover the project's
-    ``analysis.frequency_range_hz`` on a grid that resolves every peak.
+    ``limits`` are the limit checks, ``warnings`` the implausible inputs and results
+    (:mod:`isolab.gui.plausibility`). ``frequencies_hz`` / ``transmissibility``
+    (F, P, 3, 3) cover the project's ``analysis.frequency_range_hz`` on a grid that
+    resolves every peak; they are computed on first use (only the Transmissibility
+    page needs them).
     """
 
     model: ProjectModel
     analysis: AnalysisResult | None = None
     error: str | None = None
     limits: list = field(default_factory=list)
-    frequencies_hz: np.ndarray | None = None
-    transmissibility: np.ndarray | None = None
+    warnings: list = field(default_factory=list)
     elapsed_s: float = 0.0
+    _cache: dict = field(default_factory=dict, compare=False, repr=False)
 
     @property
     def ok(self) -> bool:
         return self.analysis is not None
+
+    def _curves(self):
+        if "t" not in self._cache:
+            if self.analysis is None:
+                self._cache["t"] = (None, None)
+            else:
+                self._cache["t"] = self.analysis.transmissibility(
+                    range_hz=tuple(self.model.analysis.frequency_range_hz))
+        return self._cache["t"]
+
+    @property
+    def frequencies_hz(self) -> np.ndarray | None:
+        return self._curves()[0]
+
+    @property
+    def transmissibility(self) -> np.ndarray | None:
+        return self._curves()[1]
 
 
 def compute_results(project: Project) -> Results:
     """Run :func:`isolab.core.analyze` and the limit checks for ``project``."""
     t0 = time.perf_counter()
     model = project.model
+    warnings = model_warnings(model)
     try:
         system = project.system()
         result = analyze(system, project.harmonic(), project.random())
@@ -115,10 +138,10 @@ def compute_results(project: Project) -> Results:
             project.limits(), result.modal, result.static, result.harmonic, result.random,
             result.point_names, [iso.name for iso in system.isolators],
         )
-        f, t = result.transmissibility(range_hz=tuple(model.analysis.frequency_range_hz))
     except (IsolabError, np.linalg.LinAlgError) as exc:
-        return Results(model, None, str(exc), elapsed_s=time.perf_counter() - t0)
-    return Results(model, result, None, checks, f, t, time.perf_counter() - t0)
+        return Results(model, None, str(exc), warnings=warnings, elapsed_s=time.perf_counter() - t0)
+    warnings += result_warnings(model, result)
+    return Results(model, result, None, checks, warnings, time.perf_counter() - t0)
 
 
 class _ModelCommand(QUndoCommand):
@@ -143,30 +166,40 @@ class ProjectDocument(QObject):
     Signals
     -------
     project_changed : the model changed (edit, undo/redo, new, open)
+    project_replaced : a new or opened project replaced the old one (studies are gone)
     results_ready : :attr:`results` now belong to the current model
     dirty_changed(bool) : unsaved changes appeared or disappeared
     path_changed : the file name changed (open, save as, new)
     display_mode_changed(int) : the mode shape to show in the layout view (-1 = none)
-    studies_changed : a Monte Carlo or optimization result was stored (:meth:`set_study`)
+    studies_changed : a Monte Carlo or optimization result was stored or cleared
+    rejected_changed : a typed value was rejected, or a rejected one was corrected
+    units_changed : the display units changed (:attr:`units`)
     """
 
     project_changed = Signal()
+    project_replaced = Signal()
     results_ready = Signal()
     dirty_changed = Signal(bool)
     path_changed = Signal()
     display_mode_changed = Signal(int)
     studies_changed = Signal()
+    rejected_changed = Signal()
+    units_changed = Signal()
 
-    def __init__(self, parent=None, debounce_ms: int = 200):
+    def __init__(self, parent=None, debounce_ms: int = 0):
         super().__init__(parent)
         self.undo_stack = QUndoStack(self)
         self._project = Project(default_model(), None)
         self._path: Path | None = None
+        self._copied_from: Path | None = None
         self._results: Results | None = None
         self._dirty = False
         self._display_mode = -1
         self._studies: dict = {}
+        self._rejected: dict[str, str] = {}
+        self._units = DisplayUnits()
         self._snapshot = None
+        # edits within one pass of the event loop are analysed once (0 ms: at the next pass)
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
         self._timer.setInterval(debounce_ms)
@@ -186,6 +219,11 @@ class ProjectDocument(QObject):
     @property
     def path(self) -> Path | None:
         return self._path
+
+    @property
+    def copied_from(self) -> Path | None:
+        """The file an untitled copy was opened from (a bundled example), else None."""
+        return self._copied_from
 
     @property
     def dirty(self) -> bool:
@@ -213,6 +251,18 @@ class ProjectDocument(QObject):
             self._display_mode = index
             self.display_mode_changed.emit(index)
 
+    # -- display units -----------------------------------------------------------------------
+    @property
+    def units(self) -> DisplayUnits:
+        return self._units
+
+    def set_units(self, key: str) -> None:
+        """Show lengths, stiffness, forces and masses in another system (files keep theirs)."""
+        if key != self._units.key:
+            self._units = DisplayUnits(key)
+            self.units_changed.emit()
+
+    # -- studies -----------------------------------------------------------------------------
     def set_study(self, name: str, result, model: ProjectModel) -> None:
         """Keep the latest ``"montecarlo"`` / ``"optimization"`` result and the model it ran on."""
         self._studies[name] = (model, result)
@@ -221,9 +271,34 @@ class ProjectDocument(QObject):
     def study(self, name: str, current_only: bool = False):
         """The latest result of a study (None if none, or if ``current_only`` and the model changed)."""
         model, result = self._studies.get(name, (None, None))
-        if current_only and model is not self.model:
+        if current_only and not self.study_current(name):
             return None
         return result
+
+    def study_model(self, name: str) -> ProjectModel | None:
+        """The model the latest result of a study ran on."""
+        return self._studies.get(name, (None, None))[0]
+
+    def study_current(self, name: str) -> bool:
+        """True while the project is the design the study ran on (an undo back to it counts)."""
+        model = self.study_model(name)
+        return model is not None and (model is self.model or model == self.model)
+
+    # -- rejected inputs ----------------------------------------------------------------------
+    @property
+    def rejected(self) -> dict[str, str]:
+        """``{input: message}`` of typed values that were rejected and are still shown."""
+        return dict(self._rejected)
+
+    def set_rejected(self, key: str, message: str | None) -> None:
+        """Record (``message``) or clear (None) a rejected value of the input ``key``."""
+        if message:
+            if self._rejected.get(key) != message:
+                self._rejected[key] = message
+                self.rejected_changed.emit()
+        elif key in self._rejected:
+            del self._rejected[key]
+            self.rejected_changed.emit()
 
     def snapshot(self) -> dict:
         """The project as a plain mapping (file keys), cached per model: read it, never change it."""
@@ -272,15 +347,20 @@ class ProjectDocument(QObject):
             self.dirty_changed.emit(dirty)
 
     # -- files -----------------------------------------------------------------------------
-    def _replace(self, project: Project, path: Path | None) -> None:
+    def _replace(self, project: Project, path: Path | None, copied_from: Path | None = None) -> None:
         self._timer.stop()
         self.undo_stack.clear()
         self.undo_stack.setClean()
         self._project = project
         self._path = path
+        self._copied_from = copied_from
         self._studies = {}
+        self._rejected = {}
         self._update_dirty()
         self.set_display_mode(-1)
+        self.project_replaced.emit()
+        self.studies_changed.emit()
+        self.rejected_changed.emit()
         self.path_changed.emit()
         self.project_changed.emit()
         self.recompute_now()
@@ -288,11 +368,18 @@ class ProjectDocument(QObject):
     def new(self, model: ProjectModel | None = None) -> None:
         self._replace(Project(model or default_model(), None), None)
 
-    def load(self, path) -> None:
-        """Open a project file; raises :class:`ProjectError` and changes nothing if it is invalid."""
-        path = Path(path)
+    def load(self, path, *, as_copy: bool = False) -> None:
+        """Open a project file; raises :class:`ProjectError` and changes nothing if it is invalid.
+
+        ``as_copy``: open it as an untitled copy (bundled examples): Save asks for a
+        new file name, so the original is never overwritten.
+        """
+        path = Path(path).resolve()
         project = load_project(path)
-        self._replace(project, path.resolve())
+        if as_copy:
+            self._replace(Project(project.model, None), None, copied_from=path)
+        else:
+            self._replace(project, path)
 
     def save(self, path=None) -> Path:
         """Save (atomically) to ``path`` or the current file; the document becomes clean."""
@@ -302,6 +389,7 @@ class ProjectDocument(QObject):
         save_project(self.model, target)
         changed = self._path != target.resolve()
         self._path = target.resolve()
+        self._copied_from = None
         self._project = Project(self.model, self._path)
         self.undo_stack.setClean()
         self._update_dirty()
@@ -314,7 +402,7 @@ class ProjectDocument(QObject):
         self._timer.start()
 
     def recompute_now(self) -> Results:
-        """Analyse the current model now (normally the debounce timer does this)."""
+        """Analyse the current model now (normally the zero-delay timer does this)."""
         self._timer.stop()
         self._results = compute_results(self._project)
         self.results_ready.emit()

@@ -1,10 +1,14 @@
-"""The layout view: body outline, isolators with their axes and points of interest in
-three orthographic projections (front x–y, side z–y, top x–z), and the animated mode
-shape chosen through :meth:`ProjectDocument.set_display_mode`.
+"""The layout dock: the body, isolators with their own axes, points of interest and the
+optimizer's location regions, in a rotatable 3-D view (:mod:`isolab.gui.view3d`, where
+OpenGL is available) and in the report's three orthographic views, with the animated
+mode shape chosen through :meth:`ProjectDocument.set_display_mode`.
 
-Lengths are mm, relative to the CG (the global origin). The outline is the box of
-``body.dimensions_mm`` centred at ``body.box_center_mm``, or, without dimensions, the
-box around the isolators and points.
+The 2-D views are those of the PDF report (:data:`isolab.report.layout.VIEWS`, third-angle
+projection): the top view (from +y, z pointing down towards the front view) above the
+front view (from +z: x right, y up), the right-side view (from +x, z pointing left
+towards the front view) beside it. Lengths are mm, relative to the CG (the global origin).
+The outline is the box of ``body.dimensions_mm`` centred at ``body.box_center_mm``, or,
+without dimensions, the box around the isolators and points.
 """
 
 from __future__ import annotations
@@ -13,19 +17,23 @@ import math
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import Qt, QTimer
-from PySide6.QtWidgets import QCheckBox, QComboBox, QGridLayout, QHBoxLayout, QLabel, QVBoxLayout, QWidget
+from PySide6.QtCore import QObject, Qt, QTimer, Signal
+from PySide6.QtWidgets import QCheckBox, QComboBox, QGridLayout, QHBoxLayout, QLabel, QTabWidget, QVBoxLayout, QWidget
 
 from ..core.assembly import rotation_matrix
 from ..core.modal import DOF_NAMES
+from ..core.units import MM_PER_M
+from ..report.layout import VIEWS, design_space_mm
 from .document import ProjectDocument
+from .plots import AXIS_COLORS
 
-__all__ = ["LayoutView", "body_box", "box_edges", "PROJECTIONS", "mode_displacement_mm"]
+__all__ = ["LayoutPanel", "LayoutView", "ModeAnimation", "Geometry", "body_box", "box_corners", "box_edges",
+           "mode_displacement_mm", "VIEW_ORDER"]
 
-#: (title, horizontal axis, vertical axis)
-PROJECTIONS = (("Front (x–y)", 0, 1), ("Side (z–y)", 2, 1), ("Top (x–z)", 0, 2))
-AXIS_PEN_COLORS = ("#d62728", "#2ca02c", "#1f77b4")  # p, q, r
-_NAMES = "xyz"
+#: the 2-D views in the grid: (view key, row, column); the legend takes the free cell
+VIEW_ORDER = (("top", 0, 0), ("front", 1, 0), ("side", 1, 1))
+REGION_COLOR = "#e07b00"
+MODE_COLOR = "#ff7f0e"
 
 
 def body_box(model):
@@ -46,7 +54,7 @@ def body_box(model):
 
 def box_corners(centre, half):
     signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
-    return centre + signs * half
+    return np.asarray(centre, dtype=float) + signs * np.asarray(half, dtype=float)
 
 
 def box_edges():
@@ -59,26 +67,214 @@ def box_edges():
     return edges
 
 
+_EDGES = np.array(box_edges()).reshape(-1)
+
+
 def mode_displacement_mm(shape, points_mm):
     """Displacement u = x + θ × P [mm, arbitrary scale] of points (N, 3) [mm] for a mode (6,)."""
     shape = np.asarray(shape, dtype=float)
-    return shape[:3] * 1e3 + np.cross(shape[3:], np.asarray(points_mm, dtype=float))
+    return shape[:3] * MM_PER_M + np.cross(shape[3:], np.asarray(points_mm, dtype=float))
+
+
+class Geometry:
+    """What the views draw, from one project model [mm]: box corners (8, 3), isolator
+    positions (n, 3) and own-axis directions (n, 3, 3; row a = axis a in global),
+    points (m, 3), location regions [(lo, hi)] and candidate points (K, 3)."""
+
+    def __init__(self, model):
+        centre, half = body_box(model)
+        self.corners = box_corners(centre, half)
+        self.from_dimensions = model.body.dimensions_mm is not None
+        self.isolators = np.array([i.position_mm for i in model.isolators], dtype=float).reshape(-1, 3)
+        orient = np.radians(np.array([i.orientation_deg for i in model.isolators], dtype=float).reshape(-1, 3))
+        self.axes = rotation_matrix(orient) if len(orient) else np.zeros((0, 3, 3))
+        self.points = np.array([p.position_mm for p in model.points], dtype=float).reshape(-1, 3)
+        self.isolator_names = [i.name for i in model.isolators]
+        self.point_names = [p.name for p in model.points]
+        from ..io.project import Project
+
+        self.regions, self.candidates = design_space_mm(Project(model, None))
+        self.size = float(np.max(np.ptp(self.corners, axis=0)))
+
+    def every(self):
+        extra = [np.vstack(r) for r in self.regions] + [self.candidates]
+        return np.vstack([self.corners, self.isolators, self.points, np.zeros((1, 3))] + extra)
+
+
+class ModeAnimation(QObject):
+    """The phase of the animated mode shape, shared by the 3-D and the 2-D views."""
+
+    changed = Signal()
+
+    def __init__(self, parent=None, interval_ms=50, steps=30):
+        super().__init__(parent)
+        self.phase = math.pi / 2
+        self.amplitude = 0.12  # largest mode displacement, fraction of the largest box side
+        self.steps = steps
+        self.timer = QTimer(self)
+        self.timer.setInterval(interval_ms)
+        self.timer.timeout.connect(lambda: self.set_phase(self.phase + 2 * math.pi / self.steps))
+
+    def set_phase(self, phase: float):
+        self.phase = phase % (2 * math.pi)
+        self.changed.emit()
+
+    def scale(self, shape, geometry: Geometry) -> float:
+        """The factor that makes the largest displacement of the box and isolators ``amplitude`` × box size."""
+        u = mode_displacement_mm(shape, np.vstack([geometry.corners, geometry.isolators]))
+        peak = float(np.max(np.linalg.norm(u, axis=1)))
+        return self.amplitude * geometry.size / peak if peak > 0 else 0.0
+
+
+class _View2D:
+    """The items of one orthographic view."""
+
+    def __init__(self, key, widget):
+        h, v, inv_h, inv_v, title = VIEWS[key]
+        self.key, self.h, self.v = key, h, v
+        self.widget = widget
+        p = widget.getPlotItem()
+        self.plot = p
+        p.setTitle(title, size="9pt")
+        p.setLabel("bottom", f"{'xyz'[h]} [mm]")
+        p.setLabel("left", f"{'xyz'[v]} [mm]")
+        p.setAspectLocked(True)
+        p.showGrid(x=True, y=True, alpha=0.15)
+        p.hideButtons()
+        p.invertX(inv_h)
+        p.invertY(inv_v)
+        self.outline = pg.PlotDataItem(pen=pg.mkPen("#555", width=1.5), connect="pairs")
+        self.regions = pg.PlotDataItem(pen=pg.mkPen(REGION_COLOR, width=1, style=Qt.PenStyle.DashLine),
+                                       connect="pairs")
+        self.candidates = pg.ScatterPlotItem(symbol="x", size=9, pen=pg.mkPen(REGION_COLOR, width=1.5))
+        self.deformed = pg.PlotDataItem(pen=pg.mkPen(MODE_COLOR, width=2, style=Qt.PenStyle.DashLine), connect="pairs")
+        self.axes = [pg.PlotDataItem(pen=pg.mkPen(c, width=2), connect="pairs") for c in AXIS_COLORS]
+        self.iso = pg.ScatterPlotItem(symbol="s", size=10, brush=pg.mkBrush("#444"), pen=pg.mkPen("k"))
+        self.moved = pg.ScatterPlotItem(symbol="s", size=8, brush=pg.mkBrush(MODE_COLOR), pen=None)
+        self.points = pg.ScatterPlotItem(symbol="star", size=14, brush=pg.mkBrush("#9467bd"), pen=pg.mkPen("#5b3f8c"))
+        self.cg = pg.ScatterPlotItem(symbol="+", size=14, brush=pg.mkBrush("k"), pen=pg.mkPen("k", width=2))
+        for item in (self.outline, self.regions, self.candidates, self.deformed, *self.axes, self.iso, self.moved,
+                     self.points, self.cg):
+            p.addItem(item)
+        self.labels: list[pg.TextItem] = []
+
+    def xy(self, pts):
+        pts = np.asarray(pts, dtype=float).reshape(-1, 3)
+        return pts[:, self.h], pts[:, self.v]
+
+    def set_labels(self, texts):
+        """``[(text, x, y, colour, anchor)]``, reusing the text items."""
+        while len(self.labels) < len(texts):
+            item = pg.TextItem("")
+            self.plot.addItem(item, ignoreBounds=True)
+            self.labels.append(item)
+        for item, (text, x, y, color, anchor) in zip(self.labels, texts):
+            item.setText(text, color=color)
+            item.setAnchor(anchor)
+            item.setPos(x, y)
+            item.show()
+        for item in self.labels[len(texts):]:
+            item.hide()
 
 
 class LayoutView(QWidget):
-    """See the module docstring. ``plots`` are the three projections' PlotItems."""
+    """The report's three orthographic views (see the module docstring), drawn from a :class:`Geometry`."""
 
-    def __init__(self, document: ProjectDocument, parent=None):
+    def __init__(self, parent=None):
         super().__init__(parent)
+        grid = QGridLayout(self)
+        grid.setContentsMargins(0, 0, 0, 0)
+        grid.setSpacing(2)
+        self.views: dict[str, _View2D] = {}
+        for key, row, col in VIEW_ORDER:
+            w = pg.PlotWidget()
+            w.setMinimumSize(160, 150)
+            self.views[key] = _View2D(key, w)
+            grid.addWidget(w, row, col)
+        self.info = QLabel()
+        self.info.setWordWrap(True)
+        self.info.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
+        self.info.setStyleSheet("padding: 6px;")
+        self.info.setTextFormat(Qt.TextFormat.RichText)
+        grid.addWidget(self.info, 0, 1)
+
+    @property
+    def deformed(self):
+        return {k: v.deformed for k, v in self.views.items()}
+
+    @property
+    def iso_items(self):
+        return {k: v.iso for k, v in self.views.items()}
+
+    def draw(self, g: Geometry, names_for_cg="CG"):
+        axis_len = 0.12 * g.size
+        seg = g.corners[_EDGES]
+        rseg = np.vstack([box_corners((lo + hi) / 2, np.maximum((hi - lo) / 2, 1e-3 * g.size))[_EDGES]
+                          for lo, hi in g.regions]) if g.regions else np.zeros((0, 3))
+        for view in self.views.values():
+            h, v = view.h, view.v
+            view.outline.setData(*view.xy(seg))
+            view.outline.setPen(pg.mkPen("#555", width=1.5, style=Qt.PenStyle.SolidLine if g.from_dimensions
+                                         else Qt.PenStyle.DashLine))
+            view.regions.setData(*view.xy(rseg))
+            view.candidates.setData(*view.xy(g.candidates))
+            view.iso.setData(*view.xy(g.isolators))
+            view.points.setData(*view.xy(g.points))
+            view.cg.setData([0.0], [0.0])
+            for a in range(3):
+                # own axis a in global coordinates: row a of R (local = R @ global)
+                ends = np.stack([g.isolators, g.isolators + axis_len * g.axes[:, a, :]], axis=1).reshape(-1, 3)
+                view.axes[a].setData(*view.xy(ends))
+            # names of items that coincide in this projection share one label
+            groups: dict = {}
+            for name, pos, color in ([(n, p, "#222") for n, p in zip(g.isolator_names, g.isolators)]
+                                     + [(n, p, "#5b3f8c") for n, p in zip(g.point_names, g.points)]
+                                     + [(names_for_cg, (0.0, 0.0, 0.0), "#000")]):
+                key = (round(float(pos[h]), 3), round(float(pos[v]), 3), color)
+                groups.setdefault(key, []).append(name)
+            centre_h = 0.5 * (g.corners[:, h].min() + g.corners[:, h].max())
+            inv = view.plot.getViewBox().xInverted()
+            texts = []
+            for (x, y, color), names in groups.items():
+                # labels towards the outside of the box (mirrored in an inverted view)
+                left_half = (x <= centre_h) != inv
+                anchor = (-0.15, 1.1) if left_half else (1.15, 1.1)
+                if names == [names_for_cg]:
+                    anchor = (-0.2, -0.1)
+                texts.append((", ".join(names), x, y, color, anchor))
+            view.set_labels(texts)
+            every = g.every()
+            lo, hi = every.min(axis=0), every.max(axis=0)
+            pad = 0.18 * g.size
+            view.plot.setRange(xRange=(lo[h] - 1.4 * pad, hi[h] + 1.4 * pad), yRange=(lo[v] - pad, hi[v] + pad),
+                               padding=0)
+
+    def draw_mode(self, g: Geometry, moved_corners, moved_isolators):
+        for view in self.views.values():
+            if moved_corners is None:
+                view.deformed.setData([], [])
+                view.moved.setData([], [])
+            else:
+                view.deformed.setData(*view.xy(moved_corners[_EDGES]))
+                view.moved.setData(*view.xy(moved_isolators))
+
+
+class LayoutPanel(QWidget):
+    """The layout dock: mode picker, the 3-D view (or a note where OpenGL is missing) and the three views."""
+
+    def __init__(self, document: ProjectDocument, parent=None, *, opengl: bool | None = None):
+        super().__init__(parent)
+        from .view3d import View3D, opengl_available
+
         self.document = document
-        self.phase = math.pi / 2
-        self.amplitude = 0.12  # largest mode displacement, fraction of the largest box side
+        self.animation = ModeAnimation(self)
+        self.timer = self.animation.timer
         lay = QVBoxLayout(self)
         lay.setContentsMargins(2, 2, 2, 2)
         bar = QHBoxLayout()
         bar.addWidget(QLabel("Mode shape:"))
         self.mode_combo = QComboBox()
-        self.mode_combo.setMinimumWidth(150)
+        self.mode_combo.setMinimumWidth(140)
         self.mode_combo.activated.connect(self._combo_picked)
         bar.addWidget(self.mode_combo)
         self.animate_box = QCheckBox("Animate")
@@ -87,115 +283,62 @@ class LayoutView(QWidget):
         bar.addWidget(self.animate_box)
         bar.addStretch(1)
         lay.addLayout(bar)
-        grid = QGridLayout()
-        grid.setSpacing(2)
-        self.widgets, self.plots = [], []
-        for i, (title, h, v) in enumerate(PROJECTIONS):
-            w = pg.PlotWidget()
-            p = w.getPlotItem()
-            p.setTitle(title, size="9pt")
-            p.setLabel("bottom", f"{_NAMES[h]} [mm]")
-            p.setLabel("left", f"{_NAMES[v]} [mm]")
-            p.setAspectLocked(True)
-            p.showGrid(x=True, y=True, alpha=0.15)
-            p.hideButtons()
-            w.setMinimumSize(170, 160)
-            self.widgets.append(w)
-            self.plots.append(p)
-            grid.addWidget(w, i // 2, i % 2)
-        self.info = QLabel()
-        self.info.setWordWrap(True)
-        self.info.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
-        self.info.setStyleSheet("padding: 6px;")
-        self.info.setTextFormat(Qt.TextFormat.RichText)
-        grid.addWidget(self.info, 1, 1)
-        lay.addLayout(grid, 1)
-        # items per projection
-        self.outline, self.deformed, self.iso_items, self.iso_axes, self.point_items, self.cg_items = [], [], [], [], [], []
-        self.moved_isolators = []
-        self.labels: list[list] = [[] for _ in PROJECTIONS]
-        for p in self.plots:
-            o = pg.PlotDataItem(pen=pg.mkPen("#555", width=1.5), connect="pairs")
-            d = pg.PlotDataItem(pen=pg.mkPen("#ff7f0e", width=2, style=Qt.PenStyle.DashLine), connect="pairs")
-            axes = [pg.PlotDataItem(pen=pg.mkPen(c, width=2), connect="pairs") for c in AXIS_PEN_COLORS]
-            iso = pg.ScatterPlotItem(symbol="s", size=10, brush=pg.mkBrush("#444"), pen=pg.mkPen("k"))
-            moved = pg.ScatterPlotItem(symbol="s", size=8, brush=pg.mkBrush("#ff7f0e"), pen=None)
-            pts = pg.ScatterPlotItem(symbol="star", size=14, brush=pg.mkBrush("#9467bd"), pen=pg.mkPen("#5b3f8c"))
-            cg = pg.ScatterPlotItem(symbol="+", size=14, brush=pg.mkBrush("k"), pen=pg.mkPen("k", width=2))
-            for item in (o, d, *axes, iso, moved, pts, cg):
-                p.addItem(item)
-            self.outline.append(o)
-            self.deformed.append(d)
-            self.iso_axes.append(axes)
-            self.iso_items.append(iso)
-            self.moved_isolators.append(moved)
-            self.point_items.append(pts)
-            self.cg_items.append(cg)
-        self.timer = QTimer(self)
-        self.timer.setInterval(50)
-        self.timer.timeout.connect(self._tick)
+        self.tabs = QTabWidget()
+        self.opengl = opengl_available() if opengl is None else opengl
+        self.view3d = View3D() if self.opengl else None
+        if self.view3d is not None:
+            self.tabs.addTab(self.view3d, "3-D")
+        else:
+            note = QLabel("The 3-D view needs OpenGL, which this display does not offer; the three views show "
+                          "the same layout.")
+            note.setWordWrap(True)
+            note.setAlignment(Qt.AlignmentFlag.AlignCenter)
+            self.no_3d_note = note
+        self.views2d = LayoutView()
+        self.info = self.views2d.info
+        self.tabs.addTab(self.views2d, "Three views")
+        if self.view3d is None:
+            self.tabs.addTab(self.no_3d_note, "3-D (unavailable)")
+            self.tabs.setTabEnabled(1, False)
+        lay.addWidget(self.tabs, 1)
+        self.geometry_: Geometry | None = None
+        self.animation.changed.connect(self._draw_mode)
+        self.tabs.currentChanged.connect(lambda *_: self._draw_mode())
         document.project_changed.connect(self.redraw)
         document.results_ready.connect(self._results_changed)
         document.display_mode_changed.connect(self._mode_changed)
         self._results_changed()
         self.redraw()
 
-    # -- geometry ------------------------------------------------------------------------
-    def positions_mm(self):
-        """Positions [mm]: box corners (8, 3), isolators (n, 3), points (m, 3)."""
-        model = self.document.model
-        centre, half = body_box(model)
-        corners = box_corners(centre, half)
-        isolators = np.array([i.position_mm for i in model.isolators], dtype=float).reshape(-1, 3)
-        points = np.array([p.position_mm for p in model.points], dtype=float).reshape(-1, 3)
-        return corners, isolators, points
+    # compatibility with the single-view API
+    @property
+    def phase(self) -> float:
+        return self.animation.phase
 
+    @property
+    def amplitude(self) -> float:
+        return self.animation.amplitude
+
+    def set_phase(self, phase: float):
+        """Show the mode shape at ``sin(phase)`` of its amplitude."""
+        self.animation.set_phase(phase)
+
+    def mode_scale(self, shape, corners, isolators):
+        g = self.geometry_
+        return self.animation.scale(shape, g)
+
+    def positions_mm(self):
+        g = self.geometry_
+        return g.corners, g.isolators, g.points
+
+    # -- geometry ------------------------------------------------------------------------
     def redraw(self):
-        model = self.document.model
-        corners, isolators, points = self.positions_mm()
-        edges = box_edges()
-        size = float(np.max(np.ptp(corners, axis=0)))
-        axis_len = 0.12 * size
-        orient = np.radians(np.array([i.orientation_deg for i in model.isolators], dtype=float).reshape(-1, 3))
-        rot = rotation_matrix(orient) if len(orient) else np.zeros((0, 3, 3))
-        for k, (title, h, v) in enumerate(PROJECTIONS):
-            seg = corners[np.array(edges).reshape(-1)]
-            self.outline[k].setData(seg[:, h], seg[:, v])
-            self.iso_items[k].setData(isolators[:, h], isolators[:, v])
-            self.point_items[k].setData(points[:, h], points[:, v]) if len(points) else self.point_items[k].setData([], [])
-            self.cg_items[k].setData([0.0], [0.0])
-            for a in range(3):
-                # own axis a in global coordinates: row a of R (local = R @ global)
-                ends = []
-                for n in range(len(isolators)):
-                    ends += [isolators[n], isolators[n] + axis_len * rot[n, a, :]]
-                ends = np.array(ends).reshape(-1, 3)
-                self.iso_axes[k][a].setData(ends[:, h], ends[:, v]) if len(ends) else self.iso_axes[k][a].setData([], [])
-            for item in self.labels[k]:
-                self.plots[k].removeItem(item)
-            self.labels[k] = []
-            # names of items that coincide in this projection share one label
-            groups: dict = {}
-            for name, pos, color in ([(i.name, i.position_mm, "#222") for i in model.isolators]
-                                     + [(p.name, p.position_mm, "#5b3f8c") for p in model.points]
-                                     + [("CG", (0.0, 0.0, 0.0), "#000")]):
-                key = (round(pos[h], 3), round(pos[v], 3), color)
-                groups.setdefault(key, []).append(name)
-            centre_h = 0.5 * (corners[:, h].min() + corners[:, h].max())
-            for (x, y, color), names in groups.items():
-                # labels right of items in the left half, left of those in the right half
-                anchor = (-0.15, 1.1) if x <= centre_h else (1.15, 1.1)
-                if names == ["CG"]:
-                    anchor = (-0.2, -0.1)  # below right, clear of the isolators' labels
-                t = pg.TextItem(", ".join(names), color=color, anchor=anchor)
-                t.setPos(x, y)
-                self.plots[k].addItem(t)
-                self.labels[k].append(t)
-            every = np.vstack([corners, isolators, points, np.zeros((1, 3))])
-            lo, hi = every.min(axis=0), every.max(axis=0)
-            pad = 0.18 * size
-            self.plots[k].setRange(xRange=(lo[h] - pad, hi[h] + 1.4 * pad), yRange=(lo[v] - pad, hi[v] + pad),
-                                   padding=0)
+        self.geometry_ = Geometry(self.document.model)
+        res = self.document.results
+        cg = res.analysis.point_names[0] if res is not None and res.ok else "CG"
+        self.views2d.draw(self.geometry_, cg)
+        if self.view3d is not None:
+            self.view3d.draw(self.geometry_)
         self._draw_mode()
 
     # -- mode shapes -----------------------------------------------------------------------
@@ -220,7 +363,7 @@ class LayoutView(QWidget):
         idx = self.mode_combo.findData(mode)
         if idx >= 0:
             self.mode_combo.setCurrentIndex(idx)
-        self.phase = math.pi / 2
+        self.animation.phase = math.pi / 2
         self._draw_mode()
         self._update_timer()
 
@@ -228,7 +371,7 @@ class LayoutView(QWidget):
         """(mode index, frequency [Hz], shape (6,), kinetic-energy fractions (6,)) or None."""
         mode = self.document.display_mode
         res = self.document.results
-        if mode < 0 or res is None or not res.ok:
+        if mode < 0 or res is None or not res.ok or res.model is not self.document.model:
             return None
         modal = res.analysis.modal
         return mode, float(modal.frequencies_hz[mode]), modal.shapes[:, mode], modal.kinetic_energy_fraction[mode]
@@ -248,37 +391,27 @@ class LayoutView(QWidget):
         super().hideEvent(event)
         self.timer.stop()
 
-    def _tick(self):
-        self.set_phase(self.phase + 2 * math.pi / 30)
-
-    def set_phase(self, phase: float):
-        """Show the mode shape at ``sin(phase)`` of its amplitude."""
-        self.phase = phase % (2 * math.pi)
-        self._draw_mode()
-
-    def mode_scale(self, shape, corners, isolators):
-        u = mode_displacement_mm(shape, np.vstack([corners, isolators]))
-        peak = float(np.max(np.linalg.norm(u, axis=1)))
-        size = float(np.max(np.ptp(corners, axis=0)))
-        return self.amplitude * size / peak if peak > 0 else 0.0
-
     def _draw_mode(self):
+        g = self.geometry_
+        if g is None:
+            return
         current = self.current_shape()
-        corners, isolators, _ = self.positions_mm()
+        showing_3d = self.view3d is not None and self.tabs.currentWidget() is self.view3d
         if current is None:
-            for k in range(len(PROJECTIONS)):
-                self.deformed[k].setData([], [])
-                self.moved_isolators[k].setData([], [])
+            self.views2d.draw_mode(g, None, None)
+            if self.view3d is not None:
+                self.view3d.draw_mode(g, None, None)
             self.info.setText(self._legend_html())
             return
         mode, freq, shape, energy = current
-        s = self.mode_scale(shape, corners, isolators) * math.sin(self.phase)
-        moved_c = corners + s * mode_displacement_mm(shape, corners)
-        moved_i = isolators + s * mode_displacement_mm(shape, isolators)
-        seg = moved_c[np.array(box_edges()).reshape(-1)]
-        for k, (title, h, v) in enumerate(PROJECTIONS):
-            self.deformed[k].setData(seg[:, h], seg[:, v])
-            self.moved_isolators[k].setData(moved_i[:, h], moved_i[:, v])
+        s = self.animation.scale(shape, g) * math.sin(self.animation.phase)
+        moved_c = g.corners + s * mode_displacement_mm(shape, g.corners)
+        moved_i = g.isolators + s * mode_displacement_mm(shape, g.isolators)
+        # only the view in front is animated (the other catches up when it is shown)
+        if showing_3d:
+            self.view3d.draw_mode(g, moved_c, moved_i)
+        else:
+            self.views2d.draw_mode(g, moved_c, moved_i)
         rows = "".join(
             f"<tr><td>{name}</td><td align='right'>{100 * e:.1f} %</td></tr>" for name, e in zip(DOF_NAMES, energy)
         )
@@ -289,9 +422,11 @@ class LayoutView(QWidget):
 
     @staticmethod
     def _legend_html(short=False):
-        axes = ("<span style='color:#d62728'>■ p</span> <span style='color:#2ca02c'>■ q</span> "
-                "<span style='color:#1f77b4'>■ r</span> isolator axes")
+        c = AXIS_COLORS
+        axes = (f"<span style='color:{c[0]}'>■ p</span> <span style='color:{c[1]}'>■ q</span> "
+                f"<span style='color:{c[2]}'>■ r</span> isolator axes")
         if short:
-            return f"<small>{axes}; <span style='color:#ff7f0e'>dashed</span>: mode shape</small>"
+            return f"<small>{axes}; <span style='color:{MODE_COLOR}'>dashed</span>: mode shape</small>"
         return (f"<b>Layout</b> (mm, from the CG)<br>■ isolator &nbsp; ★ point of interest &nbsp; + CG<br>{axes}"
+                f"<br><span style='color:{REGION_COLOR}'>- - location region, × candidate</span>"
                 "<br><br>Pick a mode shape above or in Results ▸ Modal to animate it.")

@@ -1,16 +1,21 @@
 """The Monte Carlo panel: tolerance settings, Run / Stop, live progress and the scatter.
 
 The engine is :func:`isolab.core.montecarlo.run_montecarlo`; it runs on a worker
-thread (:class:`~isolab.gui.workers.TaskRunner`). A large run first computes a
-preview of a tenth of the samples (the same first samples, the deviates are
-reproducible per index), shown while the rest runs; Stop keeps what was completed.
+thread (:class:`~isolab.gui.workers.TaskRunner`), and so does everything that scales
+with the number of samples: the worker returns a :class:`MonteCarloView` — the result
+with its report tables, the density of each natural frequency and a decimated set of
+dots — so that drawing a 100 000-sample run costs the window a few milliseconds (a
+scatter of every sample would freeze it for seconds). Stop keeps what was completed
+(``"19456 of 300000 samples"``). A result belongs to the design it ran on: it is
+cleared by File ▸ New / Open and marked when the project has changed since.
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, field
 
 import numpy as np
+import pyqtgraph as pg
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (
     QComboBox,
@@ -24,49 +29,35 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from ..core.errors import IsolabError
+from ..core.errors import Cancelled, IsolabError
 from ..core.montecarlo import QUANTITY_DISPLAY, MonteCarloResult, MonteCarloSettings, run_montecarlo
 from ..io.schema import MonteCarloModel
+from ..report.montecarlo_tables import entry_labels, limits_probability_table, montecarlo_tables
+from .messages import NONNEGATIVE, Check
 from .study_panel import StudyPanel
-from .widgets import ChoiceField, CopyTable, ErrorLabel, IntField, NumberField, PlotView, fmt_num, form
+from .widgets import ChoiceField, CopyTable, ErrorLabel, IntField, NoteLabel, NumberField, PlotView, fmt_num, form
 
-__all__ = ["MonteCarloPanel", "settings_from_project", "quantity_choices"]
+__all__ = ["MonteCarloPanel", "MonteCarloView", "prepare_view", "settings_from_project", "quantity_choices",
+           "KEEP_SAMPLES_MAX", "DOTS_PER_MODE"]
 
 AXES = ("x", "y", "z")
 #: per-sample key -> (label, display unit, SI -> display scale)
 _DISPLAY = QUANTITY_DISPLAY
-#: the per-tone quantities: too many entries for the statistics table and the histogram
+#: the per-tone quantities: too many entries for the statistics choices and the histogram
 #: choices (the sums over tones are listed; the reports and the JSON have every tone)
 _PER_TONE = ("harmonic_acceleration_g", "harmonic_displacement_m", "harmonic_isolator_deflection_m")
-#: keep every sample's values (histograms) up to this many samples
+#: keep every sample's values (histograms of every quantity) up to this many samples
 KEEP_SAMPLES_MAX = 20000
-PREVIEW_MIN_SAMPLES = 200
+#: the frequency scatter shows at most this many dots per mode (the density shows all)
+DOTS_PER_MODE = 1500
+DENSITY_BINS = 48
+#: the schema's bound on montecarlo.samples
+SAMPLES_MAX = 10_000_000
 
 
 def settings_from_project(project) -> MonteCarloSettings:
     """The project's ``montecarlo`` section (defaults when absent) in SI."""
     return project.montecarlo_settings()
-
-
-def _labels(key, shape, result: MonteCarloResult):
-    """One label per entry of a quantity of ``shape`` (without the sample axis)."""
-    pts, isos = result.point_names, result.isolator_names
-    tones = [] if result.tone_frequencies_hz is None else [f"{f:g} Hz" for f in result.tone_frequencies_hz]
-    if key == "frequencies_hz":
-        return [((i,), f"f{i + 1}") for i in range(shape[0])]
-    if key == "static_deflection_m" or "isolator" in key and len(shape) == 2:  # (isolator, axis)
-        return [((i, a), f"{isos[i]} {AXES[a]}") for i in range(shape[0]) for a in range(3)]
-    if key == "harmonic_isolator_deflection_m":
-        return [((t, i, a), f"{isos[i]} {AXES[a]} @ {tones[t]}") for t in range(shape[0]) for i in range(shape[1])
-                for a in range(3)]
-    if key == "static_rotation_rad":
-        return [((a,), f"about {AXES[a]}") for a in range(3)]
-    if key == "isolation_performance_pct":
-        return [((p,), pts[p]) for p in range(shape[0])]
-    if key in ("harmonic_acceleration_g", "harmonic_displacement_m"):
-        return [((t, p, a), f"{pts[p]} {AXES[a]} @ {tones[t]}") for t in range(shape[0]) for p in range(shape[1])
-                for a in range(3)]
-    return [((p, a), f"{pts[p]} {AXES[a]}") for p in range(shape[0]) for a in range(3)]
 
 
 def quantity_choices(result: MonteCarloResult):
@@ -77,42 +68,125 @@ def quantity_choices(result: MonteCarloResult):
         if values is None or key in _PER_TONE:
             continue
         name, unit, _ = _DISPLAY[key]
-        for idx, lab in _labels(key, values.shape[1:], result):
-            out.append((f"{name} {lab} [{unit}]", key, idx))
+        shape = values.shape[1:]
+        for flat, lab in enumerate(entry_labels(result, key, shape)):
+            out.append((f"{name}, {lab} [{unit}]", key, np.unravel_index(flat, shape)))
     return out
+
+
+@dataclass
+class ModeDensity:
+    """One natural frequency over the samples: its density outline and a few dots."""
+
+    grid_hz: np.ndarray | None  # (B,) bin centres, or None without per-sample values
+    half_width: np.ndarray | None  # (B,) half-width of the violin at each bin (<= 0.4)
+    dots_x: np.ndarray
+    dots_hz: np.ndarray
+    p5: float
+    median: float
+    p95: float
+    minimum: float
+    maximum: float
+
+
+@dataclass
+class MonteCarloView:
+    """A Monte Carlo result with what its display needs, prepared on the worker thread."""
+
+    result: MonteCarloResult
+    tables: dict = field(default_factory=dict)
+    modes: list = field(default_factory=list)
+    choices: list = field(default_factory=list)
+    dots: int = 0
+
+
+def _mode_densities(result: MonteCarloResult) -> tuple[list, int]:
+    st = result.stats["frequencies_hz"]
+    per = result.per_sample.get("frequencies_hz")
+    values = None
+    if per is not None:
+        values = per[: result.samples][result.valid[: result.samples]]
+    modes, shown = [], 0
+    rng = np.random.default_rng(0)  # the jitter only spreads the dots sideways
+    for k in range(6):
+        stats = [float(np.asarray(getattr(st, name))[k]) for name in ("p5", "median", "p95", "minimum", "maximum")]
+        if values is None or values.shape[0] == 0:
+            modes.append(ModeDensity(None, None, np.zeros(0), np.zeros(0), *stats))
+            continue
+        v = values[:, k]
+        lo, hi = float(v.min()), float(v.max())
+        if hi <= lo:
+            hi = lo + max(abs(lo), 1.0) * 1e-6
+        counts, edges = np.histogram(v, bins=DENSITY_BINS, range=(lo, hi))
+        centres = 0.5 * (edges[1:] + edges[:-1])
+        width = 0.4 * counts / max(int(counts.max()), 1)
+        dots = v[:DOTS_PER_MODE]  # the first samples: deterministic, and a fair sample
+        bin_of = np.clip(np.searchsorted(edges, dots, side="right") - 1, 0, DENSITY_BINS - 1)
+        x = (k + 1) + rng.uniform(-1.0, 1.0, dots.size) * width[bin_of]
+        shown += dots.size
+        modes.append(ModeDensity(np.concatenate([[lo], centres, [hi]]), np.concatenate([[0.0], width, [0.0]]),
+                                 x, dots, *stats))
+    return modes, shown
+
+
+def prepare_view(result: MonteCarloResult) -> MonteCarloView:
+    """Everything the panel draws from ``result`` (run this on the worker thread)."""
+    tables = {t.key: t for t in montecarlo_tables(result)}
+    modes, dots = _mode_densities(result)
+    return MonteCarloView(result, tables, modes, quantity_choices(result), dots)
 
 
 class MonteCarloPanel(StudyPanel):
     title = "Monte Carlo"
+    study_name = "montecarlo"
     intro = ("Scatter of the results when each isolator's stiffness, loss factor, position and angles, and the "
              "points' positions, deviate independently within the tolerances (uniform, or normal with the bound as "
              "3σ). Seeded and reproducible; the nominal design is marked in black.")
 
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
-        d = MonteCarloModel()
+        self._build_settings()
+        self._build_run_bar()
+        self._build_results()
+        self.result: MonteCarloResult | None = None
+        self.view: MonteCarloView | None = None
+        self._run_model = None
+        self.connect_runner()
+        self.hist_quantity.currentIndexChanged.connect(lambda *_: self.draw_histogram())
+        self.stats_quantity.currentIndexChanged.connect(lambda *_: self.fill_stats())
+        for c in (self.env_point, self.env_axis, self.env_quantity):
+            c.currentIndexChanged.connect(lambda *_: self.draw_envelope())
+
+    # -- construction ---------------------------------------------------------------------
+    def _build_settings(self):
+        d, doc = MonteCarloModel(), self.document
         box = QGroupBox("Settings (saved in the project)")
         row = QHBoxLayout(box)
         left, right = form(), form()
         path = ("montecarlo",)
-        self.samples = IntField(document, path + ("samples",), "", default=d.samples, text="Edit Monte Carlo samples")
-        self.seed = IntField(document, path + ("seed",), "", default=d.seed, text="Edit Monte Carlo seed")
-        self.distribution = ChoiceField(document, path + ("distribution",),
+        self.samples = IntField(doc, path + ("samples",), "", default=d.samples, label="Monte Carlo samples",
+                                check=Check(lo=1, hi=SAMPLES_MAX, whole=True), text="Edit Monte Carlo samples")
+        self.seed = IntField(doc, path + ("seed",), "", default=d.seed, label="Seed", check=NONNEGATIVE,
+                             text="Edit Monte Carlo seed")
+        self.distribution = ChoiceField(doc, path + ("distribution",),
                                         [("uniform", "uniform within ± bound"), ("normal", "normal, bound = 3σ")],
                                         default=d.distribution, text="Edit Monte Carlo distribution")
         left.addRow("Samples", self.samples)
         left.addRow("Seed", self.seed)
         left.addRow("Distribution", self.distribution)
-        self.point_mm = NumberField(document, path + ("point_mm",), "mm", default=d.point_mm,
-                                    text="Edit point tolerance")
+        self.point_mm = NumberField(doc, path + ("point_mm",), kind="length", default=d.point_mm,
+                                    label="Point position tolerance", check=NONNEGATIVE, text="Edit point tolerance")
         left.addRow("Point position ±", self.point_mm)
-        self.stiffness_pct = NumberField(document, path + ("stiffness_pct",), "%", default=d.stiffness_pct,
-                                         text="Edit stiffness tolerance")
-        self.loss_pct = NumberField(document, path + ("loss_factor_pct",), "%", default=d.loss_factor_pct,
-                                    text="Edit loss factor tolerance")
-        self.position_mm = NumberField(document, path + ("position_mm",), "mm", default=d.position_mm,
+        pct = Check(lo=0.0, hi=100.0, hi_strict=True)
+        self.stiffness_pct = NumberField(doc, path + ("stiffness_pct",), "%", default=d.stiffness_pct,
+                                         label="Stiffness tolerance", check=pct, text="Edit stiffness tolerance")
+        self.loss_pct = NumberField(doc, path + ("loss_factor_pct",), "%", default=d.loss_factor_pct,
+                                    label="Loss factor tolerance", check=pct, text="Edit loss factor tolerance")
+        self.position_mm = NumberField(doc, path + ("position_mm",), kind="length", default=d.position_mm,
+                                       label="Isolator position tolerance", check=NONNEGATIVE,
                                        text="Edit isolator position tolerance")
-        self.orientation_deg = NumberField(document, path + ("orientation_deg",), "deg", default=d.orientation_deg,
+        self.orientation_deg = NumberField(doc, path + ("orientation_deg",), "deg", default=d.orientation_deg,
+                                           label="Isolator angle tolerance", check=NONNEGATIVE,
                                            text="Edit isolator angle tolerance")
         right.addRow("Stiffness ±", self.stiffness_pct)
         right.addRow("Loss factor ±", self.loss_pct)
@@ -121,10 +195,11 @@ class MonteCarloPanel(StudyPanel):
         row.addLayout(left, 1)
         row.addLayout(right, 1)
         self.add(box)
+
+    def _build_run_bar(self):
         run = QHBoxLayout()
         self.run_button = QPushButton("Run Monte Carlo")
-        self.run_button.setShortcut("Ctrl+M")
-        self.run_button.setToolTip("Run with the settings above (Ctrl+M)")
+        self.run_button.setToolTip("Run with the settings above (Analysis ▸ Run Monte Carlo, Ctrl+M)")
         self.stop_button = QPushButton("Stop")
         self.stop_button.setEnabled(False)
         self.progress = QProgressBar()
@@ -138,27 +213,47 @@ class MonteCarloPanel(StudyPanel):
         self.message = QLabel("Not run yet.")
         self.message.setWordWrap(True)
         self.add(self.message)
+        self.stale_note = self.add(NoteLabel())
         self.error = self.add(ErrorLabel())
-        # results
+
+    def _build_results(self):
         self.tabs = QTabWidget()
-        page = QWidget()
-        lay = QVBoxLayout(page)
         self.scatter = PlotView("Natural frequencies of every sample", "mode", "natural frequency [Hz]",
                                 legend_offset=(10, 10))
         self.scatter.plot.getAxis("bottom").setTicks([[(i + 1, f"f{i + 1}") for i in range(6)]])
-        lay.addWidget(self.scatter)
-        self.tabs.addTab(page, "Frequency scatter")
+        self.tabs.addTab(self.scatter, "Frequency scatter")
+        self.tabs.addTab(self._build_histogram_page(), "Histograms")
+        self.tabs.addTab(self._build_envelope_page(), "PSD envelopes")
+        page = QWidget()
+        lay = QVBoxLayout(page)
+        top = QHBoxLayout()
+        top.addWidget(QLabel("Quantity:"))
+        self.stats_quantity = QComboBox()
+        top.addWidget(self.stats_quantity, 1)
+        lay.addLayout(top)
+        self.stats_table = CopyTable()
+        lay.addWidget(self.stats_table, 1)
+        self.tabs.addTab(page, "Statistics")
+        self.limits_table = CopyTable()
+        self.tabs.addTab(self.limits_table, "Limits")
+        self.tabs.setMinimumHeight(380)
+        self.add(self.tabs, 1)
+        self._scatter_items = []
+
+    def _build_histogram_page(self) -> QWidget:
         page = QWidget()
         lay = QVBoxLayout(page)
         top = QHBoxLayout()
         top.addWidget(QLabel("Quantity:"))
         self.hist_quantity = QComboBox()
-        self.hist_quantity.setMinimumWidth(320)
+        self.hist_quantity.setMinimumWidth(260)
         top.addWidget(self.hist_quantity, 1)
         lay.addLayout(top)
         self.histogram = PlotView("Histogram", "value", "samples")
         lay.addWidget(self.histogram)
-        self.tabs.addTab(page, "Histograms")
+        return page
+
+    def _build_envelope_page(self) -> QWidget:
         page = QWidget()
         lay = QVBoxLayout(page)
         top = QHBoxLayout()
@@ -173,25 +268,13 @@ class MonteCarloPanel(StudyPanel):
         top.addWidget(QLabel("Quantity:"))
         self.env_quantity = QComboBox()
         self.env_quantity.addItem("acceleration PSD [g²/Hz]", "acceleration")
-        self.env_quantity.addItem("displacement PSD [mm²/Hz]", "displacement")
+        self.env_quantity.addItem("displacement PSD", "displacement")
         top.addWidget(self.env_quantity)
         top.addStretch(1)
         lay.addLayout(top)
         self.envelope = PlotView("Response PSD envelope", "frequency [Hz]", "PSD [g²/Hz]", log_x=True, log_y=True)
         lay.addWidget(self.envelope)
-        self.tabs.addTab(page, "PSD envelopes")
-        self.stats_table = CopyTable()
-        self.tabs.addTab(self.stats_table, "Statistics")
-        self.limits_table = CopyTable()
-        self.tabs.addTab(self.limits_table, "Limits")
-        self.tabs.setMinimumHeight(420)
-        self.add(self.tabs, 1)
-        self.result: MonteCarloResult | None = None
-        self.connect_runner()
-        self.hist_quantity.currentIndexChanged.connect(lambda *_: self.draw_histogram())
-        for c in (self.env_point, self.env_axis, self.env_quantity):
-            c.currentIndexChanged.connect(lambda *_: self.draw_envelope())
-        self._run_model = None
+        return page
 
     # -- running --------------------------------------------------------------------------
     def run(self) -> int:
@@ -210,60 +293,69 @@ class MonteCarloPanel(StudyPanel):
         self.message.setText(f"Running {settings.samples} samples…")
 
         def task(progress, cancel):
-            n = settings.samples
-            start = 0.0
-            if n >= PREVIEW_MIN_SAMPLES:
-                k = max(n // 10, 20)
-                preview = run_montecarlo(system, replace(settings, samples=k), harmonic, random, limits,
-                                         keep_samples=keep, cancel=cancel, isolators=True,
-                                         progress=lambda f, m: progress(0.1 * f, f"preview: {m}"))
-                progress.partial(preview)
-                start = 0.1
-            return run_montecarlo(system, settings, harmonic, random, limits, keep_samples=keep, cancel=cancel,
-                                  isolators=True,
-                                  progress=lambda f, m: progress(start + (1 - start) * f, m))
+            try:
+                result = run_montecarlo(system, settings, harmonic, random, limits, keep_samples=keep,
+                                        cancel=cancel, isolators=True, progress=progress)
+            except Cancelled as exc:
+                raise Cancelled(str(exc), None if exc.partial is None else prepare_view(exc.partial)) from None
+            return prepare_view(result)
 
         return self.runner.start(task)
 
-    def _on_partial(self, preview):
-        self.show_result(preview, preview=True)
+    def _on_partial(self, partial):
+        if isinstance(partial, MonteCarloView):
+            self.show_view(partial, preview=True)
 
-    def _on_finished(self, result):
-        self._done(result, "complete")
+    def _on_finished(self, view):
+        self.progress.setValue(1000)
+        self._done(view)
 
-    def _done(self, result, how):
-        self.progress.setValue(1000 if how == "complete" else self.progress.value())
-        self.show_result(result)
-        self.document.set_study("montecarlo", result, self._run_model)
+    def _done(self, view):
+        self.show_view(view)
+        self.document.set_study(self.study_name, view.result, self._run_model)
+        self._show_stale()
 
     def _on_cancelled(self, partial):
         if partial is None:
             self.message.setText("Stopped before any sample was completed.")
             return
-        self._done(partial, "cancelled")
+        self._done(partial)
 
     def _on_failed(self, message):
         self.error.show_problems([f"Monte Carlo failed: {message}"])
         self.message.setText("Failed.")
 
+    def clear_study(self):
+        """Forget the shown result (a new or opened project)."""
+        self.result = self.view = None
+        self._run_model = None
+        self.progress.setValue(0)
+        self.message.setText("Not run yet.")
+        self.error.show_problems([])
+        self.scatter.clear()
+        self._clear_scatter_items()
+        self.histogram.clear()
+        self.envelope.clear()
+        self.hist_quantity.clear()
+        self.stats_quantity.clear()
+        self.stats_table.fill([], [])
+        self.limits_table.fill([], [])
+
     # -- display ----------------------------------------------------------------------------
     def show_result(self, result: MonteCarloResult, preview: bool = False):
-        self.result = result
+        """Show a result (prepares it here: the worker normally does this, see :func:`prepare_view`)."""
+        self.show_view(prepare_view(result), preview)
+
+    def show_view(self, view: MonteCarloView, preview: bool = False):
+        self.view = view
+        result = self.result = view.result
         state = "preview" if preview else ("complete" if result.complete else "stopped")
         invalid = f", {result.invalid_count} invalid (unstable or unphysical)" if result.invalid_count else ""
         self.message.setText(f"{state.capitalize()}: {result.samples} of {result.requested} samples in "
                              f"{result.elapsed_s:.2f} s{invalid}. Seed {result.settings.seed}, "
                              f"{result.settings.distribution} deviates.")
         self.draw_scatter()
-        choices = quantity_choices(result)
-        current = self.hist_quantity.currentText()
-        self.hist_quantity.blockSignals(True)
-        self.hist_quantity.clear()
-        for label, key, idx in choices:
-            self.hist_quantity.addItem(label, (key, idx))
-        i = self.hist_quantity.findText(current)
-        self.hist_quantity.setCurrentIndex(i if i >= 0 else 0)
-        self.hist_quantity.blockSignals(False)
+        self._refill(self.hist_quantity, [(label, (key, idx)) for label, key, idx in view.choices])
         self.draw_histogram()
         names = list(result.point_names)
         cur = self.env_point.currentText()
@@ -274,22 +366,58 @@ class MonteCarloPanel(StudyPanel):
             self.env_point.setCurrentText(cur)
         self.env_point.blockSignals(False)
         self.draw_envelope()
+        stats = [(t.title.removeprefix("Monte Carlo: "), key) for key, t in view.tables.items()
+                 if key.startswith("montecarlo_") and key not in ("montecarlo_limits",)
+                 and key.removeprefix("montecarlo_") not in _PER_TONE]
+        self._refill(self.stats_quantity, stats)
         self.fill_stats()
         self.fill_limits()
 
+    @staticmethod
+    def _refill(box: QComboBox, items):
+        current = box.currentText()
+        box.blockSignals(True)
+        box.clear()
+        for label, data in items:
+            box.addItem(label, data)
+        i = box.findText(current)
+        box.setCurrentIndex(i if i >= 0 else 0)
+        box.blockSignals(False)
+
+    def _clear_scatter_items(self):
+        for item in self._scatter_items:
+            self.scatter.plot.removeItem(item)
+        self._scatter_items = []
+
     def draw_scatter(self):
-        r = self.result
+        v = self.view
         self.scatter.clear()
-        if r is None:
+        self._clear_scatter_items()
+        if v is None:
             return
-        f = r.per_sample["frequencies_hz"][: r.samples][r.valid[: r.samples]]
-        rng = np.random.default_rng(0)  # jitter only spreads the dots sideways
-        x = (np.arange(1, 7)[None, :] + rng.uniform(-0.25, 0.25, f.shape)).ravel()
-        self.scatter.add_curve("samples", x, f.ravel(), color="#1f77b4", width=0, symbol="o")
-        self.scatter.curves["samples"].setSymbolSize(4)
+        r = v.result
+        plot = self.scatter.plot
+        for k, m in enumerate(v.modes):
+            x0 = k + 1
+            if m.grid_hz is not None:
+                left = pg.PlotDataItem(x0 - m.half_width, m.grid_hz, pen=pg.mkPen("#1f77b4", width=1))
+                right = pg.PlotDataItem(x0 + m.half_width, m.grid_hz, pen=pg.mkPen("#1f77b4", width=1))
+                fill = pg.FillBetweenItem(left, right, brush=pg.mkBrush(31, 119, 180, 60))
+                for item in (left, right, fill):
+                    plot.addItem(item)
+                    self._scatter_items.append(item)
+            bar = pg.PlotDataItem([x0, x0, x0 - 0.06, x0 + 0.06], [m.p5, m.p95, m.median, m.median],
+                                  pen=pg.mkPen("#0d3c66", width=2.5), connect="pairs")
+            whisker = pg.PlotDataItem([x0, x0], [m.minimum, m.maximum], pen=pg.mkPen("#0d3c66", width=1))
+            for item in (whisker, bar):
+                plot.addItem(item)
+                self._scatter_items.append(item)
+        x = np.concatenate([m.dots_x for m in v.modes])
+        y = np.concatenate([m.dots_hz for m in v.modes])
+        self.scatter.add_curve("samples", x, y, color="#1f77b4", width=0, symbol="o", size=3)
         self.scatter.curves["samples"].setPen(None)
         nominal = r.nominal.modal.frequencies_hz
-        self.scatter.add_curve("nominal", np.arange(1, 7), nominal, color="k", width=0, symbol="d")
+        self.scatter.add_curve("nominal", np.arange(1, 7), nominal, color="k", width=0, symbol="d", size=9)
         self.scatter.curves["nominal"].setPen(None)
         model = self._run_model
         if model is not None and model.optimization is not None:
@@ -297,6 +425,9 @@ class MonteCarloPanel(StudyPanel):
             for value, name in ((lim.stability_min_hz, "stability"), (lim.alignment_min_hz, "alignment")):
                 if value:
                     self.scatter.add_hline(value, f"{name} limit {value:g} Hz")
+        shown = "every sample" if v.dots >= 6 * int(r.valid[: r.samples].sum()) else f"{v.dots // 6} samples per mode"
+        self.scatter.set_labels(title=f"Natural frequencies: density of all {int(r.valid[: r.samples].sum())} valid "
+                                      f"samples, dots: {shown}; bars: 5–95 % and median, whiskers: min–max")
         self.scatter.plot.setXRange(0.5, 6.5)
         self.scatter.plot.enableAutoRange(axis="y")
 
@@ -336,6 +467,7 @@ class MonteCarloPanel(StudyPanel):
         p, a = self.env_point.currentIndex(), self.env_axis.currentIndex()
         accel = self.env_quantity.currentData() == "acceleration"
         f = e.frequencies_hz
+        length, lf = self.document.units.for_unit("mm")
         if accel:
             curves = (("max", e.acceleration_max_g2_per_hz, "#d62728"), ("median", e.acceleration_median_g2_per_hz,
                       "#ff7f0e"), ("min", e.acceleration_min_g2_per_hz, "#2ca02c"),
@@ -345,56 +477,35 @@ class MonteCarloPanel(StudyPanel):
             curves = (("max", e.displacement_max_m2_per_hz, "#d62728"), ("median", e.displacement_median_m2_per_hz,
                       "#ff7f0e"), ("min", e.displacement_min_m2_per_hz, "#2ca02c"),
                       ("nominal", e.nominal_displacement_m2_per_hz, "#000"))
-            scale = 1e6
+            scale = (1e3 * lf) ** 2
         for name, arr, color in curves:
             self.envelope.add_curve(name, f, arr[:, p, a] * scale, color=color,
-                                    width=1.5 if name != "nominal" else 1,
+                                    width=1.5 if name != "nominal" else 2,
                                     style=Qt.PenStyle.DashLine if name == "nominal" else None)
         if accel and r.nominal.random is not None:
             rf = r.nominal.random.frequencies_hz
             self.envelope.add_curve("input", rf, r.nominal.random.input_psd_g2_per_hz, color="#777", width=1,
                                     style=Qt.PenStyle.DotLine)
-        unit = "g²/Hz" if accel else "mm²/Hz"
+        unit = "g²/Hz" if accel else f"{length}²/Hz"
         self.envelope.set_labels(title=f"{'Acceleration' if accel else 'Displacement'} PSD envelope at "
-                                       f"{self.env_point.currentText()} {AXES[a]} ({r.samples} samples)",
-                                 y_label=f"PSD [{unit}]")
+                                       f"{self.env_point.currentText()} {AXES[a]} ({r.samples} samples; "
+                                       f"dashed: nominal design)", y_label=f"PSD [{unit}]")
         self.envelope.autorange()
 
     def fill_stats(self):
-        r = self.result
-        headers = ["Quantity", "Unit", "Nominal", "Min", "5 %", "Median", "95 %", "Max", "Below nominal [%]",
-                   "Above nominal [%]"]
-        rows = []
-        for key, st in r.stats.items():
-            if key not in _DISPLAY or key in _PER_TONE:
-                continue
-            name, unit, scale = _DISPLAY[key]
-            below, above = st.deviation_pct
-            for idx, lab in _labels(key, np.shape(st.nominal), r):
-                vals = [np.asarray(getattr(st, k))[idx] * scale for k in ("nominal", "minimum", "p5", "median",
-                                                                           "p95", "maximum")]
-                rows.append([f"{name} {lab}", unit] + [fmt_num(v) for v in vals]
-                            + [fmt_num(np.asarray(below)[idx], ".3g"), fmt_num(np.asarray(above)[idx], ".3g")])
-        self.stats_table.fill(headers, rows)
+        v = self.view
+        key = self.stats_quantity.currentData()
+        if v is None or key not in v.tables:
+            self.stats_table.fill([], [])
+            return
+        self.stats_table.show_table(v.tables[key], self.document.units)
 
     def fill_limits(self):
         r = self.result
-        headers = ["Limit", "Unit", "Limit value", "Nominal", "Nominal margin [%]", "Worst sample", "P(exceed) [%]",
-                   "± s.e. [%]"]
-        if not r.limit_checks and not r.nominal_checks:
-            self.limits_table.fill(headers, [["(no limits set: Limits and objective)", "", "", "", "", "", "", ""]])
+        table = self.view.tables.get("montecarlo_limits") if self.view is not None else None
+        if table is None:
+            table = limits_probability_table(r) if r is not None else None
+        if table is None:
+            self.limits_table.fill(["Limit"], [["(no limits set: Limits and objective)"]])
             return
-        rows, colors = [], {}
-        nominal = {c.name: c for c in r.nominal_checks}
-        for i, c in enumerate(r.limit_checks):
-            n = nominal.get(c.name)
-            values = np.asarray(c.display_value, dtype=float).reshape(-1)[: r.samples]
-            ok = values[np.isfinite(values)]
-            worst = (np.max(ok) if c.sense == "max" else np.min(ok)) if ok.size else float("nan")
-            p = r.exceed_probability.get(c.name, float("nan"))
-            rows.append([c.label, c.unit, fmt_num(c.display_limit),
-                         fmt_num(n.display_value) if n is not None else "",
-                         fmt_num(100 * float(n.margin), ".3g") if n is not None else "",
-                         fmt_num(worst), fmt_num(100 * p, ".3g"), fmt_num(100 * r.exceed_standard_error(c.name), ".2g")])
-            colors[(i, 6)] = "#c62828" if p > 0 else "#2e7d32"
-        self.limits_table.fill(headers, rows, colors=colors)
+        self.limits_table.show_table(table, self.document.units)

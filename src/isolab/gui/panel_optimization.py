@@ -6,7 +6,9 @@ The engine is :func:`isolab.optim.optimize_project` (differential evolution, the
 SLSQP with the limits as constraints); it runs on a worker thread. Its ``on_best``
 snapshots (:class:`isolab.optim.BestSoFar`) come back as the worker's ``partial``
 results, so a superseded run never shows its designs. Objective and limits are set on
-the *Limits and objective* page.
+the *Limits and objective* page. A result belongs to the design it ran on: File ▸ New /
+Open clears it, and *Apply design* is refused once the project has changed since the
+run (an undo back to that design makes it current again).
 """
 
 from __future__ import annotations
@@ -22,16 +24,20 @@ from PySide6.QtWidgets import (
     QLabel,
     QProgressBar,
     QPushButton,
+    QSplitter,
     QTabWidget,
     QVBoxLayout,
     QWidget,
 )
 
 from ..core.errors import IsolabError
+from ..core.units import MM_PER_M
 from ..io.project import Project
 from ..io.schema import SettingsModel, VariablesModel
 from ..optim import BestSoFar, OptimizationProblem, OptimizationResult, objective_of, optimize_project
 from .document import DELETE, compute_results
+from .formatting import fmt_margin
+from .messages import NONNEGATIVE, POSITIVE, WHOLE_POSITIVE, Check
 from .study_panel import StudyPanel
 from .tables import RecordTable, pair_column, vector_column
 from .widgets import (
@@ -40,6 +46,7 @@ from .widgets import (
     CopyTable,
     ErrorLabel,
     IntField,
+    NoteLabel,
     NumberField,
     PlotView,
     RangeField,
@@ -56,11 +63,17 @@ PHASES = {"global": "global search", "polish": "SLSQP polish", "neighbourhood": 
 _CHANGED = "Values changed from the project's are blue."
 
 REGION_COLUMNS = [
-    vector_column("x min [mm]", "x_mm", 0, default=(0.0, 0.0)), vector_column("x max [mm]", "x_mm", 1, default=(0.0, 0.0)),
-    vector_column("y min [mm]", "y_mm", 0, default=(0.0, 0.0)), vector_column("y max [mm]", "y_mm", 1, default=(0.0, 0.0)),
-    vector_column("z min [mm]", "z_mm", 0, default=(0.0, 0.0)), vector_column("z max [mm]", "z_mm", 1, default=(0.0, 0.0)),
+    vector_column(f"{a} {end} [mm]", f"{a}_mm", k, default=(0.0, 0.0), label=f"{a} {end}", unit="mm", kind="length")
+    for a in "xyz" for k, end in enumerate(("min", "max"))
 ]
-CANDIDATE_COLUMNS = [pair_column("x [mm]", 0), pair_column("y [mm]", 1), pair_column("z [mm]", 2)]
+CANDIDATE_COLUMNS = [pair_column(f"{a} [mm]", k, label=a, unit="mm", kind="length") for k, a in enumerate("xyz")]
+#: the columns of the Best design table: (header label, kind or unit, getter of a design dict)
+DESIGN_COLUMNS = (
+    [(a, "length", lambda d, k=k: d["position_mm"][k]) for k, a in enumerate("xyz")]
+    + [(f"k{a}", "stiffness", lambda d, k=k: d["stiffness_n_per_m"][k]) for k, a in enumerate("pqr")]
+    + [("η", "-", lambda d: d.get("loss_factor", 0.0))]
+    + [(f"r{a}", "deg", lambda d, k=k: d.get("orientation_deg", [0.0, 0.0, 0.0])[k]) for k, a in enumerate("xyz")]
+)
 
 
 class LocationEditor(QWidget):
@@ -80,7 +93,8 @@ class LocationEditor(QWidget):
             self.kind.addItem(label, key)
         self.kind.activated.connect(self._kind_picked)
         f.addRow("Location", self.kind)
-        self.grid = NumberField(document, VAR + ("location", "grid_mm"), "mm", optional=True, text="Edit grid step")
+        self.grid = NumberField(document, VAR + ("location", "grid_mm"), kind="length", optional=True,
+                                label="Grid step", check=POSITIVE, text="Edit grid step")
         f.addRow("Grid step", self.grid)
         self.form = f
         lay.addLayout(f)
@@ -144,28 +158,50 @@ class LocationEditor(QWidget):
 
 class OptimizationPanel(StudyPanel):
     title = "Optimization"
+    study_name = "optimization"
     intro = ("Finds the isolator stiffness, orientation and/or location that minimise the objective while meeting "
              "every limit (Limits and objective page): differential evolution, then an SLSQP polish with the "
              "limits as constraints. Stop keeps the best design found so far.")
 
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
-        v, s = VariablesModel(), SettingsModel()
+        self._build_variables()
+        self._build_solver()
+        self.scenario = QLabel()
+        self.scenario.setWordWrap(True)
+        self.add(self.scenario)
+        self.problem_error = self.add(ErrorLabel())
+        self._build_run_bar()
+        self._build_results()
+        self.result: OptimizationResult | None = None
+        self.best: BestSoFar | None = None  # the latest snapshot of the running optimization
+        self.live: list[tuple[float, float, int]] = []
+        self._run_project: Project | None = None
+        self._run_results = None
+        self.connect_runner()
+        self.apply_button.clicked.connect(self.apply_design)
+        document.project_changed.connect(self.refresh_problem)
+        document.units_changed.connect(self._units_changed)
+        self.refresh_problem()
+
+    # -- construction ---------------------------------------------------------------------
+    def _build_variables(self):
+        v, d = VariablesModel(), self.document
         box = QGroupBox("Design variables (thesis Table 2.1)")
         lay = QHBoxLayout(box)
         f = form()
-        self.isolator_type = ChoiceField(document, VAR + ("isolator_type",),
-                                         [("single", "single type (shared)"),
-                                          ("individual", "individual types")],
+        self.isolator_type = ChoiceField(d, VAR + ("isolator_type",),
+                                         [("single", "single type (shared)"), ("individual", "individual types")],
                                          default=v.isolator_type, text="Edit isolator type")
-        self.axial_axis = ChoiceField(document, VAR + ("axial_axis",), [("p", "p"), ("q", "q"), ("r", "r")],
+        self.axial_axis = ChoiceField(d, VAR + ("axial_axis",), [("p", "p"), ("q", "q"), ("r", "r")],
                                       default=v.axial_axis, text="Edit axial axis")
-        self.k_axial = RangeField(document, VAR + ("axial_stiffness_n_per_m",), "N/m",
-                                  modes=(("absent", "project's"), ("fixed", "fixed"),
-                                         ("range", "optimise")), text="Edit axial stiffness")
-        self.ratio = RangeField(document, VAR + ("axial_to_radial",), "-", default=v.axial_to_radial,
-                                modes=(("fixed", "fixed"), ("range", "optimise")), text="Edit axial/radial ratio")
-        self.orientation = RangeField(document, VAR + ("orientation_deg",), "deg",
+        self.k_axial = RangeField(d, VAR + ("axial_stiffness_n_per_m",), kind="stiffness", label="Axial stiffness",
+                                  check=POSITIVE, modes=(("absent", "project's"), ("fixed", "fixed"),
+                                                         ("range", "optimise")), text="Edit axial stiffness")
+        self.ratio = RangeField(d, VAR + ("axial_to_radial",), "-", default=v.axial_to_radial, label="Axial / radial",
+                                check=POSITIVE, modes=(("fixed", "fixed"), ("range", "optimise")),
+                                text="Edit axial/radial ratio")
+        self.orientation = RangeField(d, VAR + ("orientation_deg",), "deg", label="Orientation bounds",
                                       modes=(("absent", "project's"), ("range", "optimise")),
                                       text="Edit orientation bounds")
         f.addRow("Isolator type", self.isolator_type)
@@ -174,27 +210,36 @@ class OptimizationPanel(StudyPanel):
         f.addRow("Axial / radial", self.ratio)
         f.addRow("Orientation angles", self.orientation)
         lay.addLayout(f, 1)
-        self.location = LocationEditor(document)
+        self.location = LocationEditor(d)
         lay.addWidget(self.location, 1)
         self.add(box)
+
+    def _build_solver(self):
+        s, d = SettingsModel(), self.document
         box = QGroupBox("Solver (differential evolution + SLSQP)")
         row = QHBoxLayout(box)
         left, right = form(), form()
-        self.seed = IntField(document, SET + ("seed",), "", default=s.seed, text="Edit seed")
-        self.population = IntField(document, SET + ("population",), "", default=s.population, text="Edit population")
-        self.generations = IntField(document, SET + ("generations",), "", default=s.generations,
-                                    text="Edit generations")
-        self.stall = IntField(document, SET + ("stall_generations",), "", default=s.stall_generations,
-                              text="Edit stall generations")
-        self.time_limit = NumberField(document, SET + ("time_limit_s",), "s", default=s.time_limit_s,
-                                      text="Edit time limit")
-        self.mutation = RangeField(document, SET + ("mutation",), "-", default=s.mutation,
-                                   modes=(("fixed", "fixed"), ("range", "dithered in")), text="Edit mutation")
-        self.crossover = NumberField(document, SET + ("crossover",), "-", default=s.crossover,
-                                     text="Edit crossover")
-        self.workers = IntField(document, SET + ("workers",), "", default=s.workers, text="Edit workers")
-        self.restarts = IntField(document, SET + ("restarts",), "", default=s.restarts, text="Edit restarts")
-        self.polish = BoolField(document, SET + ("polish",), "SLSQP polish, limits as constraints",
+        self.seed = IntField(d, SET + ("seed",), "", default=s.seed, label="Seed", check=NONNEGATIVE,
+                             text="Edit seed")
+        self.population = IntField(d, SET + ("population",), "", default=s.population, label="Population",
+                                   check=Check(lo=4, hi=10_000, whole=True), text="Edit population")
+        self.generations = IntField(d, SET + ("generations",), "", default=s.generations, label="Generations",
+                                    check=WHOLE_POSITIVE, text="Edit generations")
+        self.stall = IntField(d, SET + ("stall_generations",), "", default=s.stall_generations,
+                              label="Stall generations", check=WHOLE_POSITIVE, text="Edit stall generations")
+        self.time_limit = NumberField(d, SET + ("time_limit_s",), "s", default=s.time_limit_s, label="Time limit",
+                                      check=POSITIVE, text="Edit time limit")
+        self.mutation = RangeField(d, SET + ("mutation",), "", default=s.mutation, label="Mutation",
+                                   check=Check(lo=0.0, hi=2.0), modes=(("fixed", "fixed"), ("range", "dither")),
+                                   text="Edit mutation")
+        self.mutation.setToolTip("differential weight F: a number, or [min, max] dithered per generation (0 to 2)")
+        self.crossover = NumberField(d, SET + ("crossover",), "", default=s.crossover, label="Crossover",
+                                     check=Check(lo=0.0, hi=1.0), text="Edit crossover")
+        self.workers = IntField(d, SET + ("workers",), "", default=s.workers, label="Worker threads",
+                                check=Check(lo=1, hi=64, whole=True), text="Edit workers")
+        self.restarts = IntField(d, SET + ("restarts",), "", default=s.restarts, label="Restarts",
+                                 check=Check(lo=0, hi=100, whole=True), text="Edit restarts")
+        self.polish = BoolField(d, SET + ("polish",), "SLSQP polish, limits as constraints",
                                 default=s.polish, text="Edit polish")
         for label, w in (("Seed", self.seed), ("Population", self.population), ("Generations", self.generations),
                          ("Stall generations", self.stall), ("Time limit", self.time_limit)):
@@ -205,12 +250,11 @@ class OptimizationPanel(StudyPanel):
         row.addLayout(left, 1)
         row.addLayout(right, 1)
         self.add(box)
-        self.scenario = QLabel()
-        self.scenario.setWordWrap(True)
-        self.add(self.scenario)
-        self.problem_error = self.add(ErrorLabel())
+
+    def _build_run_bar(self):
         run = QHBoxLayout()
         self.run_button = QPushButton("Run optimization")
+        self.run_button.setToolTip("Analysis ▸ Run optimization (Ctrl+Shift+O)")
         self.stop_button = QPushButton("Stop")
         self.stop_button.setEnabled(False)
         self.apply_button = QPushButton("Apply design")
@@ -225,8 +269,14 @@ class OptimizationPanel(StudyPanel):
         self.message = QLabel("Not run yet.")
         self.message.setWordWrap(True)
         self.add(self.message)
+        self.stale_note = self.add(NoteLabel())
         self.error = self.add(ErrorLabel())
+
+    def _build_results(self):
         self.tabs = QTabWidget()
+        # choosing a tab must not move keyboard focus (the page would scroll to it)
+        self.tabs.tabBar().setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.tabs.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.convergence = PlotView("Convergence", "elapsed time [s]", "best objective")
         self.tabs.addTab(self.convergence, "Convergence")
         page = QWidget()
@@ -241,19 +291,35 @@ class OptimizationPanel(StudyPanel):
         self.tabs.addTab(page, "Best design")
         self.limits_table = CopyTable()
         self.tabs.addTab(self.limits_table, "Limits")
-        self.compare_table = CopyTable()
-        self.tabs.addTab(self.compare_table, "Before / after")
-        self.tabs.setMinimumHeight(320)
+        self.tabs.addTab(self._build_compare_page(), "Before / after")
+        self.tabs.setMinimumHeight(360)
         self.add(self.tabs, 1)
-        self.result: OptimizationResult | None = None
-        self.best: BestSoFar | None = None  # the latest snapshot of the running optimization
-        self.live: list[tuple[float, float, int]] = []
-        self._run_project: Project | None = None
-        self._run_results = None
-        self.connect_runner()
-        self.apply_button.clicked.connect(self.apply_design)
-        document.project_changed.connect(self.refresh_problem)
-        self.refresh_problem()
+
+    def _build_compare_page(self) -> QWidget:
+        page = QWidget()
+        lay = QVBoxLayout(page)
+        lay.setContentsMargins(4, 4, 4, 4)
+        top = QHBoxLayout()
+        top.addWidget(QLabel("Point:"))
+        self.compare_point = QComboBox()
+        top.addWidget(self.compare_point)
+        top.addWidget(QLabel("Axis:"))
+        self.compare_axis = QComboBox()
+        self.compare_axis.addItems(["x", "y", "z"])
+        self.compare_axis.setCurrentIndex(1)
+        top.addWidget(self.compare_axis)
+        top.addStretch(1)
+        lay.addLayout(top)
+        split = QSplitter(Qt.Orientation.Vertical)
+        self.compare_plot = PlotView("Before / after", "frequency [Hz]", "", log_x=True, log_y=True)
+        split.addWidget(self.compare_plot)
+        self.compare_table = CopyTable()
+        split.addWidget(self.compare_table)
+        split.setSizes([260, 200])
+        lay.addWidget(split, 1)
+        for c in (self.compare_point, self.compare_axis):
+            c.currentIndexChanged.connect(lambda *_: self.draw_compare())
+        return page
 
     # -- problem ---------------------------------------------------------------------------
     def problem(self) -> OptimizationProblem:
@@ -294,10 +360,40 @@ class OptimizationPanel(StudyPanel):
         self.progress.setValue(0)
         self.message.setText("Starting…")
         self.convergence.clear()
+        self.compare_plot.clear()
         self.design_table.fill([], [])
         self.design_summary.setText("Running: the best design so far appears here.")
         return self.runner.start(lambda progress, cancel: optimize_project(
             project, progress=progress, cancel=cancel, on_best=progress.partial))
+
+    def clear_study(self):
+        """Forget the shown result (a new or opened project)."""
+        self.result = None
+        self.best = None
+        self.live = []
+        self._run_project = None
+        self._run_results = None
+        self.apply_button.setEnabled(False)
+        self.progress.setValue(0)
+        self.message.setText("Not run yet.")
+        self.error.show_problems([])
+        self.convergence.clear()
+        self.compare_plot.clear()
+        self.design_summary.setText("No design yet: run the optimization.")
+        for t in (self.design_table, self.limits_table, self.compare_table):
+            t.fill([], [])
+
+    def study_state_changed(self, stale: bool) -> None:
+        r = self.result
+        self.apply_button.setEnabled(r is not None and r.analysis is not None and not stale
+                                     and not self.runner.running)
+
+    def _units_changed(self):
+        if self.result is not None:
+            self.fill_design(self.result.design)
+            self.draw_compare()
+        elif self.best is not None:
+            self.fill_design(self.best.design)
 
     def _on_partial(self, snapshot):
         """A :class:`BestSoFar` of the running optimization: the Best design tab follows it."""
@@ -340,7 +436,7 @@ class OptimizationPanel(StudyPanel):
     # -- results ---------------------------------------------------------------------------
     def show_result(self, result: OptimizationResult):
         self.result = result
-        head = f"objective {result.objective:.5g} {result.objective_unit}"
+        head = f"objective {fmt_num(result.objective)} {result.objective_unit}"
         if result.cancelled:
             text = f"<b>Stopped</b>: the best design so far, {head}."
         elif result.feasible:
@@ -350,7 +446,6 @@ class OptimizationPanel(StudyPanel):
         self.message.setText(f"{text} {result.evaluations} designs, {result.nit} generations, "
                              f"{result.elapsed_s:.1f} s.")
         self.message.setTextFormat(Qt.TextFormat.RichText)
-        self.apply_button.setEnabled(result.analysis is not None)
         self.draw_convergence()
         state = "every limit met" if result.feasible else f"{len(result.violations)} limit(s) violated"
         self.design_summary.setText(
@@ -359,8 +454,18 @@ class OptimizationPanel(StudyPanel):
         self.fill_design(result.design)
         self.fill_limits()
         self.fill_compare()
+        names = list(result.analysis.point_names) if result.analysis is not None else []
+        cur = self.compare_point.currentText()
+        self.compare_point.blockSignals(True)
+        self.compare_point.clear()
+        self.compare_point.addItems(names)
+        if cur in names:
+            self.compare_point.setCurrentText(cur)
+        self.compare_point.blockSignals(False)
+        self.draw_compare()
         if self._run_project is not None:
-            self.document.set_study("optimization", result, self._run_project.model)
+            self.document.set_study(self.study_name, result, self._run_project.model)
+        self._show_stale()
 
     def history(self):
         """(elapsed [s], best objective, violated) — the result's history, or the live one while running."""
@@ -370,44 +475,57 @@ class OptimizationPanel(StudyPanel):
         return list(self.live)
 
     def draw_convergence(self):
-        self.convergence.clear()
         hist = self.history()
-        if not hist:
-            return
-        t = np.array([h[0] for h in hist])
-        best = np.array([h[1] for h in hist])
-        violated = np.array([h[2] for h in hist])
-        self.convergence.add_curve("best objective", t, best, color="#1f77b4", symbol="o")
-        self.convergence.curves["best objective"].setSymbolSize(5)
-        if np.any(violated > 0):
-            self.convergence.add_curve("limits violated", t[violated > 0], best[violated > 0], color="#c62828",
-                                       width=0, symbol="x")
-            self.convergence.curves["limits violated"].setPen(None)
+        pv = self.convergence
+        pv.begin()
+        if hist:
+            t = np.array([h[0] for h in hist])
+            best = np.array([h[1] for h in hist])
+            violated = np.array([h[2] for h in hist])
+            pv.add_curve("best objective", t, best, color="#1f77b4", symbol="o", size=5)
+            if np.any(violated > 0):
+                pv.add_curve("limits violated", t[violated > 0], best[violated > 0], color="#c62828", width=0,
+                             symbol="x")
+                pv.curves["limits violated"].setPen(None)
+        pv.end()
         unit = self.result.objective_unit if self.result is not None else ""
-        self.convergence.set_labels(y_label=f"best objective [{unit}]" if unit else "best objective")
-        self.convergence.autorange()
+        pv.set_labels(y_label=f"best objective [{unit}]" if unit else "best objective")
+        pv.autorange()
+
+    def design_headers(self) -> list[str]:
+        units = self.document.units
+        return ["Isolator"] + [f"{label} [{units.symbol(kind) if kind in ('length', 'stiffness') else kind}]"
+                               for label, kind, _ in DESIGN_COLUMNS]
+
+    def design_cells(self, d) -> list[str]:
+        """One design row as text (display units; 5 significant digits: 10342 N/m)."""
+        units = self.document.units
+        out = []
+        for _, kind, get in DESIGN_COLUMNS:
+            v = float(get(d))
+            if kind in ("length", "stiffness"):
+                v = units.show(kind, v)
+            out.append(fmt_num(v, ".5g", zero=1e-9))
+        return out
 
     def fill_design(self, design):
-        """The Best design table: one row per isolator (project-file dicts, mm, N/m, deg)."""
+        """The Best design table: one row per isolator (display units)."""
         before = {iso.name: iso for iso in self._run_project.model.isolators} if self._run_project else {}
-        headers = ["Isolator", "x [mm]", "y [mm]", "z [mm]", "kp [N/m]", "kq [N/m]", "kr [N/m]", "η [-]",
-                   "rx [deg]", "ry [deg]", "rz [deg]"]
         rows, colors = [], {}
         for i, d in enumerate(design):
-            vals = list(d["position_mm"]) + list(d["stiffness_n_per_m"]) + [d.get("loss_factor", 0.0)] + list(
-                d.get("orientation_deg", [0.0, 0.0, 0.0]))
+            vals = [float(get(d)) for _, _, get in DESIGN_COLUMNS]
             old = before.get(d["name"])
             if old is not None:
-                prev = list(old.position_mm) + list(old.stiffness_n_per_m) + [old.loss_factor] + list(old.orientation_deg)
+                prev = [float(get(old.model_dump())) for _, _, get in DESIGN_COLUMNS]
                 for c, (a, b) in enumerate(zip(vals, prev)):
                     if not math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9):
                         colors[(i, c + 1)] = "#1565c0"
-            rows.append([d["name"]] + [fmt_num(v, ".6g") for v in vals])
-        self.design_table.fill(headers, rows, colors=colors)
+            rows.append([d["name"]] + self.design_cells(d))
+        self.design_table.fill(self.design_headers(), rows, colors=colors)
 
     def fill_limits(self):
         r = self.result
-        headers = ["Limit", "Value", "Limit value", "Unit", "Margin [%]", "State", "Where"]
+        headers = ["Limit", "Value", "Limit value", "Unit", "Margin", "State", "Where"]
         if not r.limits:
             self.limits_table.fill(headers, [["(no limits set)", "", "", "", "", "", ""]])
             return
@@ -415,7 +533,7 @@ class OptimizationPanel(StudyPanel):
         for i, s in enumerate(r.limits):
             state = "VIOLATED" if s["violated"] else ("active" if s["active"] else "ok")
             rows.append([s["label"], fmt_num(s["value"]), fmt_num(s["limit"]), s["unit"],
-                         fmt_num(100 * s["margin"], ".3g"), state, s["where"]])
+                         fmt_margin(s["margin"]), state, s["where"]])
             colors[(i, 5)] = {"VIOLATED": "#c62828", "active": "#ef6c00", "ok": "#2e7d32"}[state]
         self.limits_table.fill(headers, rows, colors=colors)
 
@@ -430,7 +548,7 @@ class OptimizationPanel(StudyPanel):
 
         def row(name, unit, a, b):
             change = (b - a) / abs(a) * 100 if a not in (0, None) and math.isfinite(a) else float("nan")
-            rows.append([name, unit, fmt_num(a), fmt_num(b), fmt_num(change, ".3g")])
+            rows.append([name, unit, fmt_num(a), fmt_num(b), fmt_num(change, "+.3g")])
 
         row("objective", r.objective_unit, objective_of(r.problem, before.analysis), r.objective)
         for i, (a, b) in enumerate(zip(before.analysis.modal.frequencies_hz, r.analysis.modal.frequencies_hz)):
@@ -442,16 +560,66 @@ class OptimizationPanel(StudyPanel):
                 row(c.label, c.unit, float(c.display_value), s["value"])
         self.compare_table.fill(headers, rows)
 
+    def draw_compare(self):
+        """Before (dashed) and after (solid): the response PSD, or the harmonic amplitudes, at a point."""
+        r, before = self.result, self._run_results
+        pv = self.compare_plot
+        if r is None or r.analysis is None or before is None or not before.ok or self.compare_point.currentIndex() < 0:
+            pv.clear()
+            return
+        p, a = self.compare_point.currentIndex(), self.compare_axis.currentIndex()
+        quantity = r.problem.quantity
+        pv.begin()
+        after_a = r.analysis
+        if after_a.random is not None and before.analysis.random is not None:
+            accel = quantity != "displacement"
+            length, lf = self.document.units.for_unit("mm")
+            for name, res, style, color in (("before", before.analysis, Qt.PenStyle.DashLine, "#777"),
+                                            ("after", after_a, Qt.PenStyle.SolidLine, "#1f77b4")):
+                rr = res.random
+                if accel:
+                    y, rms = rr.acceleration_psd_g2_per_hz[:, p, a], f"{rr.acceleration_grms[p, a]:.4g} g-rms"
+                else:
+                    y = rr.displacement_psd_m2_per_hz[:, p, a] * (MM_PER_M * lf) ** 2
+                    rms = f"{rr.displacement_rms_m[p, a] * MM_PER_M * lf:.4g} {length}-rms"
+                pv.add_curve(f"{name} ({rms})", rr.frequencies_hz, y, color=color, width=2, style=style)
+            unit = "g²/Hz" if accel else f"{length}²/Hz"
+            pv.set_labels(title=f"Response {'acceleration' if accel else 'displacement'} PSD at "
+                                f"{self.compare_point.currentText()} {'xyz'[a]}: before (dashed) and after",
+                          x_label="frequency [Hz]", y_label=f"PSD [{unit}]")
+        elif after_a.harmonic is not None and before.analysis.harmonic is not None:
+            for name, res, style, color in (("before", before.analysis, Qt.PenStyle.DashLine, "#777"),
+                                            ("after", after_a, Qt.PenStyle.SolidLine, "#1f77b4")):
+                h = res.harmonic
+                order = np.argsort(h.frequencies_hz)
+                pv.add_curve(name, h.frequencies_hz[order], h.acceleration_g[order, p, a], color=color, width=2,
+                             style=style, symbol="o")
+            pv.set_labels(title=f"Harmonic acceleration at {self.compare_point.currentText()} {'xyz'[a]}: "
+                                "before (dashed) and after", x_label="tone frequency [Hz]",
+                          y_label="amplitude [g]")
+        for k, f in enumerate(after_a.modal.frequencies_hz):
+            pv.add_vline(float(f), "", color="#1f77b4")
+        pv.end()
+        pv.autorange()
+
     def apply_design(self) -> list[str]:
-        """Replace the project's isolators by the result's (one undoable edit)."""
+        """Replace the project's isolators by the result's (one undoable edit).
+
+        Refused when the project has changed since the run: the optimum belongs to that
+        design (its isolators could lie outside a new body, its limits be others).
+        """
         if self.result is None:
-            return ["no optimization result to apply"]
-        try:
-            model = self.result.apply_to(self.document.model)
-        except (ValueError, IsolabError) as exc:
-            problems = [str(exc)]
+            problems = ["no optimization result to apply"]
+        elif not self.result_current():
+            problems = ["the optimization ran on an earlier design: the project has changed since (undo back to "
+                        "it, or run the optimization again) — the design was not applied"]
         else:
-            problems = self.document.apply(model, "Apply optimized design")
+            try:
+                model = self.result.apply_to(self.document.model)
+            except (ValueError, IsolabError) as exc:
+                problems = [str(exc)]
+            else:
+                problems = self.document.apply(model, "Apply optimized design")
         self.error.show_problems(problems)
         if not problems:
             self.message.setText(self.message.text() + " — design applied to the project (Edit ▸ Undo reverts it).")

@@ -7,8 +7,6 @@ file) and writes through :class:`~isolab.gui.document.ProjectDocument`.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (
@@ -31,10 +29,15 @@ from PySide6.QtWidgets import (
 from ..core.errors import IsolabError
 from ..core.excitation import acceleration_g_from_displacement, displacement_m_from_acceleration
 from ..core.psd import AccelerationPsd
+from ..core.units import M_PER_MM, STANDARD_GRAVITY
+from ..io.project import Project
 from ..io.profile_csv import read_psd_csv, read_tones_csv, write_psd_csv, write_tones_csv
+from ..report.tables import limits_table
 from .document import DELETE, ProjectDocument
+from .formatting import fmt
+from .messages import ANY, LOSS_FACTOR, NONNEGATIVE, POSITIVE, parse_number as parse_float
 from .profile_generator import ProfileGenerator
-from .tables import RecordTable, key_column, pair_column, rename_record, unique_name, vector_column
+from .tables import Column, RecordTable, key_column, pair_column, rename_record, unique_name, vector_column
 from .widgets import (
     BoundField,
     ChoiceField,
@@ -44,8 +47,6 @@ from .widgets import (
     PlotView,
     TextField,
     VectorField,
-    fmt,
-    fmt_num,
     form,
 )
 
@@ -54,7 +55,6 @@ __all__ = [
     "AxesField", "fill_limit_table",
 ]
 
-MM = 1e-3
 
 
 class Panel(QWidget):
@@ -79,6 +79,12 @@ class Panel(QWidget):
     def add(self, widget, stretch=0):
         self.layout_.addWidget(widget, stretch)
         return widget
+
+    def group(self, title: str, stretch=0):
+        """A titled group box added to the page, and its form layout."""
+        box = QGroupBox(title)
+        self.add(box, stretch)
+        return box, form(box)
 
 
 class AxesField(BoundField):
@@ -110,37 +116,55 @@ class BodyPanel(Panel):
     title = "Rigid body"
     intro = ("Mass properties about the centre of mass (CG), which is the origin of the global frame. "
              "Products of inertia are the positive integrals ∫xy dm, ∫xz dm, ∫yz dm. "
-             "The outline box is used only for the layout view.")
+             "The outline box is used only for the layout views.")
 
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
-        box = QGroupBox("Project")
-        f = form(box)
-        self.name = TextField(document, ("name",), text="Rename project")
-        self.description = TextField(document, ("description",), text="Edit description")
+        self._build_project()
+        self._build_mass()
+        self._build_outline()
+        self.layout_.addStretch(1)
+
+    def _build_project(self):
+        box, f = self.group("Project and report")
+        d = self.document
+        self.name = TextField(d, ("name",), text="Rename project", label="Project name")
+        self.description = TextField(d, ("description",), text="Edit description", label="Description")
         f.addRow("Name", self.name)
         f.addRow("Description", self.description)
-        self.add(box)
-        box = QGroupBox("Mass properties")
-        f = form(box)
-        self.mass = NumberField(document, ("body", "mass_kg"), "kg", text="Edit mass")
+        row = QHBoxLayout()
+        self.report_fields = {}
+        for key, label in (("document_number", "Document no."), ("revision", "Revision"), ("author", "Author"),
+                           ("checker", "Checker"), ("date", "Date")):
+            field = TextField(d, ("report", key), text=f"Edit report {label.lower()}", label=label)
+            field.line.setPlaceholderText(label)
+            field.setToolTip(f"{label} in the report's document-control block (saved in the project)")
+            self.report_fields[key] = field
+            row.addWidget(field, 2 if key in ("author", "checker", "document_number") else 1)
+        f.addRow("Document control", row)
+
+    def _build_mass(self):
+        box, f = self.group("Mass properties")
+        d = self.document
+        self.mass = NumberField(d, ("body", "mass_kg"), kind="mass", check=POSITIVE, label="Mass", text="Edit mass")
         f.addRow("Mass", self.mass)
         self.inertia = {}
         for key, label in (("xx", "Ixx"), ("yy", "Iyy"), ("zz", "Izz"), ("xy", "Ixy"), ("xz", "Ixz"), ("yz", "Iyz")):
-            field = NumberField(document, ("body", "inertia_kgm2", key), "kg·m²", text=f"Edit {label}")
+            field = NumberField(d, ("body", "inertia_kgm2", key), kind="inertia", label=label,
+                                check=POSITIVE if key in ("xx", "yy", "zz") else ANY,
+                                text=f"Edit {label}")
             self.inertia[key] = field
             f.addRow(label, field)
-        self.add(box)
-        box = QGroupBox("Outline (layout view only)")
-        f = form(box)
-        self.dimensions = VectorField(document, ("body", "dimensions_mm"), "mm", optional=True,
-                                      text="Edit outline dimensions")
-        self.box_center = VectorField(document, ("body", "box_center_mm"), "mm", optional=True,
-                                      text="Edit outline centre")
+
+    def _build_outline(self):
+        box, f = self.group("Outline (layout views only)")
+        d = self.document
+        self.dimensions = VectorField(d, ("body", "dimensions_mm"), kind="length", optional=True, label="Box size",
+                                      check=POSITIVE, text="Edit outline dimensions")
+        self.box_center = VectorField(d, ("body", "box_center_mm"), kind="length", optional=True,
+                                      label="Box centre", text="Edit outline centre")
         f.addRow("Box size", self.dimensions)
         f.addRow("Box centre", self.box_center)
-        self.add(box)
-        self.layout_.addStretch(1)
 
 
 class GravityPanel(Panel):
@@ -148,23 +172,25 @@ class GravityPanel(Panel):
     intro = ("Gravitational acceleration vector in global axes; it loads the isolators statically "
              "(static deflection). Standard gravity is 9.80665 m/s².")
 
+    PRESETS = (("−Y standard", (0.0, -1.0, 0.0)), ("−Z standard", (0.0, 0.0, -1.0)), ("−X standard", (-1.0, 0.0, 0.0)),
+               ("none", (0.0, 0.0, 0.0)))
+
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
-        box = QGroupBox("Gravity vector")
-        f = form(box)
-        self.gravity = VectorField(document, ("gravity_ms2",), "m/s²", text="Edit gravity")
+        box, f = self.group("Gravity vector")
+        self.gravity = VectorField(document, ("gravity_ms2",), "m/s²", label="Gravity", labels=("gx", "gy", "gz"),
+                                   text="Edit gravity")
         f.addRow("g", self.gravity)
         self.magnitude = QLabel()
         f.addRow("Magnitude", self.magnitude)
         row = QHBoxLayout()
-        for label, vec in (("−Y standard", [0.0, -9.80665, 0.0]), ("−Z standard", [0.0, 0.0, -9.80665]),
-                           ("−X standard", [-9.80665, 0.0, 0.0]), ("none", [0.0, 0.0, 0.0])):
+        for label, direction in self.PRESETS:
             b = QPushButton(label)
+            vec = [STANDARD_GRAVITY * c for c in direction]
             b.clicked.connect(lambda _=False, v=vec: self.document.edit(("gravity_ms2",), v, "Set gravity"))
             row.addWidget(b)
         row.addStretch(1)
         f.addRow("Preset", row)
-        self.add(box)
         self.layout_.addStretch(1)
         document.project_changed.connect(self.refresh)
         self.refresh()
@@ -172,22 +198,22 @@ class GravityPanel(Panel):
     def refresh(self):
         g = np.array(self.document.model.gravity_ms2)
         n = float(np.linalg.norm(g))
-        self.magnitude.setText(f"{n:.5g} m/s²  ({n / 9.80665:.4g} g)")
+        self.magnitude.setText(f"{n:.5g} m/s²  ({n / STANDARD_GRAVITY:.4g} g)")
 
 
 # ---------------------------------------------------------------------------------------
+_ROT_TIP = "orientation: R = Rx(rx) Ry(ry) Rz(rz)"
 ISOLATOR_COLUMNS = [
-    key_column("Name", "name", text=True, width=70),
-    vector_column("x [mm]", "position_mm", 0, tooltip="position from the CG"),
-    vector_column("y [mm]", "position_mm", 1, tooltip="position from the CG"),
-    vector_column("z [mm]", "position_mm", 2, tooltip="position from the CG"),
-    vector_column("kp [N/m]", "stiffness_n_per_m", 0, tooltip="stiffness along the isolator's own p axis", width=78),
-    vector_column("kq [N/m]", "stiffness_n_per_m", 1, tooltip="stiffness along the isolator's own q axis", width=78),
-    vector_column("kr [N/m]", "stiffness_n_per_m", 2, tooltip="stiffness along the isolator's own r axis", width=78),
-    key_column("η [-]", "loss_factor", tooltip="loss factor (hysteretic damping)", width=60),
-    vector_column("rx [deg]", "orientation_deg", 0, tooltip="orientation: R = Rx(rx) Ry(ry) Rz(rz)"),
-    vector_column("ry [deg]", "orientation_deg", 1, tooltip="orientation: R = Rx(rx) Ry(ry) Rz(rz)"),
-    vector_column("rz [deg]", "orientation_deg", 2, tooltip="orientation: R = Rx(rx) Ry(ry) Rz(rz)"),
+    key_column("Name", "name", text=True, width=70, label="name"),
+    *[vector_column(f"{a} [mm]", "position_mm", k, tooltip="position from the CG", label=a, unit="mm", kind="length")
+      for k, a in enumerate("xyz")],
+    *[vector_column(f"k{a} [N/m]", "stiffness_n_per_m", k, tooltip=f"stiffness along the isolator's own {a} axis",
+                    width=84, label=f"k{a}", unit="N/m", kind="stiffness", check=POSITIVE)
+      for k, a in enumerate("pqr")],
+    key_column("η [-]", "loss_factor", tooltip="loss factor (hysteretic damping), 0 to 2", width=60, label="η",
+               check=LOSS_FACTOR),
+    *[vector_column(f"r{a} [deg]", "orientation_deg", k, tooltip=_ROT_TIP, label=f"r{a}", unit="deg")
+      for k, a in enumerate("xyz")],
 ]
 
 
@@ -203,13 +229,19 @@ class IsolatorsPanel(Panel):
     title = "Isolators"
     intro = ("One row per isolator: position from the CG, the three spring rates along its own p, q, r axes, "
              "the loss factor and the orientation (R = Rx Ry Rz, global stiffness Rᵀ diag(k) R). "
-             "Double-click a cell to edit; Delete removes the selected row.")
+             "Double-click a cell to edit; Delete removes the selected row; Escape forgets rejected values.")
 
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
         self.table = RecordTable(document, ("isolators",), ISOLATOR_COLUMNS, new_record=_new_isolator,
                                  edit_text="Edit isolator", min_rows=1, rename=rename_record)
         self.add(self.table, 1)
+        self._build_catalogue()
+        self.catalogue_error = self.add(ErrorLabel())
+        document.units_changed.connect(self._units_changed)
+        self._units_changed()
+
+    def _build_catalogue(self):
         box = QGroupBox("Catalogue isolator: axial stiffness and axial-to-radial ratio")
         grid = QHBoxLayout(box)
         grid.addWidget(QLabel("axial axis"))
@@ -221,11 +253,12 @@ class IsolatorsPanel(Panel):
         self.k_axial = QLineEdit("10000")
         self.k_axial.setMaximumWidth(100)
         grid.addWidget(self.k_axial)
-        grid.addWidget(QLabel("N/m   axial / radial"))
+        self.k_unit = QLabel()
+        grid.addWidget(self.k_unit)
+        grid.addWidget(QLabel("axial / radial"))
         self.ratio = QLineEdit("1")
         self.ratio.setMaximumWidth(60)
         grid.addWidget(self.ratio)
-        grid.addWidget(QLabel("-"))
         self.apply_selected = QPushButton("Apply to selected")
         self.apply_all = QPushButton("Apply to all")
         self.apply_selected.clicked.connect(lambda: self.apply_catalogue(False))
@@ -234,24 +267,32 @@ class IsolatorsPanel(Panel):
         grid.addWidget(self.apply_all)
         grid.addStretch(1)
         self.add(box)
-        self.catalogue_error = self.add(ErrorLabel())
+
+    def _units_changed(self):
+        units = self.document.units
+        old = getattr(self, "_k_units", None)
+        if old is not None and old.key != units.key:
+            ka = parse_float(self.k_axial.text())
+            if ka is not None:
+                self.k_axial.setText(fmt(units.show("stiffness", old.store("stiffness", ka))))
+        self._k_units = units
+        self.k_unit.setText(units.symbol("stiffness"))
 
     def apply_catalogue(self, all_rows: bool) -> list[str]:
         """Set kp, kq, kr from k_axial and the ratio (radial = axial / ratio)."""
+        units = self.document.units
         problems = []
-        try:
-            ka = float(self.k_axial.text())
-            if not (math.isfinite(ka) and ka > 0):
-                raise ValueError
-        except ValueError:
-            problems.append(f"k axial: expected a positive number [N/m], got {self.k_axial.text()!r}")
-        try:
-            ratio = float(self.ratio.text())
-            if not (math.isfinite(ratio) and ratio > 0):
-                raise ValueError
-        except ValueError:
-            problems.append(f"axial / radial: expected a positive number, got {self.ratio.text()!r}")
+        ka = parse_float(self.k_axial.text())
+        problem = POSITIVE.problem(ka if ka is not None else self.k_axial.text(), "k axial",
+                                   units.symbol("stiffness"))
+        if problem:
+            problems.append(problem)
+        ratio = parse_float(self.ratio.text())
+        problem = POSITIVE.problem(ratio if ratio is not None else self.ratio.text(), "axial / radial")
+        if problem:
+            problems.append(problem)
         if not problems:
+            ka = units.store("stiffness", ka)
             records = self.table.model.records()
             rows = range(len(records)) if all_rows else [self.table.current_row()]
             if not all_rows and rows[0] < 0:
@@ -268,10 +309,8 @@ class IsolatorsPanel(Panel):
 
 
 POINT_COLUMNS = [
-    key_column("Name", "name", text=True, width=110),
-    vector_column("x [mm]", "position_mm", 0),
-    vector_column("y [mm]", "position_mm", 1),
-    vector_column("z [mm]", "position_mm", 2),
+    key_column("Name", "name", text=True, width=110, label="name"),
+    *[vector_column(f"{a} [mm]", "position_mm", k, label=a, unit="mm", kind="length") for k, a in enumerate("xyz")],
 ]
 
 
@@ -306,9 +345,8 @@ def _tone_amplitude_column():
             rec[key] = str(value)
         return rec
 
-    from .tables import Column
-
-    return Column("Amplitude", get, put, (), "amplitude in the unit of the next column")
+    return Column("Amplitude", get, put, (), "amplitude in the unit of the next column", label="amplitude",
+                  check=NONNEGATIVE)
 
 
 def _tone_unit_column():
@@ -323,27 +361,27 @@ def _tone_unit_column():
             return rec
         if value == "mm" and "acceleration_g" in rec:
             a = rec.pop("acceleration_g")
-            rec["displacement_mm"] = float(displacement_m_from_acceleration(a, f)) / MM if isinstance(a, float) and isinstance(f, float) else a
+            rec["displacement_mm"] = float(displacement_m_from_acceleration(a, f)) / M_PER_MM if isinstance(a, float) and isinstance(f, float) else a
         elif value == "g" and "displacement_mm" in rec:
             d = rec.pop("displacement_mm")
-            rec["acceleration_g"] = float(acceleration_g_from_displacement(d * MM, f)) if isinstance(d, float) and isinstance(f, float) else d
+            rec["acceleration_g"] = float(acceleration_g_from_displacement(d * M_PER_MM, f)) if isinstance(d, float) and isinstance(f, float) else d
         else:
             rec["unit"] = value  # rejected by the schema with the key named
         return rec
 
-    from .tables import Column
-
     return Column("Unit", get, put, ("g", "mm"), "g: acceleration amplitude; mm: displacement amplitude "
-                                                 "(switching converts the value at the tone's frequency)")
+                                                 "(switching converts the value at the tone's frequency)",
+                  label="unit", numeric=False)
 
 
 TONE_COLUMNS = [
-    key_column("Frequency [Hz]", "frequency_hz", width=110),
+    key_column("Frequency [Hz]", "frequency_hz", width=110, label="frequency", unit="Hz", check=POSITIVE),
     _tone_amplitude_column(),
     _tone_unit_column(),
-    key_column("Label", "label", text=True, width=140),
+    key_column("Label", "label", text=True, width=140, label="label"),
 ]
-PSD_COLUMNS = [pair_column("Frequency [Hz]", 0), pair_column("PSD [g²/Hz]", 1)]
+PSD_COLUMNS = [pair_column("Frequency [Hz]", 0, label="frequency", unit="Hz", check=POSITIVE),
+               pair_column("PSD [g²/Hz]", 1, label="level", unit="g²/Hz", check=NONNEGATIVE)]
 
 
 def _new_tone(records):
@@ -366,32 +404,44 @@ class VibrationPanel(Panel):
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
         self.tabs = QTabWidget()
-        # harmonic
+        self.tabs.addTab(self._build_harmonic(), "Sine tones")
+        self.tabs.addTab(self._build_random(), "Random PSD")
+        self.generator = ProfileGenerator(document)
+        self.tabs.addTab(self.generator, "Profile generator")
+        self.add(self.tabs, 1)
+        self.file_error = self.add(ErrorLabel())
+        document.project_changed.connect(self.refresh)
+        document.path_changed.connect(self._pick_tab)
+        self.refresh()
+        self._pick_tab()
+
+    def _build_harmonic(self) -> QWidget:
         self.harmonic_box = QGroupBox("Harmonic excitation (sine tones)")
         self.harmonic_box.setCheckable(True)
         self.harmonic_box.toggled.connect(self._toggle_harmonic)
         lay = QVBoxLayout(self.harmonic_box)
         f = form()
-        self.harmonic_axes = AxesField(document, ("excitation", "harmonic", "axes"), text="Edit harmonic axes")
+        self.harmonic_axes = AxesField(self.document, ("excitation", "harmonic", "axes"), text="Edit harmonic axes")
         f.addRow("Excited axes", self.harmonic_axes)
         lay.addLayout(f)
-        self.tones = RecordTable(document, ("excitation", "harmonic", "tones"), TONE_COLUMNS, new_record=_new_tone,
+        self.tones = RecordTable(self.document, ("excitation", "harmonic", "tones"), TONE_COLUMNS, new_record=_new_tone,
                                  edit_text="Edit tone", min_rows=1, stretch_last=True)
-        self.tones.view.setMinimumHeight(220)
+        self.tones.view.setMinimumHeight(200)
         lay.addWidget(self.tones, 1)
         lay.addLayout(self._csv_buttons("tones", self._import_tones, self._export_tones))
         page = QWidget()
         QVBoxLayout(page).addWidget(self.harmonic_box)
-        self.tabs.addTab(page, "Sine tones")
-        # random
+        return page
+
+    def _build_random(self) -> QWidget:
         self.random_box = QGroupBox("Random excitation (acceleration PSD)")
         self.random_box.setCheckable(True)
         self.random_box.toggled.connect(self._toggle_random)
         lay = QVBoxLayout(self.random_box)
         f = form()
-        self.random_axes = AxesField(document, ("excitation", "random", "axes"), text="Edit random axes")
+        self.random_axes = AxesField(self.document, ("excitation", "random", "axes"), text="Edit random axes")
         f.addRow("Excited axes", self.random_axes)
-        self.correlation = ChoiceField(document, ("excitation", "random", "correlation"),
+        self.correlation = ChoiceField(self.document, ("excitation", "random", "correlation"),
                                        [("uncorrelated", "uncorrelated (S·I)"), ("coherent", "coherent (in phase)")],
                                        text="Edit correlation")
         f.addRow("Axes are", self.correlation)
@@ -399,10 +449,10 @@ class VibrationPanel(Panel):
         f.addRow("Overall", self.grms)
         lay.addLayout(f)
         row = QHBoxLayout()
-        self.psd = RecordTable(document, ("excitation", "random", "psd_g2_per_hz"), PSD_COLUMNS,
+        self.psd = RecordTable(self.document, ("excitation", "random", "psd_g2_per_hz"), PSD_COLUMNS,
                                new_record=_new_breakpoint, edit_text="Edit PSD breakpoint", min_rows=2,
                                compact=True)
-        self.psd.view.setMinimumHeight(220)
+        self.psd.view.setMinimumHeight(200)
         self.psd.setMinimumWidth(250)
         self.psd.setMaximumWidth(360)
         row.addWidget(self.psd, 2)
@@ -412,15 +462,7 @@ class VibrationPanel(Panel):
         lay.addLayout(self._csv_buttons("PSD", self._import_psd, self._export_psd))
         page = QWidget()
         QVBoxLayout(page).addWidget(self.random_box)
-        self.tabs.addTab(page, "Random PSD")
-        self.generator = ProfileGenerator(document)
-        self.tabs.addTab(self.generator, "Profile generator")
-        self.add(self.tabs, 1)
-        self.file_error = self.add(ErrorLabel())
-        document.project_changed.connect(self.refresh)
-        document.path_changed.connect(self._pick_tab)
-        self.refresh()
-        self._pick_tab()
+        return page
 
     def _pick_tab(self):
         """On opening a project, show the excitation it has (tones first)."""
@@ -443,7 +485,7 @@ class VibrationPanel(Panel):
             box.blockSignals(True)
             box.setChecked(present)
             box.blockSignals(False)
-        self.psd_plot.clear()
+        self.psd_plot.begin()
         if exc.random is not None:
             psd = AccelerationPsd.from_pairs(exc.random.psd_g2_per_hz)
             self.grms.setText(f"{psd.grms():.4g} g-rms per excited axis, "
@@ -456,6 +498,7 @@ class VibrationPanel(Panel):
             self.psd_plot.autorange()
         else:
             self.grms.setText("—")
+        self.psd_plot.end()
 
     def _toggle_harmonic(self, on):
         exc = self.document.model.excitation
@@ -545,15 +588,16 @@ class VibrationPanel(Panel):
 
 
 # ---------------------------------------------------------------------------------------
+#: (file key, label, file unit, kind for display units, what it applies to)
 LIMIT_FIELDS = (
-    ("random_acceleration_grms", "Random acceleration", "g-rms", "each point and axis"),
-    ("random_displacement_mm_rms", "Random displacement", "mm-rms", "each point and axis"),
-    ("harmonic_acceleration_g", "Harmonic acceleration", "g", "each point, axis and tone"),
-    ("harmonic_displacement_mm", "Harmonic displacement", "mm", "each point, axis and tone"),
-    ("static_deflection_mm", "Static deflection", "mm", "each isolator and global axis"),
-    ("static_rotation_deg", "Static rotation", "deg", "body rotation about each axis"),
-    ("alignment_min_hz", "Alignment: f₁ at least", "Hz", "first natural frequency"),
-    ("stability_min_hz", "Stability: f₁ at least", "Hz", "first natural frequency"),
+    ("random_acceleration_grms", "Random acceleration", "g-rms", None, "each point and axis"),
+    ("random_displacement_mm_rms", "Random displacement", "mm-rms", "length", "each point and axis"),
+    ("harmonic_acceleration_g", "Harmonic acceleration", "g", None, "each point, axis and tone"),
+    ("harmonic_displacement_mm", "Harmonic displacement", "mm", "length", "each point, axis and tone"),
+    ("static_deflection_mm", "Static deflection", "mm", "length", "each isolator and global axis"),
+    ("static_rotation_deg", "Static rotation", "deg", None, "body rotation about each axis"),
+    ("alignment_min_hz", "Alignment: f₁ at least", "Hz", None, "first natural frequency"),
+    ("stability_min_hz", "Stability: f₁ at least", "Hz", None, "first natural frequency"),
 )
 
 
@@ -622,51 +666,62 @@ class LimitsPanel(Panel):
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
         top = QHBoxLayout()
-        box = QGroupBox("Limits")
-        f = form(box)
-        self.fields = {}
-        for key, label, unit, tip in LIMIT_FIELDS:
-            field = NumberField(document, ("optimization", "limits", key), unit, optional=True, tooltip=tip,
-                                text=f"Edit limit {label.lower()}")
-            self.fields[key] = field
-            f.addRow(label, field)
-        top.addWidget(box, 3)
+        top.addWidget(self._build_limits(), 3)
         right = QVBoxLayout()
-        box = QGroupBox("Objective")
-        f = form(box)
-        self.quantity = ChoiceField(document, ("optimization", "objective", "quantity"),
-                                    [("acceleration", "acceleration"), ("displacement", "displacement")],
-                                    text="Edit objective quantity")
-        self.excitation = ChoiceField(document, ("optimization", "objective", "excitation"),
-                                      [("random", "random (RMS)"), ("harmonic", "harmonic (sum over tones)")],
-                                      text="Edit objective excitation")
-        f.addRow("Minimise", self.quantity)
-        f.addRow("Response to", self.excitation)
-        self.weights = WeightsTable(document)
-        f.addRow("Weights", self.weights)
-        right.addWidget(box)
-        self.envelope_box = QGroupBox("Response PSD envelope limit")
-        self.envelope_box.setCheckable(True)
-        self.envelope_box.toggled.connect(self._toggle_envelope)
-        lay = QVBoxLayout(self.envelope_box)
-        self.envelope = RecordTable(document, ("optimization", "limits", "psd_envelope_g2_per_hz"), PSD_COLUMNS,
-                                    new_record=_new_breakpoint, edit_text="Edit envelope", min_rows=2,
-                                    compact=True)
-        self.envelope.view.setMinimumHeight(110)
-        lay.addWidget(self.envelope)
-        right.addWidget(self.envelope_box)
+        right.addWidget(self._build_objective())
+        right.addWidget(self._build_envelope())
         top.addLayout(right, 2)
         self.layout_.addLayout(top)
         box = QGroupBox("Current design against the limits")
         lay = QVBoxLayout(box)
         self.checks = CopyTable()
-        self.checks.setMinimumHeight(160)
+        self.checks.setMinimumHeight(150)
         lay.addWidget(self.checks)
         self.add(box, 1)
         document.project_changed.connect(self.refresh)
         document.results_ready.connect(self.refresh_checks)
+        document.units_changed.connect(self.refresh_checks)
         self.refresh()
         self.refresh_checks()
+
+    def _build_limits(self) -> QGroupBox:
+        box = QGroupBox("Limits")
+        f = form(box)
+        self.fields = {}
+        for key, label, unit, kind, tip in LIMIT_FIELDS:
+            field = NumberField(self.document, ("optimization", "limits", key), unit, kind=kind, optional=True,
+                                tooltip=tip, label=f"{label} limit", check=NONNEGATIVE if key.endswith("_hz")
+                                else POSITIVE, text=f"Edit limit {label.lower()}")
+            self.fields[key] = field
+            f.addRow(label, field)
+        return box
+
+    def _build_objective(self) -> QGroupBox:
+        box = QGroupBox("Objective")
+        f = form(box)
+        self.quantity = ChoiceField(self.document, ("optimization", "objective", "quantity"),
+                                    [("acceleration", "acceleration"), ("displacement", "displacement")],
+                                    text="Edit objective quantity")
+        self.excitation = ChoiceField(self.document, ("optimization", "objective", "excitation"),
+                                      [("random", "random (RMS)"), ("harmonic", "harmonic (sum over tones)")],
+                                      text="Edit objective excitation")
+        f.addRow("Minimise", self.quantity)
+        f.addRow("Response to", self.excitation)
+        self.weights = WeightsTable(self.document)
+        f.addRow("Weights", self.weights)
+        return box
+
+    def _build_envelope(self) -> QGroupBox:
+        self.envelope_box = QGroupBox("Response PSD envelope limit")
+        self.envelope_box.setCheckable(True)
+        self.envelope_box.toggled.connect(self._toggle_envelope)
+        lay = QVBoxLayout(self.envelope_box)
+        self.envelope = RecordTable(self.document, ("optimization", "limits", "psd_envelope_g2_per_hz"), PSD_COLUMNS,
+                                    new_record=_new_breakpoint, edit_text="Edit envelope", min_rows=2,
+                                    compact=True)
+        self.envelope.view.setMinimumHeight(100)
+        lay.addWidget(self.envelope)
+        return self.envelope_box
 
     def refresh(self):
         opt = self.document.model.optimization
@@ -686,23 +741,12 @@ class LimitsPanel(Panel):
             self.document.edit(("optimization", "limits", "psd_envelope_g2_per_hz"), DELETE, "Remove PSD envelope")
 
     def refresh_checks(self):
-        fill_limit_table(self.checks, self.document.results)
+        fill_limit_table(self.checks, self.document.results, self.document.units)
 
 
-def fill_limit_table(table: CopyTable, results) -> None:
-    """Limit, worst value, limit value, margin, where and status of each set limit."""
-    headers = ["Limit", "Worst value", "Limit value", "Unit", "Margin [%]", "Where", "Status"]
+def fill_limit_table(table: CopyTable, results, units=None) -> None:
+    """The report's limits table (limit, sense, limit value, worst value, unit, where, margin, status)."""
     if results is None or not results.ok:
-        table.fill(headers, [["(no analysis: " + (results.error if results else "not run") + ")", "", "", "", "", "",
-                              ""]])
+        table.fill(["Limit"], [["(no analysis: " + (results.error if results else "not run") + ")"]])
         return
-    if not results.limits:
-        table.fill(headers, [["(no limits set)", "", "", "", "", "", ""]])
-        return
-    rows, colors = [], {}
-    for i, c in enumerate(results.limits):
-        ok = bool(c.ok)
-        rows.append([c.label, fmt_num(c.display_value), fmt_num(c.display_limit), c.unit,
-                     fmt_num(100 * float(c.margin), ".3g"), c.where, "ok" if ok else "VIOLATED"])
-        colors[(i, 6)] = "#2e7d32" if ok else "#c62828"
-    table.fill(headers, rows, colors=colors)
+    table.show_table(limits_table(Project(results.model, None), results.limits), units)

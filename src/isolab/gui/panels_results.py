@@ -1,11 +1,15 @@
-"""Result panels: modal, static, harmonic, random and transmissibility.
+"""Result panels: summary, modal, static, harmonic, random and transmissibility.
 
 Each panel redraws from :attr:`ProjectDocument.results` when they change (and only
-while it is visible; a hidden panel catches up when it is shown). Tables copy to the
-clipboard, plots have a crosshair readout and export their data.
+while it is visible; a hidden panel catches up when it is shown). The tables are the
+report's (:mod:`isolab.report.tables`: the PDF and CSV show the same rows), in the
+chosen display units; plots have a crosshair read-out and export their data. While a
+typed value is rejected, every page says that it shows the last valid design.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import pyqtgraph as pg
@@ -22,12 +26,16 @@ from PySide6.QtWidgets import (
 )
 
 from ..core.modal import DOF_NAMES
-from ..core.model import STANDARD_GRAVITY
+from ..core.units import DEG_PER_RAD, MM_PER_M, STANDARD_GRAVITY
+from ..io.project import Project
+from ..report.tables import harmonic_tables, modal_tables, random_tables, static_tables
+from .formatting import fmt_num, noise_floor
 from .panels_model import Panel, fill_limit_table
-from .widgets import AXIS_COLORS, CopyTable, ErrorLabel, NumberField, PlotView, fmt_num, form
+from .plots import group_close
+from .widgets import AXIS_COLORS, CopyTable, ErrorLabel, NoteLabel, NumberField, PlotView, form
 
 __all__ = ["ResultsPanel", "SummaryPanel", "ModalPanel", "StaticPanel", "HarmonicPanel", "RandomPanel",
-           "TransmissibilityPanel"]
+           "TransmissibilityPanel", "conclusion", "last_valid_notice"]
 
 AXES = ("x", "y", "z")
 
@@ -42,15 +50,44 @@ def combo(items, parent=None) -> QComboBox:
     return c
 
 
+def last_valid_notice(document) -> str:
+    """The sentence a result page shows while typed values are rejected ('' when none)."""
+    rejected = document.rejected
+    if not rejected:
+        return ""
+    first = next(iter(rejected.values()))
+    more = f" (and {len(rejected) - 1} more)" if len(rejected) > 1 else ""
+    return (f"These results are for the last valid design: a typed value was not applied — {first}{more}. "
+            "Correct it (or press Escape in the table) to update them.")
+
+
+def conclusion(checks) -> str:
+    """One line: every limit met, or which ones fail."""
+    if not checks:
+        return "No limits are set (Limits and objective page)."
+    failed = [c.label for c in checks if not bool(np.all(c.ok))]
+    if not failed:
+        return f"Conclusion: all {len(checks)} limits are met."
+    return f"Conclusion: {len(failed)} of {len(checks)} limits violated — {', '.join(failed)}."
+
+
 class ResultsPanel(Panel):
-    """Base: an error line and :meth:`update_results` called when results change."""
+    """Base: a status line, the last-valid-design notice and :meth:`update_results`."""
 
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
         self.status = ErrorLabel()
         self.layout_.addWidget(self.status)
+        self.notice = NoteLabel()
+        self.layout_.addWidget(self.notice)
         self._stale = True
         document.results_ready.connect(self._results_ready)
+        document.units_changed.connect(self._results_ready)
+        document.rejected_changed.connect(self._show_notice)
+
+    def _show_notice(self):
+        text = last_valid_notice(self.document)
+        self.notice.show_problems([text] if text else [])
 
     def _results_ready(self):
         if self.isVisible():
@@ -65,6 +102,7 @@ class ResultsPanel(Panel):
 
     def update_results(self):
         self._stale = False
+        self._show_notice()
         res = self.document.results
         if res is None or not res.ok:
             self.status.show_problems([res.error if res is not None else "no analysis yet"])
@@ -79,6 +117,14 @@ class ResultsPanel(Panel):
     def show_results(self, res):  # pragma: no cover - overridden
         pass
 
+    @property
+    def units(self):
+        return self.document.units
+
+    def project_of(self, res) -> Project:
+        """The project the results belong to (the last valid design)."""
+        return Project(res.model, None)
+
     def point_names(self):
         res = self.document.results
         return list(res.analysis.point_names) if res is not None and res.ok else []
@@ -86,12 +132,27 @@ class ResultsPanel(Panel):
     @staticmethod
     def _reset_combo(box: QComboBox, names):
         current = box.currentText()
+        if [box.itemText(i) for i in range(box.count())] == list(names):
+            return
         box.blockSignals(True)
         box.clear()
         box.addItems(names)
         if current in names:
             box.setCurrentText(current)
         box.blockSignals(False)
+
+    def _natural_frequency_lines(self, plot: PlotView, freqs, f_lo, f_hi, labelled=True):
+        """Dotted lines at the natural frequencies; close ones share one label (no overlap)."""
+        shown = [(k, f) for k, f in enumerate(freqs) if f_lo <= f <= f_hi]
+        if not shown:
+            return
+        decades = max(math.log10(f_hi / f_lo), 0.1) if f_lo > 0 else 1.0
+        ratio = 10 ** (0.025 * decades)  # labels closer than 2.5 % of the axis would overlap
+        values = [f for _, f in shown]
+        for group in group_close(values, ratio):
+            names = ", ".join(f"f{shown[i][0] + 1}" for i in group)
+            for n, i in enumerate(group):
+                plot.add_vline(values[i], names if labelled and n == 0 else "")
 
 
 # ---------------------------------------------------------------------------------------
@@ -104,43 +165,66 @@ class SummaryPanel(ResultsPanel):
         self.text = QLabel()
         self.text.setWordWrap(True)
         self.add(self.text)
+        self.verdict = QLabel()
+        self.verdict.setWordWrap(True)
+        self.add(self.verdict)
+        self.warnings = NoteLabel()
+        self.add(self.warnings)
         box = QGroupBox("Key results")
         lay = QVBoxLayout(box)
         self.key = CopyTable()
-        self.key.setMinimumHeight(260)
+        self.key.setMinimumHeight(200)
         lay.addWidget(self.key)
         self.add(box, 2)
         box = QGroupBox("Limits")
         lay = QVBoxLayout(box)
         self.limits = CopyTable()
-        self.limits.setMinimumHeight(150)
+        self.limits.setMinimumHeight(130)
         lay.addWidget(self.limits)
         self.add(box, 1)
 
     def clear_results(self):
         self.text.setText("")
+        self.verdict.setText("")
+        res = self.document.results
+        self.warnings.show_problems([w.text for w in res.warnings] if res is not None else [])
         self.key.fill(["Result"], [])
-        fill_limit_table(self.limits, self.document.results)
+        fill_limit_table(self.limits, res, self.units)
 
     def show_results(self, res):
         a = res.analysis
         system = a.system
+        u = self.units
+        mass_unit, mass_f = u.symbol("mass"), u.factor("mass")
         self.text.setText(
-            f"{len(system.isolators)} isolators, mass {system.body.mass_kg:g} kg, {len(a.point_names)} reported "
-            f"points ({', '.join(a.point_names)}); analysed in {res.elapsed_s * 1e3:.0f} ms.")
+            f"{len(system.isolators)} isolators, mass {fmt_num(system.body.mass_kg * mass_f)} {mass_unit}, "
+            f"{len(a.point_names)} reported points ({', '.join(a.point_names)}); analysed in "
+            f"{res.elapsed_s * 1e3:.0f} ms.")
+        bad = any(not bool(np.all(c.ok)) for c in res.limits)
+        self.verdict.setStyleSheet(f"font-weight: bold; color: {'#c62828' if bad else '#2e7d32'};")
+        self.verdict.setText(conclusion(res.limits))
+        self.warnings.show_problems([w.text for w in res.warnings])
+        self.key.fill(["Result", "Unit", "Value", "Detail"], self.key_rows(res))
+        fill_limit_table(self.limits, res, u)
+
+    def key_rows(self, res) -> list:
+        a = res.analysis
+        system = a.system
+        length, lf = self.units.for_unit("mm")
         rows = []
         for i, f in enumerate(a.modal.frequencies_hz):
             ke = a.modal.kinetic_energy_fraction[i]
             rows.append([f"natural frequency f{i + 1}", "Hz", f"{f:.4f}",
                          f"mostly {DOF_NAMES[int(np.argmax(ke))]} ({100 * np.max(ke):.0f} % of the kinetic energy)"])
         st = a.static
-        d = np.abs(st.isolator_deflection_m) * 1e3
+        d = np.abs(st.isolator_deflection_m) * MM_PER_M
         i, k = np.unravel_index(int(np.argmax(d)), d.shape)
-        rows.append(["largest static isolator deflection", "mm", fmt_num(d[i, k]),
+        rows.append(["largest static isolator deflection", length, fmt_num(d[i, k] * lf),
                      f"{system.isolators[i].name}, along {AXES[k]}"])
-        rot = np.degrees(st.rotation_rad)
-        rows.append(["static body rotation", "deg", fmt_num(np.max(np.abs(rot))),
-                     "about x, y, z: " + ", ".join(fmt_num(v, ".3g") for v in rot)])
+        rot = st.rotation_rad * DEG_PER_RAD
+        z = noise_floor("deg")
+        rows.append(["static body rotation", "deg", fmt_num(np.max(np.abs(rot)), zero=z),
+                     "about x, y, z: " + ", ".join(fmt_num(v, ".3g", zero=z) for v in rot)])
         if a.harmonic is not None:
             h = a.harmonic
             for p, name in enumerate(a.point_names):
@@ -159,21 +243,20 @@ class SummaryPanel(ResultsPanel):
                 rows.append([f"random acceleration at {name}", "g-rms", fmt_num(np.max(r.acceleration_grms[p])),
                              "x, y, z: " + ", ".join(fmt_num(v, ".4g") for v in r.acceleration_grms[p])])
                 rows.append([f"isolation performance at {name} (Eq. 74)", "%", fmt_num(perf[p], ".4g"), ""])
-        self.key.fill(["Result", "Unit", "Value", "Detail"], rows)
-        fill_limit_table(self.limits, res)
+        return rows
 
 
 # ---------------------------------------------------------------------------------------
 class ModalPanel(ResultsPanel):
     title = "Modal analysis"
     intro = ("Natural frequencies and the kinetic-energy distribution of each mode over the six degrees of "
-             "freedom (the decoupling table). Select a mode to animate it in the layout view.")
+             "freedom (the decoupling table). Select a mode to animate it in the layout views.")
 
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
         self.table = CopyTable()
         self.table.setSelectionBehavior(CopyTable.SelectionBehavior.SelectRows)
-        self.table.setMinimumHeight(210)
+        self.table.setMinimumHeight(200)
         self.table.itemSelectionChanged.connect(self._selected)
         self.add(self.table)
         row = QHBoxLayout()
@@ -200,13 +283,9 @@ class ModalPanel(ResultsPanel):
 
     def show_results(self, res):
         modal = res.analysis.modal
-        headers = ["Mode", "f [Hz]"] + [f"KE {d} [%]" for d in DOF_NAMES] + ["dominant"]
-        rows = []
-        for i, f in enumerate(modal.frequencies_hz):
-            ke = modal.kinetic_energy_fraction[i] * 100
-            rows.append([str(i + 1), f"{f:.4f}"] + [f"{v:.1f}" for v in ke] + [DOF_NAMES[int(np.argmax(ke))]])
+        table = next(t for t in modal_tables(res.analysis) if t.key == "energy_distribution")
         self.table.blockSignals(True)
-        self.table.fill(headers, rows)
+        self.table.show_table(table)
         self.table.blockSignals(False)
         self.mode_combo.blockSignals(True)
         self.mode_combo.clear()
@@ -253,57 +332,52 @@ class StaticPanel(ResultsPanel):
 
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
-        self.body = QLabel()
-        self.add(self.body)
+        self.tabs = QTabWidget()
         self.table = CopyTable()
-        self.table.setMinimumHeight(150)
-        self.add(self.table)
+        self.force_table = CopyTable()
+        self.body_table = CopyTable()
+        self.tabs.addTab(self.table, "Isolator deflection")
+        self.tabs.addTab(self.force_table, "Isolator forces")
+        self.tabs.addTab(self.body_table, "Body (CG translation, rotation)")
+        self.tabs.setMinimumHeight(170)
+        self.add(self.tabs)
         self.plot = PlotView("Isolator static deflection", "isolator", "|deflection| [mm]")
         self.add(self.plot, 1)
         self.bars = {}
 
     def clear_results(self):
-        self.body.setText("")
-        self.table.fill(["Isolator"], [])
+        for t in (self.table, self.force_table, self.body_table):
+            t.fill(["Isolator"], [])
         self.clear_results_plot()
 
     def show_results(self, res):
         a = res.analysis
         st = a.static
-        t = st.cg_translation_m * 1e3
-        r = np.degrees(st.rotation_rad)
-        self.body.setText(
-            f"CG translation [mm]: x {fmt_num(t[0])}, y {fmt_num(t[1])}, z {fmt_num(t[2])}     "
-            f"rotation [deg]: rx {fmt_num(r[0])}, ry {fmt_num(r[1])}, rz {fmt_num(r[2])}")
-        headers = (["Isolator"] + [f"d{c} [mm]" for c in AXES] + [f"d{c} [mm]" for c in "pqr"]
-                   + [f"F{c} [N]" for c in AXES] + [f"F{c} [N]" for c in "pqr"])
-        rows = []
-        for i, iso in enumerate(a.system.isolators):
-            rows.append([iso.name]
-                        + [fmt_num(v) for v in st.isolator_deflection_m[i] * 1e3]
-                        + [fmt_num(v) for v in st.isolator_deflection_local_m[i] * 1e3]
-                        + [fmt_num(v) for v in st.isolator_force_n[i]]
-                        + [fmt_num(v) for v in st.isolator_force_local_n[i]])
-        self.table.fill(headers, rows)
+        tables = {t.key: t for t in static_tables(self.project_of(res), a)}
+        self.table.show_table(tables["static_isolators"], self.units)
+        self.force_table.show_table(tables["static_isolator_forces"], self.units)
+        self.body_table.show_table(tables["static_body"], self.units)
         self.clear_results_plot()
+        length, lf = self.units.for_unit("mm")
         names = [iso.name for iso in a.system.isolators]
         n = len(names)
         x = np.arange(n)
         width = 0.25
         for k, axis in enumerate(AXES):
-            h = np.abs(st.isolator_deflection_m[:, k]) * 1e3
+            h = np.abs(st.isolator_deflection_m[:, k]) * MM_PER_M * lf
             bar = pg.BarGraphItem(x=x + (k - 1) * width, height=h, width=width * 0.95, brush=AXIS_COLORS[k],
                                   name=f"|d{axis}|")
             self.plot.plot.addItem(bar)  # named items join the legend
             self.bars[axis] = bar
         self.plot.plot.getAxis("bottom").setTicks([list(enumerate(names))])
+        self.plot.set_labels(y_label=f"|deflection| [{length}]")
         opt = res.model.optimization
         lim = opt.limits.static_deflection_mm if opt is not None else None
         if lim:
-            self.plot.add_hline(lim, f"limit {lim:g} mm")
+            self.plot.add_hline(lim * lf, f"limit {fmt_num(lim * lf)} {length}")
         self.plot.plot.setXRange(-0.7, n - 0.3)
-        top = float(np.max(np.abs(st.isolator_deflection_m)) * 1e3)
-        self.plot.plot.setYRange(0, max(top, lim or 0) * 1.15 or 1.0)
+        top = float(np.max(np.abs(st.isolator_deflection_m)) * MM_PER_M * lf)
+        self.plot.plot.setYRange(0, max(top, (lim or 0) * lf) * 1.15 or 1.0)
 
     def clear_results_plot(self):
         self.plot.clear()
@@ -327,7 +401,7 @@ class HarmonicPanel(ResultsPanel):
         self.point = combo([])
         row.addWidget(self.point)
         row.addWidget(QLabel("Quantity:"))
-        self.quantity = combo([("acceleration", "acceleration [g]"), ("displacement", "displacement [mm]")])
+        self.quantity = combo([("acceleration", "acceleration"), ("displacement", "displacement")])
         row.addWidget(self.quantity)
         row.addStretch(1)
         self.layout_.addLayout(row)
@@ -337,61 +411,51 @@ class HarmonicPanel(ResultsPanel):
         split.addWidget(self.plot)
         self.tabs = QTabWidget()
         self.table = CopyTable()
+        self.sum_table = CopyTable()
         self.iso_table = CopyTable()
-        self.tabs.addTab(self.table, "Points")
+        self.tabs.addTab(self.table, "Points, per tone")
+        self.tabs.addTab(self.sum_table, "Points, sum over tones")
         self.tabs.addTab(self.iso_table, "Isolators (relative motion)")
         split.addWidget(self.tabs)
-        split.setSizes([320, 260])
+        split.setSizes([320, 240])
         self.add(split, 1)
         self.point.currentIndexChanged.connect(lambda *_: self.redraw_plot())
         self.quantity.currentIndexChanged.connect(lambda *_: self.redraw_plot())
 
     def clear_results(self):
         self.plot.clear()
-        self.table.fill(["Point"], [])
-        self.iso_table.fill(["Isolator"], [])
+        for t in (self.table, self.sum_table, self.iso_table):
+            t.fill(["Point"], [])
 
     def show_results(self, res):
         h = res.analysis.harmonic
         if h is None:
-            self.status.show_problems(["the project has no harmonic excitation (Vibration profile ▸ Harmonic)"])
+            self.status.show_problems(["the project has no harmonic excitation (Vibration profile ▸ Sine tones)"])
             self.clear_results()
             return
-        names = res.analysis.point_names
-        self._reset_combo(self.point, names)
-        headers = ["Point", "Tone [Hz]", "Input [g]"] + [f"a{c} [g]" for c in AXES] + [f"d{c} [mm]" for c in AXES]
-        rows = []
-        for p, name in enumerate(names):
-            for t, f in enumerate(h.frequencies_hz):
-                rows.append([name, f"{f:g}", fmt_num(h.input_acceleration_g[t])]
-                            + [fmt_num(v) for v in h.acceleration_g[t, p]]
-                            + [fmt_num(v) for v in h.displacement_m[t, p] * 1e3])
-            rows.append([name, "sum", ""] + [fmt_num(v) for v in h.acceleration_sum_g[p]]
-                        + [fmt_num(v) for v in h.displacement_sum_m[p] * 1e3])
-        self.table.fill(headers, rows)
-        iso_headers = ["Isolator", "Tone [Hz]"] + [f"δ{c} [mm]" for c in AXES] + [f"F{c} [N]" for c in AXES]
-        rows = []
-        for i, iso in enumerate(res.analysis.system.isolators):
-            for t, f in enumerate(h.frequencies_hz):
-                rows.append([iso.name, f"{f:g}"] + [fmt_num(v) for v in h.isolator_deflection_m[t, i] * 1e3]
-                            + [fmt_num(v) for v in h.isolator_force_n[t, i]])
-        self.iso_table.fill(iso_headers, rows)
+        self._reset_combo(self.point, res.analysis.point_names)
+        tables = {t.key: t for t in harmonic_tables(self.project_of(res), res.analysis)}
+        self.table.show_table(tables["harmonic_points"], self.units)
+        self.sum_table.show_table(tables["harmonic_sum"], self.units)
+        self.iso_table.show_table(tables["harmonic_isolators"], self.units)
         self.redraw_plot()
 
     def redraw_plot(self):
         res = self.document.results
-        self.plot.clear()
         if res is None or not res.ok or res.analysis.harmonic is None or self.point.currentIndex() < 0:
+            self.plot.clear()
             return
         h = res.analysis.harmonic
         p = self.point.currentIndex()
         accel = self.quantity.currentData() == "acceleration"
-        unit = "g" if accel else "mm"
+        unit, scale = ("g", 1.0) if accel else self.units.for_unit("mm")
         f = h.frequencies_hz
-        data = h.acceleration_g[:, p, :] if accel else h.displacement_m[:, p, :] * 1e3
+        data = h.acceleration_g[:, p, :] if accel else h.displacement_m[:, p, :] * MM_PER_M * scale
         excited = np.array(res.model.excitation.harmonic.axes)
-        inp = h.input_acceleration_g if accel else h.input_acceleration_g * STANDARD_GRAVITY / (2 * np.pi * f) ** 2 * 1e3
+        inp = h.input_acceleration_g if accel else (h.input_acceleration_g * STANDARD_GRAVITY / (2 * np.pi * f) ** 2
+                                                     * MM_PER_M * scale)
         order = np.argsort(f)
+        self.plot.begin()
         self.plot.add_curve(f"input ({', '.join(excited)})", f[order], inp[order], color="#333", width=1,
                             style=Qt.PenStyle.DotLine, symbol="t")
         for k, axis in enumerate(AXES):
@@ -401,9 +465,11 @@ class HarmonicPanel(ResultsPanel):
         if opt is not None:
             lim = opt.limits.harmonic_acceleration_g if accel else opt.limits.harmonic_displacement_mm
         if lim:
-            self.plot.add_hline(lim, f"limit {lim:g} {unit}")
-        for i, fn in enumerate(res.analysis.modal.frequencies_hz):
-            self.plot.add_vline(fn, f"f{i + 1}" if i in (0, 5) else "")
+            shown = lim if accel else lim * scale
+            self.plot.add_hline(shown, f"limit {fmt_num(shown)} {unit}")
+        fr = res.analysis.modal.frequencies_hz
+        self._natural_frequency_lines(self.plot, fr, min(f.min(), fr.min()) / 1.2, max(f.max(), fr.max()) * 1.2)
+        self.plot.end()
         self.plot.set_labels(title=f"Harmonic {'acceleration' if accel else 'displacement'} amplitude at "
                                    f"{self.point.currentText()}", y_label=f"amplitude [{unit}]")
         self.plot.autorange()
@@ -426,13 +492,14 @@ class RandomPanel(ResultsPanel):
         self.axis = combo([("all", "x, y, z"), (0, "x"), (1, "y"), (2, "z")])
         row.addWidget(self.axis)
         row.addWidget(QLabel("Quantity:"))
-        self.quantity = combo([("acceleration", "acceleration PSD [g²/Hz]"),
-                               ("displacement", "displacement PSD [mm²/Hz]")])
+        self.quantity = combo([("acceleration", "acceleration PSD"), ("displacement", "displacement PSD")])
         row.addWidget(self.quantity)
         row.addStretch(1)
         self.layout_.addLayout(row)
         split = QSplitter(Qt.Orientation.Vertical)
-        self.plot = PlotView("Response PSD", "frequency [Hz]", "PSD [g²/Hz]", log_x=True, log_y=True)
+        self.plot = PlotView("Response PSD", "frequency [Hz]", "PSD [g²/Hz]", log_x=True, log_y=True, scales=True,
+                             power=True)
+        self.plot.scale_changed.connect(lambda *_: self.redraw_plot())
         split.addWidget(self.plot)
         self.tabs = QTabWidget()
         self.table = CopyTable()
@@ -440,7 +507,7 @@ class RandomPanel(ResultsPanel):
         self.tabs.addTab(self.table, "Points")
         self.tabs.addTab(self.iso_table, "Isolators (relative motion)")
         split.addWidget(self.tabs)
-        split.setSizes([340, 220])
+        split.setSizes([340, 200])
         self.add(split, 1)
         for c in (self.point, self.axis, self.quantity):
             c.currentIndexChanged.connect(lambda *_: self.redraw_plot())
@@ -453,72 +520,64 @@ class RandomPanel(ResultsPanel):
     def show_results(self, res):
         r = res.analysis.random
         if r is None:
-            self.status.show_problems(["the project has no random excitation (Vibration profile ▸ Random)"])
+            self.status.show_problems(["the project has no random excitation (Vibration profile ▸ Random PSD)"])
             self.clear_results()
             return
-        names = res.analysis.point_names
-        self._reset_combo(self.point, names)
-        headers = (["Point"] + [f"a{c} [g-rms]" for c in AXES] + [f"d{c} [mm-rms]" for c in AXES]
-                   + ["performance [%]"])
-        perf = r.isolation_performance_pct
-        rows = [[n] + [fmt_num(v) for v in r.acceleration_grms[p]] + [fmt_num(v) for v in r.displacement_rms_m[p] * 1e3]
-                + [fmt_num(perf[p], ".4g")] for p, n in enumerate(names)]
-        rows.append(["input"] + [fmt_num(r.input_grms) if e else "0" for e in r.excited_axes] + ["", "", "", ""])
-        self.table.fill(headers, rows)
-        iso_headers = (["Isolator"] + [f"δ{c} rms [mm]" for c in AXES] + [f"δ{c} 3σ [mm]" for c in AXES]
-                       + [f"F{c} rms [N]" for c in AXES])
-        rows = []
-        for i, iso in enumerate(res.analysis.system.isolators):
-            d = r.isolator_deflection_rms_m[i] * 1e3
-            rows.append([iso.name] + [fmt_num(v) for v in d] + [fmt_num(3 * v) for v in d]
-                        + [fmt_num(v) for v in r.isolator_force_rms_n[i]])
-        self.iso_table.fill(iso_headers, rows)
+        self._reset_combo(self.point, res.analysis.point_names)
+        tables = {t.key: t for t in random_tables(self.project_of(res), res.analysis)}
+        self.table.show_table(tables["random_points"], self.units)
+        self.iso_table.show_table(tables["random_isolators"], self.units)
         self.redraw_plot()
 
     def redraw_plot(self):
         res = self.document.results
-        self.plot.clear()
         if res is None or not res.ok or res.analysis.random is None or self.point.currentIndex() < 0:
+            self.plot.clear()
             return
         r = res.analysis.random
         p = self.point.currentIndex()
         accel = self.quantity.currentData() == "acceleration"
         f = r.frequencies_hz
         axes = range(3) if self.axis.currentData() == "all" else [int(self.axis.currentData())]
-        unit = "g²/Hz" if accel else "mm²/Hz"
-        if accel:
-            self.plot.add_curve("input PSD", f, r.input_psd_g2_per_hz, color="#333", width=1.5,
-                                style=Qt.PenStyle.DashLine)
-        else:
-            w2 = (2 * np.pi * f) ** 2
-            self.plot.add_curve("input PSD", f, r.input_psd_g2_per_hz * (STANDARD_GRAVITY / w2) ** 2 * 1e6,
-                                color="#333", width=1.5, style=Qt.PenStyle.DashLine)
+        length, lf = self.units.for_unit("mm")
+        unit = "g²/Hz" if accel else f"{length}²/Hz"
+        pv = self.plot
+        pv.begin()
+        w2 = (2 * np.pi * f) ** 2
+        inp = r.input_psd_g2_per_hz if accel else r.input_psd_g2_per_hz * (STANDARD_GRAVITY / w2) ** 2 * (
+            MM_PER_M * lf) ** 2
+        pv.add_curve("input PSD", f, pv.y_values(inp), color="#333", width=1.5, style=Qt.PenStyle.DashLine)
+        shown = []
         for k in axes:
             if accel:
                 y = r.acceleration_psd_g2_per_hz[:, p, k]
                 rms = f"{r.acceleration_grms[p, k]:.3g} g-rms"
             else:
-                y = r.displacement_psd_m2_per_hz[:, p, k] * 1e6
-                rms = f"{r.displacement_rms_m[p, k] * 1e3:.3g} mm-rms"
-            self.plot.add_curve(f"{AXES[k]} ({rms})", f, y, color=AXIS_COLORS[k])
+                y = r.displacement_psd_m2_per_hz[:, p, k] * (MM_PER_M * lf) ** 2
+                rms = f"{r.displacement_rms_m[p, k] * MM_PER_M * lf:.3g} {length}-rms"
+            y = pv.y_values(y)
+            shown.append(y)
+            pv.add_curve(f"{AXES[k]} ({rms})", f, y, color=AXIS_COLORS[k])
+            if len(axes) == 1:
+                pv.mark_peak(AXES[k], f, y, AXIS_COLORS[k], pv.y_unit(unit))
         opt = res.model.optimization
         if accel and opt is not None and opt.limits.psd_envelope_g2_per_hz:
             env = np.array(opt.limits.psd_envelope_g2_per_hz)
-            self.plot.add_curve("envelope limit", env[:, 0], env[:, 1], color="#c62828", width=1.5,
-                                style=Qt.PenStyle.DashDotLine)
-        for i, fn in enumerate(res.analysis.modal.frequencies_hz):
-            if f[0] <= fn <= f[-1]:
-                self.plot.add_vline(fn)
-        self.plot.set_labels(title=f"Response {'acceleration' if accel else 'displacement'} PSD at "
-                                   f"{self.point.currentText()}", y_label=f"PSD [{unit}]")
-        self.plot.autorange()
+            pv.add_curve("envelope limit", env[:, 0], pv.y_values(env[:, 1]), color="#c62828", width=1.5,
+                         style=Qt.PenStyle.DashDotLine)
+        self._natural_frequency_lines(pv, res.analysis.modal.frequencies_hz, f[0], f[-1], labelled=False)
+        pv.end()
+        pv.set_labels(title=f"Response {'acceleration' if accel else 'displacement'} PSD at "
+                            f"{self.point.currentText()}", y_label=f"PSD [{pv.y_unit(unit)}]")
+        pv.clip_range(shown, floor_of=[pv.y_values(inp)])
 
 
 # ---------------------------------------------------------------------------------------
 class TransmissibilityPanel(ResultsPanel):
     title = "Transmissibility"
     intro = ("|T_ij(f)|: response of a point along output axis i per unit base motion along input axis j (the "
-             "same for displacement and acceleration). Dotted lines mark the natural frequencies.")
+             "same for displacement and acceleration). Solid: the direct term (i = j); dashed: cross terms, which "
+             "never set the scale. Dotted lines mark the natural frequencies.")
 
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
@@ -526,8 +585,10 @@ class TransmissibilityPanel(ResultsPanel):
         f = form(box)
         f.setContentsMargins(0, 0, 0, 0)
         rng = QHBoxLayout()
-        self.f_min = NumberField(document, ("analysis", "frequency_range_hz", 0), "Hz", text="Edit frequency range")
-        self.f_max = NumberField(document, ("analysis", "frequency_range_hz", 1), "Hz", text="Edit frequency range")
+        self.f_min = NumberField(document, ("analysis", "frequency_range_hz", 0), "Hz", label="Lowest frequency",
+                                 text="Edit frequency range")
+        self.f_max = NumberField(document, ("analysis", "frequency_range_hz", 1), "Hz", label="Highest frequency",
+                                 text="Edit frequency range")
         rng.addWidget(QLabel("from"))
         rng.addWidget(self.f_min)
         rng.addWidget(QLabel("to"))
@@ -548,8 +609,10 @@ class TransmissibilityPanel(ResultsPanel):
         row.addWidget(self.output_axis)
         row.addStretch(1)
         self.layout_.addLayout(row)
-        self.plot = PlotView("Transmissibility", "frequency [Hz]", "|T| [-]", log_x=True, log_y=True)
+        self.plot = PlotView("Transmissibility", "frequency [Hz]", "|T| [-]", log_x=True, log_y=True, scales=True)
+        self.plot.scale_changed.connect(lambda *_: self.redraw_plot())
         self.add(self.plot, 1)
+        self.peaks: dict[str, str] = {}
         for c in (self.point, self.input_axis, self.output_axis):
             c.currentIndexChanged.connect(lambda *_: self.redraw_plot())
 
@@ -562,18 +625,35 @@ class TransmissibilityPanel(ResultsPanel):
 
     def redraw_plot(self):
         res = self.document.results
-        self.plot.clear()
         if res is None or not res.ok or self.point.currentIndex() < 0:
+            self.plot.clear()
             return
         p = self.point.currentIndex()
         j = int(self.input_axis.currentData())
         outs = range(3) if self.output_axis.currentData() == "all" else [int(self.output_axis.currentData())]
         f = res.frequencies_hz
+        pv = self.plot
+        pv.begin()
+        direct, cross = [], []
+        self.peaks = {}
         for i in outs:
-            self.plot.add_curve(f"T{AXES[i]}{AXES[j]}", f, np.abs(res.transmissibility[:, p, i, j]),
-                                color=AXIS_COLORS[i])
-        for k, fn in enumerate(res.analysis.modal.frequencies_hz):
-            if f[0] <= fn <= f[-1]:
-                self.plot.add_vline(fn, f"f{k + 1}")
-        self.plot.set_labels(title=f"Transmissibility at {self.point.currentText()}, input {AXES[j]}")
-        self.plot.autorange()
+            name = f"T{AXES[i]}{AXES[j]}"
+            y = pv.y_values(np.abs(res.transmissibility[:, p, i, j]))
+            if i == j:
+                pv.add_curve(name, f, y, color=AXIS_COLORS[i], width=2.5)
+                direct.append(y)
+            else:
+                pv.add_curve(name, f, y, color=AXIS_COLORS[i], width=1.3, style=Qt.PenStyle.DashLine)
+                cross.append(y)
+            if i == j or len(outs) == 1:
+                marked = pv.mark_peak(name, f, y, AXIS_COLORS[i], pv.y_unit("-") if pv.scale == "db" else "")
+                if marked:
+                    self.peaks[name] = marked[1]
+        self._natural_frequency_lines(pv, res.analysis.modal.frequencies_hz, f[0], f[-1])
+        pv.end()
+        kind = "direct (solid) and cross terms (dashed)" if len(outs) > 1 else (
+            "direct term" if outs[0] == j else "cross term")
+        pv.set_labels(title=f"Transmissibility at {self.point.currentText()}, input {AXES[j]}: {kind}",
+                      y_label=f"|T| [{pv.y_unit('-')}]")
+        # the direct term sets the scale; cross terms may extend it only so far below its peak
+        pv.clip_range(direct or cross, floor_of=cross if direct else None)

@@ -1,11 +1,14 @@
 """Editable tables of project records (isolators, points, tones, PSD breakpoints, ...).
 
 :class:`RecordTableModel` is a ``QAbstractTableModel`` over one list of the project
-(``path``, e.g. ``("isolators",)``). Editing a cell builds the whole new list and
-hands it to :meth:`ProjectDocument.edit`; a rejected value leaves the project
-unchanged and :attr:`RecordTableModel.problems` reports why (the panel shows it in
-red under the table). :class:`RecordTable` adds the add / duplicate / delete /
-move buttons.
+(``path``, e.g. ``("isolators",)``). Editing a cell first checks the typed number
+against its :class:`Column` (so that the message names the cell: ``I1 kq must be > 0
+N/m, got -5000``), then builds the whole new list and hands it to
+:meth:`ProjectDocument.edit`; a rejected value leaves the project unchanged, stays in
+its cell (red, with the reason as tool tip) until it is corrected, and
+:attr:`RecordTableModel.problems` reports why (the panel shows it under the table).
+Columns of a ``kind`` (length, stiffness...) show and take the document's display
+units. :class:`RecordTable` adds the add / duplicate / delete / move buttons.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from PySide6.QtCore import QAbstractTableModel, QModelIndex, Qt, Signal
-from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtGui import QAction, QBrush, QColor, QKeySequence
 from PySide6.QtWidgets import (
     QAbstractItemView,
     QComboBox,
@@ -31,7 +34,9 @@ from PySide6.QtWidgets import (
 )
 
 from .document import ProjectDocument, get_in
-from .widgets import ErrorLabel, fmt
+from .formatting import fmt
+from .messages import ANY, Check, parse_number, plain_problem
+from .widgets import ErrorLabel, NoteLabel
 
 __all__ = ["Column", "key_column", "vector_column", "pair_column", "RecordTableModel", "RecordTable",
            "unique_name", "parse_cell"]
@@ -50,7 +55,12 @@ def parse_cell(text):
 
 @dataclass(frozen=True)
 class Column:
-    """One table column: header (with unit), read and write functions on a record."""
+    """One table column: header (with unit), read and write functions on a record.
+
+    ``label`` names the column in messages (``kq``); ``kind`` (length, stiffness, ...)
+    converts to and from the display units; ``check`` bounds a typed number;
+    ``unit`` is the file's unit (the header shows the display unit for a ``kind``).
+    """
 
     header: str
     get: Callable
@@ -58,9 +68,20 @@ class Column:
     choices: tuple = ()
     tooltip: str = ""
     width: int = 0
+    label: str = ""
+    unit: str = ""
+    kind: str | None = None
+    check: Check = ANY
+    numeric: bool = True
+
+    def header_for(self, units) -> str:
+        if self.kind is None or units is None:
+            return self.header
+        return f"{self.label} [{units.symbol(self.kind)}]"
 
 
-def key_column(header, key, *, text=False, choices=(), tooltip="", width=0) -> Column:
+def key_column(header, key, *, text=False, choices=(), tooltip="", width=0, label="", unit="", kind=None,
+               check=ANY) -> Column:
     def get(rec):
         return rec.get(key) if isinstance(rec, dict) else None
 
@@ -72,10 +93,12 @@ def key_column(header, key, *, text=False, choices=(), tooltip="", width=0) -> C
             rec[key] = parse_cell(value)
         return rec
 
-    return Column(header, get, put, tuple(choices), tooltip, width)
+    return Column(header, get, put, tuple(choices), tooltip, width, label or header.split(" [")[0], unit, kind, check,
+                  not (text or choices))
 
 
-def vector_column(header, key, index, *, default=(0.0, 0.0, 0.0), tooltip="", width=0) -> Column:
+def vector_column(header, key, index, *, default=(0.0, 0.0, 0.0), tooltip="", width=0, label="", unit="",
+                  kind=None, check=ANY) -> Column:
     def get(rec):
         vec = rec.get(key, default)
         return vec[index] if isinstance(vec, (list, tuple)) and len(vec) > index else None
@@ -87,10 +110,10 @@ def vector_column(header, key, index, *, default=(0.0, 0.0, 0.0), tooltip="", wi
         rec[key] = vec
         return rec
 
-    return Column(header, get, put, (), tooltip, width)
+    return Column(header, get, put, (), tooltip, width, label or header.split(" [")[0], unit, kind, check)
 
 
-def pair_column(header, index, tooltip="") -> Column:
+def pair_column(header, index, tooltip="", *, label="", unit="", kind=None, check=ANY) -> Column:
     """A column of a list of pairs (PSD breakpoints: ``[frequency, level]``)."""
 
     def get(rec):
@@ -101,7 +124,7 @@ def pair_column(header, index, tooltip="") -> Column:
         rec[index] = parse_cell(value)
         return rec
 
-    return Column(header, get, put, (), tooltip)
+    return Column(header, get, put, (), tooltip, 0, label or header.split(" [")[0], unit, kind, check)
 
 
 def unique_name(prefix, existing) -> str:
@@ -127,7 +150,10 @@ class RecordTableModel(QAbstractTableModel):
         self.columns = list(columns)
         self.edit_text = edit_text
         self._records = self._read()
+        #: (row, column) -> (typed text, message) of rejected values still shown
+        self.rejected: dict[tuple[int, int], tuple[str, str]] = {}
         document.project_changed.connect(self.refresh)
+        document.units_changed.connect(self._units_changed)
 
     def _read(self):
         return copy.deepcopy(get_in(self.document.snapshot(), self.path, []) or [])
@@ -137,6 +163,8 @@ class RecordTableModel(QAbstractTableModel):
 
     def refresh(self):
         new = self._read()
+        if new == self._records:
+            return
         if len(new) == len(self._records):
             self._records = new
             if new:
@@ -144,7 +172,33 @@ class RecordTableModel(QAbstractTableModel):
         else:
             self.beginResetModel()
             self._records = new
+            self._set_rejected({})
             self.endResetModel()
+
+    def _units_changed(self):
+        self._set_rejected({})
+        self.headerDataChanged.emit(Qt.Orientation.Horizontal, 0, len(self.columns) - 1)
+        if self._records:
+            self.dataChanged.emit(self.index(0, 0), self.index(len(self._records) - 1, len(self.columns) - 1))
+
+    def _rejected_key(self, row, col):
+        return f"{'.'.join(map(str, self.path))}[{row}].{self.columns[col].label}"
+
+    def _set_rejected(self, rejected):
+        for (r, c) in set(self.rejected) - set(rejected):
+            self.document.set_rejected(self._rejected_key(r, c), None)
+        for (r, c), (_, message) in rejected.items():
+            self.document.set_rejected(self._rejected_key(r, c), message)
+        self.rejected = dict(rejected)
+
+    def clear_rejected(self):
+        """Forget the rejected values (Escape on the table, or a reset)."""
+        cells = list(self.rejected)
+        self._set_rejected({})
+        for r, c in cells:
+            if r < len(self._records):
+                self.dataChanged.emit(self.index(r, c), self.index(r, c))
+        self.problems.emit([])
 
     # -- Qt model API -----------------------------------------------------------------------
     def rowCount(self, parent=QModelIndex()):
@@ -156,23 +210,36 @@ class RecordTableModel(QAbstractTableModel):
     def headerData(self, section, orientation, role=Qt.ItemDataRole.DisplayRole):
         if role == Qt.ItemDataRole.DisplayRole:
             if orientation == Qt.Orientation.Horizontal:
-                return self.columns[section].header
+                return self.columns[section].header_for(self.document.units)
             return str(section + 1)
         if role == Qt.ItemDataRole.ToolTipRole and orientation == Qt.Orientation.Horizontal:
             return self.columns[section].tooltip or None
         return None
 
+    def _shown(self, col: Column, value) -> str:
+        if value is None:
+            return ""
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return fmt(self.document.units.show(col.kind, value))
+        return str(value)
+
     def data(self, index, role=Qt.ItemDataRole.DisplayRole):
         if not index.isValid():
             return None
         col = self.columns[index.column()]
+        rejected = self.rejected.get((index.row(), index.column()))
+        if rejected is not None:
+            if role in (Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.EditRole):
+                return rejected[0]
+            if role == Qt.ItemDataRole.BackgroundRole:
+                return QBrush(QColor("#ffd9d9"))
+            if role == Qt.ItemDataRole.ForegroundRole:
+                return QBrush(QColor("#b71c1c"))
+            if role == Qt.ItemDataRole.ToolTipRole:
+                return rejected[1]
         value = col.get(self._records[index.row()])
         if role in (Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.EditRole):
-            if value is None:
-                return ""
-            if isinstance(value, (int, float)) and not isinstance(value, bool):
-                return fmt(value)
-            return str(value)
+            return self._shown(col, value)
         if role == Qt.ItemDataRole.TextAlignmentRole:
             if isinstance(value, (int, float)):
                 return int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
@@ -183,21 +250,55 @@ class RecordTableModel(QAbstractTableModel):
             return Qt.ItemFlag.NoItemFlags
         return Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEditable
 
+    def row_name(self, row) -> str:
+        rec = self._records[row] if 0 <= row < len(self._records) else None
+        if isinstance(rec, dict) and rec.get("name"):
+            return str(rec["name"])
+        return f"row {row + 1}"
+
+    def _check_cell(self, row, col: Column, text):
+        """(value in file units or text, problem or None) of a typed cell."""
+        if not col.numeric:
+            return str(text).strip(), None
+        units = self.document.units
+        unit = units.symbol(col.kind) if col.kind else col.unit
+        label = f"{self.row_name(row)} {col.label}"
+        value = parse_number(text)
+        if value is None:
+            shown = str(text).strip()
+            return shown, (f"{label}: {shown!r} is not a number" if shown else f"{label}: a number is needed")
+        problem = col.check.problem(value, label, unit)
+        return units.store(col.kind, value), problem
+
     def setData(self, index, value, role=Qt.ItemDataRole.EditRole):
         if role != Qt.ItemDataRole.EditRole or not index.isValid():
             return False
-        records = self.records()
-        row = index.row()
-        col = self.columns[index.column()]
-        records[row] = col.set(records[row], value)
-        name = records[row].get("name", row + 1) if isinstance(records[row], dict) else row + 1
-        problems = self.document.edit(self.path, records, f"{self.edit_text}: {name} {col.header}")
-        self.problems.emit(problems)
+        row, c = index.row(), index.column()
+        col = self.columns[c]
+        text = str(value).strip() if not isinstance(value, (int, float)) else fmt(value)
+        if (row, c) not in self.rejected and text == self._shown(col, col.get(self._records[row])):
+            return True  # unchanged (a value shown in other units would come back rounded)
+        parsed, problem = self._check_cell(row, col, text)
+        problems = [problem] if problem else []
+        if not problems:
+            records = self.records()
+            records[row] = col.set(records[row], parsed)
+            name = self.row_name(row)
+            problems = [plain_problem(p, self.document.model) for p in
+                        self.document.edit(self.path, records, f"{self.edit_text}: {name} {col.label}")]
+        rejected = dict(self.rejected)
+        if problems:
+            rejected[(row, c)] = (text, "; ".join(problems))
+        else:
+            rejected.pop((row, c), None)
+        self._set_rejected(rejected)
+        self.dataChanged.emit(index, index)
+        self.problems.emit([m for _, m in self.rejected.values()])
         return not problems
 
     # -- whole-list edits -------------------------------------------------------------------
     def set_records(self, records, text) -> list[str]:
-        problems = self.document.edit(self.path, records, text)
+        problems = [plain_problem(p, self.document.model) for p in self.document.edit(self.path, records, text)]
         self.problems.emit(problems)
         return problems
 
@@ -260,9 +361,11 @@ class RecordTable(QWidget):
         header.setStretchLastSection(stretch_last)
         self.view.verticalHeader().setDefaultSectionSize(24)
         for i, col in enumerate(self.model.columns):
-            self.view.setColumnWidth(i, col.width or max(56, 7 * len(col.header) + 12))
+            self.view.setColumnWidth(i, col.width or max(56, 7 * len(col.header_for(document.units)) + 12))
         self.error = ErrorLabel()
+        self.note = NoteLabel()
         self.model.problems.connect(self.error.show_problems)
+        document.results_ready.connect(self._show_warnings)
         lay = QVBoxLayout(self)
         lay.setContentsMargins(0, 0, 0, 0)
         if title:
@@ -291,11 +394,23 @@ class RecordTable(QWidget):
         lay.addWidget(self.view, 1)
         lay.addLayout(buttons)
         lay.addWidget(self.error)
+        lay.addWidget(self.note)
         delete = QAction("Delete row", self.view)
         delete.setShortcut(QKeySequence.StandardKey.Delete)
         delete.setShortcutContext(Qt.ShortcutContext.WidgetShortcut)
         delete.triggered.connect(self.delete_row)
         self.view.addAction(delete)
+        forget = QAction("Forget rejected values", self.view)
+        forget.setShortcut(QKeySequence(Qt.Key.Key_Escape))
+        forget.setShortcutContext(Qt.ShortcutContext.WidgetShortcut)
+        forget.triggered.connect(self.model.clear_rejected)
+        self.view.addAction(forget)
+
+    def _show_warnings(self):
+        res = self.document.results
+        key = ".".join(map(str, self.model.path))
+        self.note.show_problems([w.text for w in (res.warnings if res is not None else [])
+                                 if w.path == key or w.path.startswith(key + "[")])
 
     def current_row(self) -> int:
         idx = self.view.currentIndex()

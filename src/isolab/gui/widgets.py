@@ -1,18 +1,17 @@
 """Building blocks shared by the panels.
 
-- :class:`ErrorLabel` — red text shown next to the field it belongs to;
+- :class:`ErrorLabel` — red text shown next to the field it belongs to; :class:`NoteLabel`
+  — an amber note (implausible values, results that belong to another design);
 - :class:`NumberField`, :class:`VectorField`, :class:`TextField`, :class:`ChoiceField`,
-  :class:`IntField` — form fields bound to one key path of the project, with their
-  unit; a rejected value leaves the project unchanged and shows the problem;
-- :class:`CopyTable` — read-only table whose contents copy to the clipboard as TSV;
-- :class:`PlotView` — a pyqtgraph plot with a crosshair readout and CSV/PNG export.
+  :class:`IntField`, :class:`RangeField`, :class:`BoolField` — form fields bound to one
+  key path of the project, with their unit (in the chosen display units); a rejected
+  value stays in the field, in red with the reason in the window's words, until it is
+  corrected (the document lists it: :attr:`ProjectDocument.rejected`);
+- :class:`CopyTable` — read-only table whose contents copy to the clipboard as TSV; it
+  renders the shared report tables (:meth:`CopyTable.show_table`).
 """
 
 from __future__ import annotations
-
-import csv
-import math
-from pathlib import Path
 
 import numpy as np
 import pyqtgraph as pg
@@ -22,14 +21,12 @@ from PySide6.QtWidgets import (
     QAbstractItemView,
     QCheckBox,
     QComboBox,
-    QFileDialog,
     QFormLayout,
     QHBoxLayout,
     QHeaderView,
     QLabel,
     QLineEdit,
     QMenu,
-    QPushButton,
     QSizePolicy,
     QTableWidget,
     QTableWidgetItem,
@@ -37,37 +34,20 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from ..report._text import pretty
 from .document import DELETE, ProjectDocument, get_in
+from .formatting import fmt, fmt_num, noise_floor
+from .messages import ANY, Check, key_label, parse_number, plain_problem
+from .plots import AXIS_COLORS, LogAxis, PlotView
 
 __all__ = [
-    "fmt", "fmt_num", "ErrorLabel", "BoundField", "NumberField", "IntField", "TextField", "ChoiceField",
+    "fmt", "fmt_num", "ErrorLabel", "NoteLabel", "BoundField", "NumberField", "IntField", "TextField", "ChoiceField",
     "VectorField", "BoolField", "RangeField", "CopyTable", "PlotView", "LogAxis", "AXIS_COLORS", "problems_for",
-    "form",
+    "form", "table_cell_text",
 ]
 
-#: x, y, z in every plot and the layout view
-AXIS_COLORS = ("#d62728", "#2ca02c", "#1f77b4")
-CURVE_COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf")
 ERROR_STYLE = "QLineEdit { border: 1px solid #c62828; background: #fff3f3; }"
-
-
-def fmt(value) -> str:
-    """A number as the user typed it: up to 10 significant digits, no trailing zeros."""
-    if value is None:
-        return ""
-    v = float(value)
-    if v == 0:
-        return "0"
-    return f"{v:.10g}"
-
-
-def fmt_num(value, spec=".5g") -> str:
-    """A result for a table: ``spec`` digits, no ``-0``, ``—`` for not-a-number."""
-    v = float(value)
-    if not math.isfinite(v):
-        return "—"
-    text = format(v, spec)
-    return text[1:] if text.startswith("-") and float(text) == 0 else text
+WARN_STYLE = "QLineEdit { border: 1px solid #ef6c00; background: #fff8ec; }"
 
 
 def problems_for(problems, path) -> list[str]:
@@ -82,6 +62,14 @@ def problems_for(problems, path) -> list[str]:
     return mine or list(problems)
 
 
+def path_key(path) -> str:
+    """``("isolators", 0, "position_mm")`` -> ``"isolators[0].position_mm"`` (the schema's spelling)."""
+    out = ""
+    for p in path:
+        out += f"[{p}]" if isinstance(p, int) else ("." if out else "") + str(p)
+    return out
+
+
 def form(parent=None) -> QFormLayout:
     lay = QFormLayout(parent)
     lay.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
@@ -93,9 +81,11 @@ def form(parent=None) -> QFormLayout:
 class ErrorLabel(QLabel):
     """Red, word-wrapped text; hidden while empty."""
 
+    color = "#c62828"
+
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.setStyleSheet("color: #c62828;")
+        self.setStyleSheet(f"color: {self.color};")
         self.setWordWrap(True)
         self.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Minimum)
@@ -110,25 +100,46 @@ class ErrorLabel(QLabel):
             self.hide()
 
 
+class NoteLabel(ErrorLabel):
+    """An amber note: not an error, but something to look at (hidden while empty)."""
+
+    color = "#a15c00"
+
+
 class BoundField(QWidget):
     """A form field bound to one key of the project (``path`` in file keys).
 
-    Subclasses provide the editor(s), :meth:`text_value` (the value to store, or
-    :data:`DELETE`) and :meth:`show_value`. The field refreshes from the document on
-    every change; a rejected edit keeps the typed text and shows the reason in red.
+    Parameters
+    ----------
+    unit : str — the file's unit, shown after the field (ignored when ``kind`` is given)
+    kind : str, optional — ``"length"``, ``"stiffness"``, ``"force"``, ``"mass"`` or
+        ``"inertia"``: the value is shown and typed in the document's display units
+    label : str — the field's name in messages (default: from the key path)
+    check : Check — bounds tested as the value is typed (messages name the field)
+
+    Subclasses provide the editor(s), :meth:`text_value` (the value to store in file
+    units, or :data:`DELETE`) and :meth:`show_value`.
     """
 
     committed = Signal()
 
     def __init__(self, document: ProjectDocument, path, unit: str = "", *, tooltip: str = "",
-                 text: str | None = None, default=None, parent=None):
+                 text: str | None = None, default=None, label: str = "", kind: str | None = None,
+                 check: Check = ANY, parent=None):
         super().__init__(parent)
         self.default = default
         self.document = document
         self.path = tuple(path)
-        self.unit = unit
+        self.key = path_key(self.path)
+        self.kind = kind
+        self.file_unit = unit
+        self.label = label or key_label(self.path, document.model)
+        self.check = check
         self.edit_text = text
+        self._problems: list[str] = []
+        self._rejected_against = None
         self.error = ErrorLabel()
+        self.note = NoteLabel()
         outer = QVBoxLayout(self)
         outer.setContentsMargins(0, 0, 0, 0)
         outer.setSpacing(2)
@@ -136,15 +147,30 @@ class BoundField(QWidget):
         self.row.setContentsMargins(0, 0, 0, 0)
         outer.addLayout(self.row)
         outer.addWidget(self.error)
+        outer.addWidget(self.note)
         self.build()
-        if unit:
-            self.unit_label = QLabel(unit)
+        self.unit_label = None
+        if unit or kind:
+            self.unit_label = QLabel(self.unit)
             self.unit_label.setMinimumWidth(48)
             self.row.addWidget(self.unit_label)
         if tooltip:
             self.setToolTip(tooltip)
         document.project_changed.connect(self.refresh)
+        document.units_changed.connect(self._units_changed)
+        document.results_ready.connect(self._show_warnings)
         self.refresh()
+
+    @property
+    def unit(self) -> str:
+        """The unit the field shows (display units for a ``kind``)."""
+        return self.document.units.symbol(self.kind) if self.kind else self.file_unit
+
+    def to_display(self, value):
+        return self.document.units.show(self.kind, value) if self.kind else value
+
+    def to_file(self, value):
+        return self.document.units.store(self.kind, value) if self.kind else value
 
     # subclass API
     def build(self):  # pragma: no cover - abstract
@@ -161,14 +187,32 @@ class BoundField(QWidget):
         return get_in(self.document.snapshot(), self.path, self.default)
 
     def refresh(self):
-        self.show_value(self.current())
+        value = self.current()
+        if self._problems and value == self._rejected_against:
+            return  # another edit: the rejected text stays until it is corrected
+        self.show_value(value)
         self.set_problems([])
+
+    def _units_changed(self):
+        if self.unit_label is not None:
+            self.unit_label.setText(self.unit)
+        self._problems = []
+        self.refresh()
+
+    def _show_warnings(self):
+        res = self.document.results
+        notes = [w.text for w in (res.warnings if res is not None else []) if w.path == self.key]
+        self.note.show_problems(notes)
+        if not self._problems:
+            for w in self.editors():
+                w.setStyleSheet(WARN_STYLE if notes else "")
 
     def set_problems(self, problems):
         self._problems = list(problems)
         self.error.show_problems(problems)
         for w in self.editors():
             w.setStyleSheet(ERROR_STYLE if problems else "")
+        self.document.set_rejected(self.key, "; ".join(problems) if problems else None)
 
     def editors(self):
         return []
@@ -176,35 +220,70 @@ class BoundField(QWidget):
     @property
     def problems(self) -> list[str]:
         """The problems shown under the field (empty when the value was accepted)."""
-        return list(getattr(self, "_problems", []))
+        return list(self._problems)
+
+    def parse(self, text: str, label: str | None = None, check: Check | None = None):
+        """A typed number in file units; raises ValueError with the window's message."""
+        label = label or self.label
+        value = parse_number(text)
+        if value is None:
+            raise ValueError(f"{label}: {text.strip()!r} is not a number" if text.strip()
+                             else f"{label}: a number is needed")
+        problem = (check or self.check).problem(value, label, self.unit)
+        if problem:
+            raise ValueError(problem)
+        return self.to_file(value)
+
+    def reject(self, problems):
+        self._rejected_against = self.current()
+        self.set_problems(problems)
 
     def commit(self):
+        if not self.changed():
+            if self._problems:  # the text was put back to the project's value
+                self.refresh_now()
+            return
         try:
             value = self.text_value()
         except ValueError as exc:
-            self.set_problems([f"{'.'.join(map(str, self.path))}: {exc}"])
+            self.reject([str(exc)])
             return
         if value == self.current() or (value is DELETE and self.current() is None):
             self.set_problems([])
             return
-        problems = self.document.edit(self.path, value, self.edit_text or f"Edit {self.path[-1]}")
+        problems = self.document.edit(self.path, value, self.edit_text or f"Edit {self.label}")
         if problems:
-            self.set_problems(problems_for(problems, self.path))
+            model = self.document.model
+            self.reject([plain_problem(p, model) for p in problems_for(problems, self.path)])
         else:
             self.set_problems([])
             self.committed.emit()
 
+    def refresh_now(self):
+        self._problems = []
+        self.refresh()
 
-def _parse_number_text(text: str):
-    """Text for the schema: a float where possible, else the text (the schema explains)."""
-    text = text.strip()
-    try:
-        return float(text)
-    except ValueError:
-        return text
+    def changed(self) -> bool:
+        """True when the editors hold something else than what the field showed."""
+        return True
 
 
-class NumberField(BoundField):
+class _LineField(BoundField):
+    """Fields of line edits: a commit with the shown text unchanged is no edit (a
+    value shown in other units would otherwise come back rounded)."""
+
+    def lines(self) -> list[QLineEdit]:
+        return self.editors()
+
+    def _set_text(self, line: QLineEdit, text: str):
+        line.setText(text)
+        line.setProperty("shown", text)
+
+    def changed(self) -> bool:
+        return any(ln.text() != (ln.property("shown") or "") for ln in self.lines()) or bool(self._problems)
+
+
+class NumberField(_LineField):
     """One number; ``optional=True`` lets an empty field mean "not set"."""
 
     def __init__(self, document, path, unit="", *, optional=False, placeholder="", **kw):
@@ -215,7 +294,7 @@ class NumberField(BoundField):
     def build(self):
         self.line = QLineEdit()
         self.line.setPlaceholderText(self.placeholder)
-        self.line.setMinimumWidth(90)
+        self.line.setMinimumWidth(80)
         self.line.editingFinished.connect(self.commit)
         self.row.addWidget(self.line, 1)
 
@@ -227,11 +306,12 @@ class NumberField(BoundField):
         if not text:
             if self.optional:
                 return DELETE
-            raise ValueError("expected a number, the field is empty")
-        return _parse_number_text(text)
+            raise ValueError(f"{self.label}: a number is needed (the field is empty)")
+        return self.parse(text)
 
     def show_value(self, value):
-        self.line.setText(fmt(value) if isinstance(value, (int, float)) else "")
+        shown = fmt(self.to_display(value)) if isinstance(value, (int, float)) and not isinstance(value, bool) else ""
+        self._set_text(self.line, shown)
 
 
 class IntField(NumberField):
@@ -240,17 +320,20 @@ class IntField(NumberField):
         if not text:
             if self.optional:
                 return DELETE
-            raise ValueError("expected a whole number, the field is empty")
-        try:
-            return int(text)
-        except ValueError:
-            return text
+            raise ValueError(f"{self.label}: a whole number is needed (the field is empty)")
+        value = parse_number(text)
+        if value is None or not float(value).is_integer():
+            raise ValueError(f"{self.label} must be a whole number, got {text!r}")
+        problem = self.check.problem(value, self.label, self.unit)
+        if problem:
+            raise ValueError(problem)
+        return int(value)
 
     def show_value(self, value):
-        self.line.setText("" if value is None else str(int(value)))
+        self._set_text(self.line, "" if value is None else str(int(value)))
 
 
-class TextField(BoundField):
+class TextField(_LineField):
     def build(self):
         self.line = QLineEdit()
         self.line.editingFinished.connect(self.commit)
@@ -263,7 +346,7 @@ class TextField(BoundField):
         return self.line.text().strip()
 
     def show_value(self, value):
-        self.line.setText("" if value is None else str(value))
+        self._set_text(self.line, "" if value is None else str(value))
 
 
 class ChoiceField(BoundField):
@@ -304,11 +387,11 @@ class BoolField(BoundField):
     """A check box."""
 
     def __init__(self, document, path, label, **kw):
-        self.label = label
+        self.box_label = label
         super().__init__(document, path, "", **kw)
 
     def build(self):
-        self.box = QCheckBox(self.label)
+        self.box = QCheckBox(self.box_label)
         self.box.toggled.connect(lambda *_: self.commit())
         self.row.addWidget(self.box)
         self.row.addStretch(1)
@@ -322,7 +405,7 @@ class BoolField(BoundField):
         self.box.blockSignals(False)
 
 
-class RangeField(BoundField):
+class RangeField(_LineField):
     """A number, or with "optimise" checked a range ``[min, max]`` (``absent``: not set at all).
 
     ``modes`` lists the offered choices from ("absent", "fixed", "range") with labels.
@@ -334,14 +417,15 @@ class RangeField(BoundField):
 
     def build(self):
         self.mode = QComboBox()
+        self.mode.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToContents)
         for key, label in self.modes:
             self.mode.addItem(label, key)
         self.mode.activated.connect(self._mode_picked)
         self.row.addWidget(self.mode)
         self.low = QLineEdit()
         self.high = QLineEdit()
-        self.low.setMinimumWidth(64)
-        self.high.setMinimumWidth(64)
+        self.low.setMinimumWidth(56)
+        self.high.setMinimumWidth(56)
         self.dash = QLabel("to")
         for w in (self.low, self.dash, self.high):
             self.row.addWidget(w, 1 if isinstance(w, QLineEdit) else 0)
@@ -350,6 +434,9 @@ class RangeField(BoundField):
 
     def editors(self):
         return [self.low, self.high]
+
+    def changed(self) -> bool:
+        return super().changed() or self.mode.currentData() != self._shown_mode
 
     def _mode_picked(self, *_):
         mode = self.mode.currentData()
@@ -368,28 +455,29 @@ class RangeField(BoundField):
         if mode == "absent":
             return DELETE
         if mode == "fixed":
-            return _parse_number_text(self.low.text())
-        return [_parse_number_text(self.low.text()), _parse_number_text(self.high.text())]
+            return self.parse(self.low.text())
+        return [self.parse(self.low.text(), f"{self.label} (min)"), self.parse(self.high.text(), f"{self.label} (max)")]
 
     def show_value(self, value):
         if value is None:
             mode = "absent" if any(k == "absent" for k, _ in self.modes) else self.modes[0][0]
-            self.low.setText("")
-            self.high.setText("")
+            self._set_text(self.low, "")
+            self._set_text(self.high, "")
         elif isinstance(value, (list, tuple)):
             mode = "range"
-            self.low.setText(fmt(value[0]))
-            self.high.setText(fmt(value[1]))
+            self._set_text(self.low, fmt(self.to_display(value[0])))
+            self._set_text(self.high, fmt(self.to_display(value[1])))
         else:
             mode = "fixed"
-            self.low.setText(fmt(value))
-            self.high.setText("")
+            self._set_text(self.low, fmt(self.to_display(value)))
+            self._set_text(self.high, "")
         idx = self.mode.findData(mode)
         self.mode.setCurrentIndex(max(idx, 0))
-        self._show_mode(self.mode.currentData())
+        self._shown_mode = self.mode.currentData()
+        self._show_mode(self._shown_mode)
 
 
-class VectorField(BoundField):
+class VectorField(_LineField):
     """Three numbers (x, y, z or p, q, r) in three boxes; ``optional``: all empty = not set."""
 
     def __init__(self, document, path, unit="", *, labels=("x", "y", "z"), optional=False, **kw):
@@ -404,7 +492,7 @@ class VectorField(BoundField):
             tag.setStyleSheet("color: #555;")
             self.row.addWidget(tag)
             line = QLineEdit()
-            line.setMinimumWidth(80)
+            line.setMinimumWidth(60)
             line.setPlaceholderText("not set" if self.optional else "")
             line.editingFinished.connect(self.commit)
             self.lines.append(line)
@@ -417,11 +505,24 @@ class VectorField(BoundField):
         texts = [ln.text().strip() for ln in self.lines]
         if self.optional and not any(texts):
             return DELETE
-        return [_parse_number_text(t) for t in texts]
+        return [self.parse(t, f"{self.label} {lab}") for t, lab in zip(texts, self.labels)]
 
     def show_value(self, value):
         for i, line in enumerate(self.lines):
-            line.setText(fmt(value[i]) if isinstance(value, (list, tuple)) and len(value) > i else "")
+            ok = isinstance(value, (list, tuple)) and len(value) > i
+            self._set_text(line, fmt(self.to_display(value[i])) if ok else "")
+
+
+def table_cell_text(value, column, factor=1.0) -> str:
+    """A report-table cell as text (the column's format, noise as 0, display factor applied)."""
+    if column.fmt == "s" or not isinstance(value, (int, float)) or isinstance(value, bool):
+        text = "" if value is None else str(value)
+        return pretty(text) if column.name == "unit" else text
+    if column.fmt == "d" and isinstance(value, int):
+        return str(value)
+    unit = column.unit
+    zero = column.zero if column.zero is not None else noise_floor(unit)
+    return fmt_num(value * factor, column.fmt, zero * factor)
 
 
 class CopyTable(QTableWidget):
@@ -459,6 +560,45 @@ class CopyTable(QTableWidget):
                 self.setItem(r, c, item)
         self.resizeColumnsToContents()
 
+    def show_table(self, table, units=None) -> None:
+        """Render a report :class:`~isolab.report.tables.Table` (the CSV and PDF show the same).
+
+        ``units`` (:class:`~isolab.gui.units.DisplayUnits`) converts lengths and forces;
+        a ``unit`` column converts the numbers of its row that have no unit of their
+        own. Cells beyond a limit are red; margins read as :func:`fmt_margin`; PASS/FAIL
+        are coloured.
+        """
+        from .formatting import fmt_margin
+
+        cols = list(table.columns)
+        headers, factors = [], []
+        for c in cols:
+            unit, f = units.for_unit(c.unit) if units is not None and c.unit else (c.unit, 1.0)
+            headers.append(pretty(f"{c.name} [{unit}]" if unit else c.name))
+            factors.append(f)
+        unit_col = next((i for i, c in enumerate(cols) if c.name == "unit"), None)
+        rows, colors = [], {}
+        for r, row in enumerate(table.rows):
+            row_factor, row_unit = 1.0, None
+            if unit_col is not None and units is not None and isinstance(row[unit_col], str):
+                row_unit, row_factor = units.for_unit(row[unit_col])
+            cells = []
+            for c, (value, col, f) in enumerate(zip(row, cols, factors)):
+                if c == unit_col and row_unit is not None:
+                    cells.append(pretty(row_unit))
+                elif col.name == "margin" and isinstance(value, (int, float)):
+                    cells.append(fmt_margin(value / 100.0 if col.unit == "%" else value))
+                else:
+                    factor = row_factor if (not col.unit and col.fmt != "s" and unit_col is not None) else f
+                    cells.append(table_cell_text(value, col, factor))
+                if cells[-1] in ("PASS", "FAIL"):
+                    colors[(r, c)] = "#2e7d32" if cells[-1] == "PASS" else "#c62828"
+            rows.append(cells)
+        for cell in table.highlight:
+            colors[cell] = "#c62828"
+        self.fill(headers, rows, colors=colors)
+        self.setToolTip(table.note)
+
     def cell_text(self, row, column) -> str:
         item = self.item(row, column)
         return item.text() if item is not None else ""
@@ -488,209 +628,3 @@ class CopyTable(QTableWidget):
         menu.addAction("Copy selection", lambda: self.copy_to_clipboard(True))
         menu.addAction("Copy whole table", lambda: self.copy_to_clipboard(False))
         menu.exec(self.viewport().mapToGlobal(pos))
-
-
-_SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
-
-
-def log_label(x: float) -> str:
-    """A log-axis tick label: plain numbers from 0.001 to 99999, else 10ⁿ / m·10ⁿ."""
-    if 1e-3 <= x < 1e5:
-        return f"{x:.6g}"
-    exp = int(math.floor(math.log10(x) + 1e-9))
-    mant = round(x / 10**exp)
-    head = "" if mant == 1 else f"{mant}·"
-    return f"{head}10{str(exp).translate(_SUPERSCRIPT)}"
-
-
-class LogAxis(pg.AxisItem):
-    """Readable log ticks: labels at 1, 2, 5 × 10ⁿ (only 10ⁿ over wide ranges)."""
-
-    def logTickStrings(self, values, scale, spacing):
-        vals = [10 ** float(v) * scale for v in values]
-        if not vals:
-            return []
-        span = math.log10(max(vals) / min(vals)) if min(vals) > 0 else 0
-        keep = (1,) if span > 3.5 else (1, 2, 5)
-        out = []
-        for x in vals:
-            if not (x > 0 and math.isfinite(x)):
-                out.append("")
-                continue
-            exp = math.floor(math.log10(x) + 1e-9)
-            mant = round(x / 10**exp, 6)
-            out.append(log_label(x) if any(abs(mant - k) < 1e-3 for k in keep) else "")
-        return out
-
-
-class PlotView(QWidget):
-    """A plot with a crosshair readout, a legend and CSV / image export.
-
-    ``curves`` maps each curve's name to its ``PlotDataItem``; ``getOriginalDataset()``
-    gives the data in physical units (``getData()`` is log10 on log axes).
-    """
-
-    def __init__(self, title="", x_label="", y_label="", *, log_x=False, log_y=False, legend_offset=(-10, 10),
-                 parent=None):
-        super().__init__(parent)
-        self.log_x, self.log_y = log_x, log_y
-        self.x_label, self.y_label = x_label, y_label
-        lay = QVBoxLayout(self)
-        lay.setContentsMargins(0, 0, 0, 0)
-        lay.setSpacing(2)
-        self.plot_widget = pg.PlotWidget(axisItems={"bottom": LogAxis("bottom"), "left": LogAxis("left")})
-        self.plot = self.plot_widget.getPlotItem()
-        for side in ("bottom", "left"):
-            self.plot.getAxis(side).enableAutoSIPrefix(False)
-        self.plot.setTitle(title)
-        self.plot.setLabel("bottom", x_label)
-        self.plot.setLabel("left", y_label)
-        self.plot.showGrid(x=True, y=True, alpha=0.25)
-        self.plot.setLogMode(log_x, log_y)
-        self.legend = self.plot.addLegend(offset=legend_offset, labelTextSize="8pt")
-        self.legend.setBrush(pg.mkBrush(255, 255, 255, 200))
-        self.plot.getViewBox().setDefaultPadding(0.05)
-        self.plot_widget.setMinimumHeight(220)
-        lay.addWidget(self.plot_widget, 1)
-        bar = QHBoxLayout()
-        self.readout = QLabel(" ")
-        self.readout.setStyleSheet("color: #333; font-family: monospace;")
-        bar.addWidget(self.readout, 1)
-        self.csv_button = QPushButton("Export CSV…")
-        self.csv_button.clicked.connect(self._ask_csv)
-        self.png_button = QPushButton("Export image…")
-        self.png_button.clicked.connect(self._ask_image)
-        bar.addWidget(self.csv_button)
-        bar.addWidget(self.png_button)
-        lay.addLayout(bar)
-        self.curves: dict[str, pg.PlotDataItem] = {}
-        self.markers: list = []
-        pen = pg.mkPen("#888", width=1, style=Qt.PenStyle.DashLine)
-        self.vline = pg.InfiniteLine(angle=90, movable=False, pen=pen)
-        self.hline = pg.InfiniteLine(angle=0, movable=False, pen=pen)
-        self.plot.addItem(self.vline, ignoreBounds=True)
-        self.plot.addItem(self.hline, ignoreBounds=True)
-        self.vline.hide()
-        self.hline.hide()
-        self._proxy = pg.SignalProxy(self.plot.scene().sigMouseMoved, rateLimit=30, slot=self._moved)
-
-    # -- content ---------------------------------------------------------------------------
-    def clear(self) -> None:
-        for item in list(self.curves.values()) + self.markers:
-            self.plot.removeItem(item)
-        self.curves.clear()
-        self.markers.clear()
-        self.legend.clear()
-
-    def set_labels(self, title=None, x_label=None, y_label=None):
-        if title is not None:
-            self.plot.setTitle(title)
-        if x_label is not None:
-            self.x_label = x_label
-            self.plot.setLabel("bottom", x_label)
-        if y_label is not None:
-            self.y_label = y_label
-            self.plot.setLabel("left", y_label)
-
-    def add_curve(self, name, x, y, *, color=None, width=2, style=None, symbol=None, legend=True):
-        color = color or CURVE_COLORS[len(self.curves) % len(CURVE_COLORS)]
-        pen = pg.mkPen(color, width=width, style=style or Qt.PenStyle.SolidLine) if symbol is None or width else None
-        x = np.asarray(x, dtype=float)
-        y = np.asarray(y, dtype=float)
-        if self.log_y:
-            y = np.where(y > 0, y, np.nan)
-        kwargs = {"pen": pen, "name": name if legend else None, "connect": "finite"}
-        if symbol:
-            kwargs.update(symbol=symbol, symbolBrush=color, symbolPen=color, symbolSize=7)
-        curve = self.plot.plot(x, y, **kwargs)
-        self.curves[name] = curve
-        return curve
-
-    def add_vline(self, x, label="", color="#999"):
-        line = pg.InfiniteLine(
-            pos=math.log10(x) if self.log_x and x > 0 else x, angle=90, movable=False,
-            pen=pg.mkPen(color, width=1, style=Qt.PenStyle.DotLine),
-            label=label,
-            labelOpts={"position": 0.97, "color": color, "rotateAxis": (1, 0), "anchors": [(1, 0), (1, 0)]},
-        )
-        self.plot.addItem(line, ignoreBounds=True)
-        self.markers.append(line)
-        return line
-
-    def add_hline(self, y, label="", color="#c62828"):
-        line = pg.InfiniteLine(
-            pos=math.log10(y) if self.log_y and y > 0 else y, angle=0, movable=False,
-            pen=pg.mkPen(color, width=1.5, style=Qt.PenStyle.DashLine),
-            label=label, labelOpts={"position": 0.05, "color": color, "anchors": [(0, 1), (0, 1)]},
-        )
-        self.plot.addItem(line)
-        self.markers.append(line)
-        return line
-
-    def autorange(self):
-        self.plot.enableAutoRange()
-
-    # -- cursor ------------------------------------------------------------------------------
-    def _to_data(self, vx, vy):
-        return (10 ** vx if self.log_x else vx), (10 ** vy if self.log_y else vy)
-
-    def _moved(self, evt):
-        pos = evt[0]
-        if not self.plot.sceneBoundingRect().contains(pos):
-            return
-        p = self.plot.vb.mapSceneToView(pos)
-        self.set_cursor(*self._to_data(p.x(), p.y()))
-
-    def set_cursor(self, x, y) -> str:
-        """Move the crosshair to data coordinates (x, y); returns the readout text."""
-        self.vline.setPos(math.log10(x) if self.log_x and x > 0 else x)
-        self.hline.setPos(math.log10(y) if self.log_y and y > 0 else y)
-        self.vline.show()
-        self.hline.show()
-        parts = [f"x = {x:.4g}", f"y = {y:.4g}"]
-        for name, curve in list(self.curves.items())[:4]:
-            cx, cy = curve.getOriginalDataset()
-            if cx is None or len(cx) < 2 or not curve.opts.get("pen"):
-                continue
-            order = np.argsort(cx)
-            cx, cy = np.asarray(cx)[order], np.asarray(cy)[order]
-            if cx[0] <= x <= cx[-1]:
-                parts.append(f"{name}: {np.interp(x, cx, cy):.4g}")
-        text = "   ".join(parts)
-        self.readout.setText(text)
-        return text
-
-    # -- export ------------------------------------------------------------------------------
-    def export_csv(self, path) -> Path:
-        """Write every curve: one x column per curve and its y (curves may have different x)."""
-        path = Path(path)
-        columns, headers = [], []
-        for name, curve in self.curves.items():
-            x, y = curve.getOriginalDataset()
-            if x is None:
-                continue
-            columns += [np.asarray(x, float), np.asarray(y, float)]
-            headers += [f"{name}: {self.x_label}", f"{name}: {self.y_label}"]
-        n = max((len(c) for c in columns), default=0)
-        with path.open("w", newline="", encoding="utf-8") as fh:
-            w = csv.writer(fh)
-            w.writerow(headers)
-            for i in range(n):
-                w.writerow(["" if i >= len(c) or not np.isfinite(c[i]) else f"{c[i]:.10g}" for c in columns])
-        return path
-
-    def export_image(self, path) -> Path:
-        path = Path(path)
-        self.plot_widget.grab().save(str(path))
-        return path
-
-    def _ask_csv(self):
-        name, _ = QFileDialog.getSaveFileName(self, "Export plot data", "plot.csv", "CSV files (*.csv)")
-        if name:
-            self.export_csv(name)
-
-    def _ask_image(self):
-        name, _ = QFileDialog.getSaveFileName(self, "Export plot image", "plot.png", "Images (*.png *.jpg)")
-        if name:
-            self.export_image(name)
-

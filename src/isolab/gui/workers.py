@@ -135,6 +135,11 @@ class TaskRunner(QObject):
         if self._token is not None:
             self._token.cancel()
 
+    def cancel_and_forget(self) -> None:
+        """Cancel the current task and drop whatever it still reports (its project is gone)."""
+        self._supersede()
+        self._set_running(False)
+
     def _supersede(self):
         if self._token is not None:
             self._token.cancel()

@@ -7,6 +7,7 @@ converted to SI only in :mod:`isolab.io.project`.
 
 from __future__ import annotations
 
+import datetime
 import math
 from typing import Annotated, Literal, Optional, Union
 
@@ -37,6 +38,7 @@ __all__ = [
     "VariablesModel",
     "SettingsModel",
     "OptimizationModel",
+    "ReportModel",
 ]
 
 FORMAT = "isolab-project/1"
@@ -440,6 +442,31 @@ class OptimizationModel(_Strict):
     settings: SettingsModel = SettingsModel()
 
 
+class ReportModel(_Strict):
+    """The document-control block of the PDF report (every entry optional, free text)."""
+
+    document_number: Optional[str] = None
+    revision: Optional[str] = None
+    author: Optional[str] = None
+    checker: Optional[str] = None
+    #: the report's date as the engineer writes it (empty: the date of writing the report)
+    date: Optional[str] = None
+
+    @field_validator("document_number", "revision", "author", "checker", "date", mode="before")
+    @classmethod
+    def _text(cls, v):
+        if v is None:
+            return None
+        if isinstance(v, (datetime.date, datetime.datetime)):
+            return v.isoformat()  # YAML reads 2024-05-01 as a date
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            v = f"{v:g}" if isinstance(v, float) else str(v)  # YAML reads "3" or "1.0" as numbers
+        if not isinstance(v, str):
+            raise ValueError(f"expected a text, got {v!r}")
+        v = v.strip()
+        return v or None
+
+
 class ProjectModel(_Strict):
     format: Literal["isolab-project/1"] = FORMAT
     name: str = Field(min_length=1)
@@ -452,6 +479,7 @@ class ProjectModel(_Strict):
     analysis: AnalysisModel = AnalysisModel()
     montecarlo: Optional[MonteCarloModel] = None
     optimization: Optional[OptimizationModel] = None
+    report: Optional[ReportModel] = None
 
     @model_validator(mode="after")
     def _unique_names(self):
