@@ -10,7 +10,16 @@ import pytest  # noqa: E402
 
 from isolab.io.project import example_paths  # noqa: E402
 
-SCREENSHOTS = Path(__file__).resolve().parents[2] / "docs" / "screenshots"
+
+
+@pytest.fixture
+def screenshots(tmp_path) -> Path:
+    """Where screenshots go: a temporary folder, or ``$ISOLAB_SCREENSHOTS`` when set
+    (``make screenshots`` sets it to docs/screenshots to refresh the README's)."""
+    target = os.environ.get("ISOLAB_SCREENSHOTS")
+    folder = Path(target) if target else tmp_path / "screenshots"
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
 
 
 def example(stem_part: str) -> Path:

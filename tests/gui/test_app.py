@@ -4,8 +4,10 @@ import subprocess
 import sys
 
 from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QApplication
 
-from .conftest import SCREENSHOTS
+from isolab.io import load_project
+
 from .test_editing import type_into
 
 
@@ -27,10 +29,29 @@ def test_export_pdf_report_and_csv(window, qtbot, opened, tmp_path):
     assert "index.csv" in files and len(files) > 5
 
 
-def test_screenshots_of_every_panel(window, qtbot, opened):
-    """Saves docs/screenshots/<panel>.png (look at them after a GUI change)."""
-    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-    window.resize(1500, 940)
+#: (width, height, sub-folder): the README's set, then the two checked sizes
+SIZES = ((1500, 940, ""), (1280, 720, "1280x720"), (1920, 1080, "1920x1080"))
+
+
+def grab_all(window, qtbot, folder, first, skip=()):
+    """Screenshots of every panel into ``folder``; returns the paths."""
+    saved = []
+    for i, key in enumerate(window.panels):
+        if key in skip:
+            continue
+        window.show_panel(key)
+        if key == "transmissibility":
+            window.panels[key].point.setCurrentText("Corner")
+        qtbot.waitUntil(lambda: window.panels[key].isVisible(), timeout=2000)
+        path = folder / f"{first + i:02d}_{key}.png"
+        assert window.grab().save(str(path))
+        saved.append(path)
+    return saved
+
+
+def test_screenshots_of_every_panel(window, qtbot, opened, screenshots):
+    """Screenshots of every panel at 1500x940 (the README's, ``make screenshots``), 1280x720 and 1920x1080
+    (into a temporary folder unless ISOLAB_SCREENSHOTS names one: look at them after a GUI change)."""
     opened("thesis_ch3_inclined")
     mc = window.show_panel("montecarlo")
     type_into(qtbot, mc.samples.line, "150")
@@ -41,40 +62,43 @@ def test_screenshots_of_every_panel(window, qtbot, opened):
     window.layout_view.animate_box.setChecked(False)
     window.layout_view.set_phase(1.2)
     saved = []
-    for key in window.panels:
-        if key == "optimization":
-            continue
-        window.show_panel(key)
-        if key == "transmissibility":
-            window.panels[key].point.setCurrentText("Corner")
-        qtbot.waitUntil(lambda: window.panels[key].isVisible(), timeout=2000)
-        image = window.grab()
-        path = SCREENSHOTS / f"{len(saved) + 1:02d}_{key}.png"
-        assert image.save(str(path))
-        saved.append(path)
+    for w, h, sub in SIZES:
+        folder = screenshots / sub if sub else screenshots
+        folder.mkdir(parents=True, exist_ok=True)
+        window.resize(w, h)
+        QApplication.processEvents()
+        saved += grab_all(window, qtbot, folder, 1, skip=("optimization",))
     # the optimization page after a run, on its own example
     opened("thesis_case1_single_fixed")
     opt = window.show_panel("optimization")
     type_into(qtbot, opt.generations.line, "8")
     with qtbot.waitSignal(opt.runner.finished, timeout=60000):
         qtbot.mouseClick(opt.run_button, Qt.MouseButton.LeftButton)
-    path = SCREENSHOTS / f"{len(saved) + 1:02d}_optimization.png"
-    assert window.grab().save(str(path))
-    saved.append(path)
+    n = list(window.panels).index("optimization") + 1
+    for w, h, sub in SIZES:
+        folder = screenshots / sub if sub else screenshots
+        window.resize(w, h)
+        QApplication.processEvents()
+        for tab in range(opt.tabs.count()):
+            opt.tabs.setCurrentIndex(tab)
+            path = folder / (f"{n:02d}_optimization.png" if tab == 0 else f"extra_optimization_tab{tab}.png")
+            assert window.grab().save(str(path))
+            saved.append(path)
+    window.resize(1500, 940)
     # vibration profile tabs and Monte Carlo result tabs, on their own
     window.show_panel("vibration").tabs.setCurrentIndex(2)
-    assert window.grab().save(str(SCREENSHOTS / "extra_profile_generator.png"))
+    assert window.grab().save(str(screenshots / "extra_profile_generator.png"))
     opened("c130b")
     vib = window.show_panel("vibration")
     assert vib.tabs.currentIndex() == 1  # the example has a PSD only
-    assert window.grab().save(str(SCREENSHOTS / "extra_random_psd.png"))
+    assert window.grab().save(str(screenshots / "extra_random_psd.png"))
     mc = window.show_panel("montecarlo")
     with qtbot.waitSignal(mc.runner.finished, timeout=30000):
         mc.run()
-    for i, name in ((1, "histogram"), (2, "psd_envelopes"), (4, "limits")):
+    for i, name in ((1, "histogram"), (2, "psd_envelopes"), (3, "statistics"), (4, "limits")):
         mc.tabs.setCurrentIndex(i)
-        assert window.grab().save(str(SCREENSHOTS / f"extra_montecarlo_{name}.png"))
-    assert len(saved) == len(window.panels)
+        assert window.grab().save(str(screenshots / f"extra_montecarlo_{name}.png"))
+    assert len(saved) == 3 * len(window.panels) + 3 * (opt.tabs.count() - 1)
     assert all(p.stat().st_size > 20000 for p in saved)
 
 
@@ -115,5 +139,13 @@ def test_gui_command_opens_the_window(monkeypatch, qtbot, tmp_path):
     path = example("oh6a_instrument")
     assert main(["gui", str(path)]) == 0
     w = seen["window"]
-    assert w.document.path == path.resolve() and w.isVisible()
+    # a bundled example opens as an untitled copy
+    assert w.document.path is None and w.document.copied_from == path.resolve() and w.isVisible()
+    assert w.document.model.name == load_project(path).model.name
+    w.shutdown()
+    own = tmp_path / "own.isoproj"
+    own.write_text(path.read_text())
+    assert main(["gui", str(own)]) == 0
+    w = seen["window"]
+    assert w.document.path == own.resolve() and w.document.copied_from is None
     w.shutdown()

@@ -78,16 +78,18 @@ def test_invalid_field_value_shows_message_and_leaves_project(window, qtbot, ope
     count = window.document.undo_stack.count()
     type_into(qtbot, body.mass.line, "-3")
     assert body.mass.error.isVisible()
-    assert "body.mass_kg" in body.mass.error.text() and "greater than 0" in body.mass.error.text()
+    assert body.mass.error.text() == "Mass must be > 0 kg, got -3"
     assert window.document.model is before
     assert window.document.undo_stack.count() == count and not window.document.dirty
     type_into(qtbot, body.mass.line, "abc")
-    assert "expected a number" in body.mass.error.text()
+    assert body.mass.error.text() == "Mass: 'abc' is not a number"
+    assert body.mass.line.text() == "abc"  # the rejected text stays where it was typed
     assert window.document.model is before
     # a valid value clears the message and is applied
     type_into(qtbot, body.mass.line, "7.5")
     assert not body.mass.error.isVisible()
     assert window.document.model.body.mass_kg == 7.5
+    assert window.document.rejected == {}
 
 
 def test_invalid_table_cell_shows_message_under_the_table(window, qtbot, opened):
@@ -96,11 +98,16 @@ def test_invalid_table_cell_shows_message_under_the_table(window, qtbot, opened)
     before = window.document.model
     edit_cell(qtbot, panel.table, 1, "kp [N/m]", "abc")
     assert panel.table.error.isVisible()
-    assert panel.table.error.text().startswith("isolators[1].stiffness_n_per_m")
+    assert panel.table.error.text() == "I2 kp: 'abc' is not a number"
     edit_cell(qtbot, panel.table, 1, "η [-]", "5")
-    assert "isolators[1].loss_factor" in panel.table.error.text()
+    assert "I2 η must be ≤ 2, got 5" in panel.table.error.text()
     assert window.document.model is before
-    assert panel.table.model.data(panel.table.model.index(1, 4)) == "10000"
+    model = panel.table.model
+    assert model.data(model.index(1, 4)) == "abc"  # rejected values stay in their cells
+    # Escape forgets them: the cells show the project's values again
+    panel.table.view.setFocus()
+    qtbot.keyClick(panel.table.view, Qt.Key.Key_Escape)
+    assert model.data(model.index(1, 4)) == "10000" and not panel.table.error.isVisible()
 
 
 def test_unstable_layout_is_reported_not_a_crash(window, qtbot, opened):
@@ -225,7 +232,7 @@ def test_open_broken_file_lists_every_problem(window, qtbot, opened, tmp_path):
     for key in ("body.mass_kg", "isolators[0].position_mm", "colour: unknown key"):
         assert key in text
     assert len(dialog.problems) >= 3
-    assert window.document.model is before and window.document.path == path.resolve()
+    assert window.document.model is before and window.document.copied_from == path.resolve()
     dialog.close()
     # and a YAML syntax error
     broken.write_text("format: isolab-project/1\nname: [unclosed\n")
@@ -239,10 +246,12 @@ def test_vector_field_error_and_gravity_presets(window, qtbot, opened):
     g = window.show_panel("gravity")
     g.gravity.lines[0].setText("x")
     g.gravity.commit()
-    assert "gravity_ms2" in g.gravity.error.text()
+    assert g.gravity.error.text() == "Gravity gx: 'x' is not a number"
     assert window.document.model.gravity_ms2 == [0.0, -9.81, 0.0]
-    g.gravity.refresh()
-    assert not g.gravity.error.isVisible()
+    # Escape puts the project's value back
+    g.gravity.lines[0].setFocus()
+    qtbot.keyClick(g.gravity.lines[0], Qt.Key.Key_Escape)
+    assert not g.gravity.error.isVisible() and g.gravity.lines[0].text() == "0"
     buttons = {b.text(): b for b in g.findChildren(QPushButton)}
     qtbot.mouseClick(buttons["−Z standard"], Qt.MouseButton.LeftButton)
     assert window.document.model.gravity_ms2 == [0.0, 0.0, -9.80665]

@@ -6,7 +6,6 @@ from PySide6.QtWidgets import QApplication
 from isolab.gui.widgets import fmt_num
 from isolab.optim import BestSoFar
 
-from .conftest import SCREENSHOTS
 from .test_editing import type_into
 
 
@@ -15,11 +14,11 @@ def table_rows(table):
 
 
 def expected_rows(design):
-    """The table rows of a design: name, x y z [mm], kp kq kr [N/m], loss, rx ry rz [deg]."""
+    """The table rows of a design: name, x y z [mm], kp kq kr [N/m], loss, rx ry rz [deg] (5 digits)."""
     rows = []
     for d in design:
         vals = list(d["position_mm"]) + list(d["stiffness_n_per_m"]) + [d["loss_factor"]] + list(d["orientation_deg"])
-        rows.append([d["name"]] + [fmt_num(v, ".6g") for v in vals])
+        rows.append([d["name"]] + [fmt_num(v, ".5g", zero=1e-9) for v in vals])
     return rows
 
 
@@ -33,7 +32,7 @@ def long_optimization(window, qtbot, opt):
     assert (s.population, s.generations, s.stall_generations) == (6, 2000, 2000)
 
 
-def test_best_design_tab_is_filled_while_running(window, qtbot, opened):
+def test_best_design_tab_is_filled_while_running(window, qtbot, opened, screenshots):
     opened("thesis_case6_discrete_free")  # locations on a grid + individual stiffness
     window.resize(1500, 940)
     opt = window.show_panel("optimization")
@@ -61,8 +60,7 @@ def test_best_design_tab_is_filled_while_running(window, qtbot, opened):
         assert result is None and rows == expected_rows(s.design) and fmt_num(s.objective) in summary
     scores = [s.score for s, *_ in seen]
     assert all(b < a for a, b in zip(scores, scores[1:]))  # the global search only improves
-    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
-    assert window.grab().save(str(SCREENSHOTS / "extra_optimization_best_live.png"))
+    assert window.grab().save(str(screenshots / "extra_optimization_best_live.png"))
     # Stop: the final (stopped) result replaces the snapshot, and it is the last one shown
     with qtbot.waitSignal(opt.runner.cancelled, timeout=30000):
         opt.stop()

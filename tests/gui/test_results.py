@@ -38,6 +38,7 @@ def test_modal_table_and_mode_animation(window, qtbot, opened):
     qtbot.waitUntil(lambda: view.timer.isActive(), timeout=2000)
     phase0 = view.phase
     qtbot.waitUntil(lambda: view.phase != phase0, timeout=3000)
+    view.tabs.setCurrentWidget(view.views2d)
     view.set_phase(math.pi / 2)
     corners = box_corners(*body_box(window.document.model))
     isolators = np.array([i.position_mm for i in window.document.model.isolators])
@@ -45,7 +46,7 @@ def test_modal_table_and_mode_animation(window, qtbot, opened):
     s = view.mode_scale(shape, corners, isolators)
     moved = corners + s * mode_displacement_mm(shape, corners)
     seg = moved[np.array(box_edges()).reshape(-1)]
-    x, y = view.deformed[0].getData()  # front view: x horizontal, y vertical
+    x, y = view.views2d.deformed["front"].getData()  # front view: x horizontal, y vertical
     np.testing.assert_allclose(x, seg[:, 0])
     np.testing.assert_allclose(y, seg[:, 1])
     peak = np.max(np.linalg.norm(np.vstack([moved - corners]), axis=1))
@@ -55,34 +56,35 @@ def test_modal_table_and_mode_animation(window, qtbot, opened):
     view.mode_combo.setCurrentIndex(0)
     view._combo_picked(0)
     assert window.document.display_mode == -1 and not view.timer.isActive()
-    assert view.deformed[0].getData()[0] is None or len(view.deformed[0].getData()[0]) == 0
+    front = view.views2d.deformed["front"].getData()[0]
+    assert front is None or len(front) == 0
 
 
 def test_layout_view_follows_edits(window, qtbot, opened):
     opened("oh6a_instrument_panel")
-    view = window.layout_view
-    front, side, top = view.iso_items
+    views = window.layout_view.views2d.views
+    front, side, top = views["front"].iso, views["side"].iso, views["top"].iso
     np.testing.assert_allclose(front.getData()[0], [-78, 120, 120, -78])
     np.testing.assert_allclose(top.getData()[1], [121.5, 121.5, -128.5, -128.5])
     window.document.edit(("isolators", 0, "position_mm"), [-100.0, 5.0, 121.5])
     np.testing.assert_allclose(front.getData()[0], [-100, 120, 120, -78])
     np.testing.assert_allclose(side.getData()[1], [5, 0, 0, 0])
     # the outline is the body box (260 x 120 x 270 mm around the CG)
-    x, y = view.outline[0].getData()
+    x, y = views["front"].outline.getData()
     assert (min(x), max(x), min(y), max(y)) == (-130, 130, -60, 60)
     # an inclined isolator: the q axis drawn is the direction its kq spring acts along
     window.document.edit(("isolators", 0), {"name": "I1", "position_mm": [-100.0, 5.0, 121.5],
                                             "stiffness_n_per_m": [1000.0, 5000.0, 2000.0], "loss_factor": 0.2,
                                             "orientation_deg": [30.0, 0.0, 0.0]})
-    qz, qy = view.iso_axes[1][1].getData()  # side view: horizontal z, vertical y
-    qx, _ = view.iso_axes[0][1].getData()   # front view: horizontal x
+    qz, qy = views["side"].axes[1].getData()  # side view: horizontal z, vertical y
+    qx, _ = views["front"].axes[1].getData()   # front view: horizontal x
     d = np.array([qx[1] - qx[0], qy[1] - qy[0], qz[1] - qz[0]])
     d /= np.linalg.norm(d)
     kg = isolator_global_stiffness(np.array([1000.0, 5000.0, 2000.0]), np.radians([30.0, 0.0, 0.0]))
     np.testing.assert_allclose(kg @ d, 5000.0 * d, atol=1e-9)
     assert math.isclose(abs(math.degrees(math.atan2(d[2], d[1]))), 30.0, abs_tol=1e-9)
     # labels of isolators that coincide in a projection are merged
-    texts = [t.textItem.toPlainText() for t in view.labels[0]]
+    texts = [t.textItem.toPlainText() for t in views["front"].labels if t.isVisible()]
     assert "I3, I4" not in texts and "I2, I3" in texts
 
 
@@ -109,8 +111,10 @@ def test_harmonic_panel_against_thesis(window, qtbot, opened):
     np.testing.assert_allclose(got, ref.harmonic.displacement_m[0, 1] * 1e3)
     assert h.plot.curves["x"].getOriginalDataset()[0][0] == 15.0
     rows = [h.table.cell_text(r, 0) for r in range(h.table.rowCount())]
-    assert rows == ["CG", "CG", "Corner", "Corner"]  # one tone and its sum per point
-    assert float(h.table.cell_text(2, 4)) == float(f"{ref.harmonic.acceleration_g[0, 1, 1]:.5g}")
+    assert rows == ["CG", "Corner"]  # one tone per point (the report's table)
+    assert h.table.headers()[4] == "ay [g]"
+    assert float(h.table.cell_text(1, 4)) == float(f"{ref.harmonic.acceleration_g[0, 1, 1]:.4g}")
+    assert [h.sum_table.cell_text(r, 0) for r in range(h.sum_table.rowCount())] == ["CG", "Corner"]
 
 
 def test_random_panel_psd_and_rms(window, qtbot, opened):
@@ -176,29 +180,34 @@ def test_tables_copy_to_clipboard(window, qtbot, opened):
     text = modal.table.copy_to_clipboard(selected_only=False)
     assert QGuiApplication.clipboard().text() == text
     lines = text.splitlines()
-    assert lines[0].split("\t")[:2] == ["Mode", "f [Hz]"] and len(lines) == 7
+    assert lines[0].split("\t")[:2] == ["mode", "frequency [Hz]"] and len(lines) == 7
     modal.table.clearSelection()
     modal.table.setRangeSelected(QTableWidgetSelectionRange(0, 1, 1, 1), True)
     part = modal.table.copy_to_clipboard(selected_only=True)
-    assert part.splitlines() == ["f [Hz]", modal.table.cell_text(0, 1), modal.table.cell_text(1, 1)]
+    assert part.splitlines() == ["frequency [Hz]", modal.table.cell_text(0, 1), modal.table.cell_text(1, 1)]
 
 
 def test_limits_panel_margins(window, qtbot, opened):
     opened("oh6a_instrument_panel")
     lim = window.show_panel("limits")
+    headers = lim.checks.headers()
+    assert headers == ["limit", "sense", "limit value", "worst value", "unit", "where", "margin [%]", "status"]
+    worst, margin, status = (headers.index(h) for h in ("worst value", "margin [%]", "status"))
     rows = {lim.checks.cell_text(r, 0): r for r in range(lim.checks.rowCount())}
     r = rows["static isolator deflection"]
-    assert lim.checks.cell_text(r, 6) == "VIOLATED"   # OH-6A sags 1.947 mm > 1.5 mm
-    assert math.isclose(float(lim.checks.cell_text(r, 1)), 1.947, abs_tol=6e-4)  # thesis Table 5.6
+    assert lim.checks.cell_text(r, status) == "FAIL"   # OH-6A sags 1.947 mm > 1.5 mm
+    # thesis Table 5.6: 1.947 mm (the table prints 4 digits, like the report)
+    assert math.isclose(float(lim.checks.cell_text(r, worst)), 1.947, abs_tol=1.1e-3)
     # relax the limit in its field: the margin becomes positive
     with qtbot.waitSignal(window.document.results_ready, timeout=10000):
         lim.fields["static_deflection_mm"].line.setText("2.5")
         lim.fields["static_deflection_mm"].commit()
     rows = {lim.checks.cell_text(r, 0): r for r in range(lim.checks.rowCount())}
     r = rows["static isolator deflection"]
-    assert lim.checks.cell_text(r, 6) == "ok"
-    value = float(lim.checks.cell_text(r, 1))
-    assert math.isclose(float(lim.checks.cell_text(r, 4)), 100 * (2.5 - value) / 2.5, rel_tol=2e-3)
+    assert lim.checks.cell_text(r, status) == "PASS"
+    value = float(lim.checks.cell_text(r, worst))
+    shown = lim.checks.cell_text(r, margin)
+    assert shown.endswith(" %") and math.isclose(float(shown[:-2]), 100 * (2.5 - value) / 2.5, abs_tol=0.1)
     # clearing a field removes the limit
     with qtbot.waitSignal(window.document.results_ready, timeout=10000):
         lim.fields["static_deflection_mm"].line.setText("")
@@ -209,7 +218,7 @@ def test_limits_panel_margins(window, qtbot, opened):
     item.setText("3")
     assert window.document.model.optimization.objective.weights == {"CG": 1.0, "Lens": 3.0}
     lim.weights.table.item(1, 1).setText("heavy")
-    assert "optimization.objective.weights" in lim.weights.error.text()
+    assert lim.weights.error.text() == "Weight of Lens: 'heavy' is not a number"
     assert window.document.model.optimization.objective.weights == {"CG": 1.0, "Lens": 3.0}
 
 

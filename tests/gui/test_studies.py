@@ -8,6 +8,8 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication
 
 from isolab.core.montecarlo import run_montecarlo
+from isolab.gui import panel_montecarlo
+from isolab.gui.panel_montecarlo import DOTS_PER_MODE
 from isolab.gui.workers import TaskRunner
 from isolab.io import load_project
 
@@ -32,12 +34,12 @@ def test_montecarlo_runs_to_completion(window, qtbot, opened):
     ref = run_montecarlo(p.system(), settings, p.harmonic(), p.random(), p.limits(), keep_samples=True)
     x, y = mc.scatter.curves["samples"].getData()
     np.testing.assert_allclose(np.sort(y), np.sort(ref.per_sample["frequencies_hz"][ref.valid].ravel()))
-    assert np.all(np.abs(x - np.round(x)) <= 0.25)
+    assert np.all(np.abs(x - np.round(x)) <= 0.4)  # jittered inside the density outline
     _, nominal = mc.scatter.curves["nominal"].getData()
     np.testing.assert_allclose(nominal, [15.1251, 16.4021, 16.4659, 20.5758, 22.8393, 29.9562], atol=6e-5)
     # histogram of f1: every valid sample counted once
     mc.tabs.setCurrentIndex(1)
-    assert mc.hist_quantity.currentText().startswith("natural frequency f1")
+    assert mc.hist_quantity.currentText() == "natural frequency, mode 1 [Hz]"
     edges, counts = mc.histogram.curves["samples"].getData()
     assert counts.sum() == int(ref.valid.sum())
     # PSD envelopes bracket the nominal PSD
@@ -45,22 +47,27 @@ def test_montecarlo_runs_to_completion(window, qtbot, opened):
     env = {k: mc.envelope.curves[k].getOriginalDataset()[1] for k in ("min", "median", "max", "nominal")}
     assert np.all(env["min"] <= env["max"]) and np.all(env["min"] <= env["median"] + 1e-30)
     np.testing.assert_allclose(env["max"], ref.psd_envelope.acceleration_max_g2_per_hz[:, 1, 1])
-    # statistics and limits tables
-    assert mc.stats_table.cell_text(0, 0) == "natural frequency f1"
-    assert float(mc.stats_table.cell_text(0, 3)) == float(f"{ref.stats['frequencies_hz'].minimum[0]:.5g}")
+    # statistics: the report's tables, one quantity at a time
+    stats = [mc.stats_quantity.itemText(i) for i in range(mc.stats_quantity.count())]
+    assert stats[0] == "natural frequency"
+    mc.stats_quantity.setCurrentIndex(0)
+    assert mc.stats_table.headers()[:3] == ["item", "nominal [Hz]", "min [Hz]"]
+    assert mc.stats_table.cell_text(0, 0) == "mode 1"
+    assert float(mc.stats_table.cell_text(0, 2)) == round(float(ref.stats["frequencies_hz"].minimum[0]), 4)
     # the dynamic isolator deflections: statistics rows and histogram choices per isolator and axis
     iso = run_montecarlo(p.system(), settings, p.harmonic(), p.random(), p.limits(), isolators=True)
-    labels = [mc.stats_table.cell_text(i, 0) for i in range(mc.stats_table.rowCount())]
     name = r.isolator_names[0]
-    row = labels.index(f"random isolator deflection, 3-sigma {name} y")
-    assert mc.stats_table.cell_text(row, 1) == "mm"
-    assert float(mc.stats_table.cell_text(row, 7)) == float(
-        f"{iso.stats['random_isolator_deflection_3sigma_m'].maximum[0, 1] * 1e3:.5g}")
-    assert f"random RMS isolator deflection {name} z" in labels
-    assert f"harmonic isolator deflection, sum over tones {name} x" in labels
-    assert not any(lab.startswith("harmonic isolator deflection amplitude per tone") for lab in labels)
+    mc.stats_quantity.setCurrentIndex(stats.index("random isolator deflection, 3-sigma"))
+    labels = [mc.stats_table.cell_text(i, 0) for i in range(mc.stats_table.rowCount())]
+    row = labels.index(f"{name} y")
+    headers = mc.stats_table.headers()
+    assert headers[6] == "max [mm]"
+    assert float(mc.stats_table.cell_text(row, 6)) == float(
+        f"{iso.stats['random_isolator_deflection_3sigma_m'].maximum[0, 1] * 1e3:.4g}")
+    assert "random RMS isolator deflection" in stats and "harmonic isolator deflection, sum over tones" in stats
+    assert not any(lab.startswith("harmonic isolator deflection amplitude per tone") for lab in stats)
     choices = [mc.hist_quantity.itemText(i) for i in range(mc.hist_quantity.count())]
-    assert f"random isolator deflection, 3-sigma {name} y [mm]" in choices
+    assert f"random isolator deflection, 3-sigma, {name} y [mm]" in choices
     assert window.document.study("montecarlo", current_only=True) is r
 
 
@@ -71,7 +78,7 @@ def test_montecarlo_stop_midway_keeps_partial_result(window, qtbot, opened):
     stopped = []
 
     def stop_once(fraction, message):
-        if fraction > 0.02 and not stopped:
+        if fraction > 0.2 and not stopped:  # past the first pass (the frequencies of every sample)
             stopped.append(fraction)
             mc.stop_button.click()
 
@@ -79,23 +86,30 @@ def test_montecarlo_stop_midway_keeps_partial_result(window, qtbot, opened):
     with qtbot.waitSignal(mc.runner.cancelled, timeout=60000):
         mc.run_button.click()
     r = mc.result
-    assert stopped and r is not None and not r.complete and 0 < r.samples < r.requested
-    assert mc.message.text().startswith("Stopped:")
+    assert stopped and r is not None and not r.complete and 0 < r.samples < r.requested == 200000
+    assert mc.message.text().startswith(f"Stopped: {r.samples} of 200000 samples")
     assert mc.run_button.isEnabled() and not mc.stop_button.isEnabled()
-    assert len(mc.scatter.curves["samples"].getData()[1]) == 6 * int(r.valid[: r.samples].sum())
+    valid = int(r.valid[: r.samples].sum())
+    assert len(mc.scatter.curves["samples"].getData()[1]) == 6 * min(valid, DOTS_PER_MODE)
 
 
-def test_montecarlo_shows_a_preview_while_it_runs(window, qtbot, opened):
+def test_montecarlo_computes_every_sample_once(window, qtbot, opened, monkeypatch):
+    """No preview run whose samples the full run would compute again."""
     opened("oh6a_instrument_panel")
     mc = window.show_panel("montecarlo")
     type_into(qtbot, mc.samples.line, "400")
-    previews = []
-    mc.runner.partial.connect(lambda r: previews.append((r.samples, mc.message.text())))
-    with qtbot.waitSignals([mc.runner.partial, mc.runner.finished], order="strict", timeout=30000):
+    calls = []
+    real = panel_montecarlo.run_montecarlo
+
+    def counting(system, settings, *args, **kw):
+        calls.append(settings.samples)
+        return real(system, settings, *args, **kw)
+
+    monkeypatch.setattr(panel_montecarlo, "run_montecarlo", counting)
+    with qtbot.waitSignal(mc.runner.finished, timeout=30000):
         mc.run()
-    assert previews == [(40, previews[0][1])] and previews[0][1].startswith("Preview: 40 of 40")
+    assert calls == [400]
     assert mc.result.samples == 400 and mc.result.complete
-    # the preview's samples are the first samples of the full run (reproducible per index)
     x, y = mc.scatter.curves["samples"].getData()
     assert len(y) == 6 * 400
 
@@ -117,7 +131,7 @@ def test_superseded_montecarlo_never_overwrites_newer(window, qtbot, opened):
     mc = window.show_panel("montecarlo")
     type_into(qtbot, mc.samples.line, "200000")
     finished = []
-    mc.runner.finished.connect(lambda r: finished.append(r.requested))
+    mc.runner.finished.connect(lambda v: finished.append(v.result.requested))
     mc.runner.cancelled.connect(lambda r: finished.append(("cancelled", r)))
     first = mc.run()
     type_into(qtbot, mc.samples.line, "40")
@@ -194,7 +208,7 @@ def test_optimization_runs_applies_and_undoes(window, qtbot, opened):
     assert np.all(np.diff(t) >= 0)
     # best design table and limits with margins
     k = r.design[0]["stiffness_n_per_m"][1]
-    assert float(opt.design_table.cell_text(0, 5)) == float(f"{k:.6g}")
+    assert float(opt.design_table.cell_text(0, 5)) == round(k)  # 5 digits: 12977, not 12976.6018...
     names = [opt.limits_table.cell_text(i, 0) for i in range(opt.limits_table.rowCount())]
     assert names == [s["label"] for s in r.limits]
     assert all(opt.limits_table.cell_text(i, 5) in ("ok", "active") for i in range(len(names)))

@@ -151,6 +151,7 @@ class MonteCarloPanel(StudyPanel):
         self.result: MonteCarloResult | None = None
         self.view: MonteCarloView | None = None
         self._run_model = None
+        self._requested = 0
         self.connect_runner()
         self.hist_quantity.currentIndexChanged.connect(lambda *_: self.draw_histogram())
         self.stats_quantity.currentIndexChanged.connect(lambda *_: self.fill_stats())
@@ -289,6 +290,7 @@ class MonteCarloPanel(StudyPanel):
         self.error.show_problems([])
         keep = settings.samples <= KEEP_SAMPLES_MAX
         self._run_model = project.model
+        self._requested = settings.samples
         self.progress.setValue(0)
         self.message.setText(f"Running {settings.samples} samples…")
 
@@ -316,8 +318,8 @@ class MonteCarloPanel(StudyPanel):
         self._show_stale()
 
     def _on_cancelled(self, partial):
-        if partial is None:
-            self.message.setText("Stopped before any sample was completed.")
+        if partial is None or partial.result.samples == 0:
+            self.message.setText(f"Stopped before any sample was completed (of {self._requested}).")
             return
         self._done(partial)
 
@@ -366,9 +368,9 @@ class MonteCarloPanel(StudyPanel):
             self.env_point.setCurrentText(cur)
         self.env_point.blockSignals(False)
         self.draw_envelope()
-        stats = [(t.title.removeprefix("Monte Carlo: "), key) for key, t in view.tables.items()
-                 if key.startswith("montecarlo_") and key not in ("montecarlo_limits",)
-                 and key.removeprefix("montecarlo_") not in _PER_TONE]
+        stats = [(view.tables[f"montecarlo_{key}"].title.removeprefix("Monte Carlo: "), f"montecarlo_{key}")
+                 for key in _DISPLAY if key not in _PER_TONE and f"montecarlo_{key}" in view.tables]
+        stats.append(("run settings", "montecarlo_settings"))
         self._refill(self.stats_quantity, stats)
         self.fill_stats()
         self.fill_limits()

@@ -35,7 +35,8 @@ from ..io.profile_csv import read_psd_csv, read_tones_csv, write_psd_csv, write_
 from ..report.tables import limits_table
 from .document import DELETE, ProjectDocument
 from .formatting import fmt
-from .messages import ANY, LOSS_FACTOR, NONNEGATIVE, POSITIVE, parse_number as parse_float
+from .messages import ANY, LOSS_FACTOR, NONNEGATIVE, POSITIVE, plain_problem
+from .messages import parse_number as parse_float
 from .profile_generator import ProfileGenerator
 from .tables import Column, RecordTable, key_column, pair_column, rename_record, unique_name, vector_column
 from .widgets import (
@@ -646,14 +647,17 @@ class WeightsTable(QWidget):
     def _changed(self, item):
         if item.column() != 1:
             return
-        weights = {}
+        weights, problems = {}, []
         for r in range(self.table.rowCount()):
-            text = self.table.item(r, 1).text().strip()
-            try:
-                weights[self.table.item(r, 0).text()] = float(text)
-            except ValueError:
-                weights[self.table.item(r, 0).text()] = text
-        problems = self.document.edit(("optimization", "objective", "weights"), weights, "Edit objective weights")
+            name, text = self.table.item(r, 0).text(), self.table.item(r, 1).text().strip()
+            value = parse_float(text)
+            problem = NONNEGATIVE.problem(value if value is not None else text, f"Weight of {name}")
+            if problem:
+                problems.append(problem)
+            weights[name] = value
+        if not problems:
+            problems = [plain_problem(p, self.document.model) for p in
+                        self.document.edit(("optimization", "objective", "weights"), weights, "Edit objective weights")]
         self.error.show_problems(problems)
 
 

@@ -259,11 +259,12 @@ class PlotView(QWidget):
 
     def _line(self, angle, pos, pen, label, label_opts, ignore_bounds):
         for i, line in enumerate(self._spare_lines):
-            if line.angle == angle and (line.label is not None) == bool(label):
+            text_item = getattr(line, "label", None)  # pyqtgraph sets .label only on labelled lines
+            if line.angle == angle and (text_item is not None) == bool(label):
                 self._spare_lines.pop(i)
                 line.setPen(pen)
                 line.setPos(pos)
-                if line.label is not None:
+                if text_item is not None:
                     line.label.setFormat(label)
                     line.label.setColor(label_opts["color"])
                     line.label.setPosition(label_opts["position"])

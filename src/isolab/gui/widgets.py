@@ -156,6 +156,11 @@ class BoundField(QWidget):
             self.row.addWidget(self.unit_label)
         if tooltip:
             self.setToolTip(tooltip)
+        revert = QAction("Revert", self)
+        revert.setShortcut(QKeySequence(Qt.Key.Key_Escape))
+        revert.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+        revert.triggered.connect(self.refresh_now)
+        self.addAction(revert)
         document.project_changed.connect(self.refresh)
         document.units_changed.connect(self._units_changed)
         document.results_ready.connect(self._show_warnings)
@@ -272,15 +277,12 @@ class _LineField(BoundField):
     """Fields of line edits: a commit with the shown text unchanged is no edit (a
     value shown in other units would otherwise come back rounded)."""
 
-    def lines(self) -> list[QLineEdit]:
-        return self.editors()
-
     def _set_text(self, line: QLineEdit, text: str):
         line.setText(text)
         line.setProperty("shown", text)
 
     def changed(self) -> bool:
-        return any(ln.text() != (ln.property("shown") or "") for ln in self.lines()) or bool(self._problems)
+        return any(ln.text() != (ln.property("shown") or "") for ln in self.editors()) or bool(self._problems)
 
 
 class NumberField(_LineField):
