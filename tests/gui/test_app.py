@@ -40,8 +40,8 @@ def grab_all(window, qtbot, folder, first, skip=()):
         if key in skip:
             continue
         window.show_panel(key)
-        if key == "transmissibility":
-            window.panels[key].point.setCurrentText("Corner")
+        if key in ("transmissibility", "random", "harmonic"):
+            window.panels[key].point.setCurrentText("Lens")
         qtbot.waitUntil(lambda: window.panels[key].isVisible(), timeout=2000)
         path = folder / f"{first + i:02d}_{key}.png"
         assert window.grab().save(str(path))
@@ -52,12 +52,12 @@ def grab_all(window, qtbot, folder, first, skip=()):
 def test_screenshots_of_every_panel(window, qtbot, opened, screenshots):
     """Screenshots of every panel at 1500x940 (the README's, ``make screenshots``), 1280x720 and 1920x1080
     (into a temporary folder unless ISOLAB_SCREENSHOTS names one: look at them after a GUI change)."""
-    opened("thesis_ch3_inclined")
+    opened("oh6a_helicopter_sine_on_random")  # harmonic and random excitation, limits
     mc = window.show_panel("montecarlo")
     type_into(qtbot, mc.samples.line, "150")
     with qtbot.waitSignal(mc.runner.finished, timeout=30000):
         mc.run()
-    mc.env_point.setCurrentText("Corner")
+    mc.env_point.setCurrentText("Lens")
     window.document.set_display_mode(3)
     window.layout_view.animate_box.setChecked(False)
     window.layout_view.set_phase(1.2)
@@ -68,10 +68,11 @@ def test_screenshots_of_every_panel(window, qtbot, opened, screenshots):
         window.resize(w, h)
         QApplication.processEvents()
         saved += grab_all(window, qtbot, folder, 1, skip=("optimization",))
-    # the optimization page after a run, on its own example
-    opened("thesis_case1_single_fixed")
+    # the optimization page after a run, on its own example (isolator locations on a grid)
+    opened("thesis_case6_discrete_free")
     opt = window.show_panel("optimization")
-    type_into(qtbot, opt.generations.line, "8")
+    type_into(qtbot, opt.population.line, "10")
+    type_into(qtbot, opt.generations.line, "6")
     with qtbot.waitSignal(opt.runner.finished, timeout=60000):
         qtbot.mouseClick(opt.run_button, Qt.MouseButton.LeftButton)
     n = list(window.panels).index("optimization") + 1

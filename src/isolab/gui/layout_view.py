@@ -14,6 +14,7 @@ without dimensions, the box around the isolators and points.
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pyqtgraph as pg
@@ -33,7 +34,7 @@ __all__ = ["LayoutPanel", "LayoutView", "ModeAnimation", "Geometry", "body_box",
 #: the 2-D views in the grid: (view key, row, column); the legend takes the free cell
 VIEW_ORDER = (("top", 0, 0), ("front", 1, 0), ("side", 1, 1))
 REGION_COLOR = "#e07b00"
-MODE_COLOR = "#ff7f0e"
+MODE_COLOR = "#c2185b"
 
 
 def body_box(model):
@@ -135,7 +136,10 @@ class _View2D:
         self.widget = widget
         p = widget.getPlotItem()
         self.plot = p
-        p.setTitle(title, size="9pt")
+        seen = re.search(r"\(from [^)]*\)", title)
+        # short titles: the views are narrow in the dock
+        p.setTitle(f"{key.capitalize()} {seen.group(0) if seen else ''}".strip(), size="8pt")
+        p.setContentsMargins(0, 0, 10, 0)  # room for the last tick label
         p.setLabel("bottom", f"{'xyz'[h]} [mm]")
         p.setLabel("left", f"{'xyz'[v]} [mm]")
         p.setAspectLocked(True)
@@ -232,15 +236,18 @@ class LayoutView(QWidget):
                                      + [(names_for_cg, (0.0, 0.0, 0.0), "#000")]):
                 key = (round(float(pos[h]), 3), round(float(pos[v]), 3), color)
                 groups.setdefault(key, []).append(name)
-            centre_h = 0.5 * (g.corners[:, h].min() + g.corners[:, h].max())
-            inv = view.plot.getViewBox().xInverted()
+            centre_v = 0.5 * (g.corners[:, v].min() + g.corners[:, v].max())
+            inv_v = view.plot.getViewBox().yInverted()
             texts = []
+            point_names = set(g.point_names) | {names_for_cg}
             for (x, y, color), names in groups.items():
-                # labels towards the outside of the box (mirrored in an inverted view)
-                left_half = (x <= centre_h) != inv
-                anchor = (-0.15, 1.1) if left_half else (1.15, 1.1)
-                if names == [names_for_cg]:
-                    anchor = (-0.2, -0.1)
+                # labels centred above the items in the upper half of the view, below those in
+                # the lower half (on screen: an inverted axis flips the sides), so that labels of
+                # opposite items never run into each other nor out of the view at its sides
+                up = (y >= centre_v) != inv_v
+                anchor = (0.5, 1.25) if up else (0.5, -0.25)
+                if set(names) <= point_names:  # points (inside the box, mostly): right, below
+                    anchor = (-0.15, -0.05)
                 texts.append((", ".join(names), x, y, color, anchor))
             view.set_labels(texts)
             every = g.every()

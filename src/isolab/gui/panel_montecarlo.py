@@ -237,7 +237,7 @@ class MonteCarloPanel(StudyPanel):
         self.tabs.addTab(page, "Statistics")
         self.limits_table = CopyTable()
         self.tabs.addTab(self.limits_table, "Limits")
-        self.tabs.setMinimumHeight(380)
+        self.tabs.setMinimumHeight(300)
         self.add(self.tabs, 1)
         self._scatter_items = []
 
@@ -414,6 +414,11 @@ class MonteCarloPanel(StudyPanel):
             for item in (whisker, bar):
                 plot.addItem(item)
                 self._scatter_items.append(item)
+            if k == 0:
+                if m.grid_hz is not None:
+                    self.scatter.legend.addItem(left, "density of all samples")
+                self.scatter.legend.addItem(bar, "5–95 % and median")
+                self.scatter.legend.addItem(whisker, "min – max")
         x = np.concatenate([m.dots_x for m in v.modes])
         y = np.concatenate([m.dots_hz for m in v.modes])
         self.scatter.add_curve("samples", x, y, color="#1f77b4", width=0, symbol="o", size=3)
@@ -421,15 +426,22 @@ class MonteCarloPanel(StudyPanel):
         nominal = r.nominal.modal.frequencies_hz
         self.scatter.add_curve("nominal", np.arange(1, 7), nominal, color="k", width=0, symbol="d", size=9)
         self.scatter.curves["nominal"].setPen(None)
+        valid = int(r.valid[: r.samples].sum())
+        shown = "all shown" if v.dots >= 6 * valid else f"dots: the first {v.dots // 6}"
+        title = f"Natural frequencies of {valid} valid samples ({shown})"
         model = self._run_model
+        lo = min([m.minimum for m in v.modes] + [float(np.min(nominal))])
+        hi = max([m.maximum for m in v.modes] + [float(np.max(nominal))])
         if model is not None and model.optimization is not None:
             lim = model.optimization.limits
             for value, name in ((lim.stability_min_hz, "stability"), (lim.alignment_min_hz, "alignment")):
                 if value:
-                    self.scatter.add_hline(value, f"{name} limit {value:g} Hz")
-        shown = "every sample" if v.dots >= 6 * int(r.valid[: r.samples].sum()) else f"{v.dots // 6} samples per mode"
-        self.scatter.set_labels(title=f"Natural frequencies: density of all {int(r.valid[: r.samples].sum())} valid "
-                                      f"samples, dots: {shown}; bars: 5–95 % and median, whiskers: min–max")
+                    # a limit far below the frequencies would squash them: it is noted instead
+                    near = value >= lo - 0.5 * (hi - lo)
+                    self.scatter.add_hline(value, f"{name} limit {value:g} Hz", ignore_bounds=not near)
+                    if not near:
+                        title += f"; {name} limit {value:g} Hz (below)"
+        self.scatter.set_labels(title=title)
         self.scatter.plot.setXRange(0.5, 6.5)
         self.scatter.plot.enableAutoRange(axis="y")
 

@@ -19,7 +19,6 @@ import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (
     QComboBox,
-    QGroupBox,
     QHBoxLayout,
     QLabel,
     QProgressBar,
@@ -63,10 +62,12 @@ PHASES = {"global": "global search", "polish": "SLSQP polish", "neighbourhood": 
 _CHANGED = "Values changed from the project's are blue."
 
 REGION_COLUMNS = [
-    vector_column(f"{a} {end} [mm]", f"{a}_mm", k, default=(0.0, 0.0), label=f"{a} {end}", unit="mm", kind="length")
+    vector_column(f"{a} {end} [mm]", f"{a}_mm", k, default=(0.0, 0.0), label=f"{a} {end}", unit="mm", kind="length",
+                  unit_in_header=False)
     for a in "xyz" for k, end in enumerate(("min", "max"))
 ]
-CANDIDATE_COLUMNS = [pair_column(f"{a} [mm]", k, label=a, unit="mm", kind="length") for k, a in enumerate("xyz")]
+CANDIDATE_COLUMNS = [pair_column(f"{a} [mm]", k, label=a, unit="mm", kind="length", unit_in_header=False)
+                     for k, a in enumerate("xyz")]
 #: the columns of the Best design table: (header label, kind or unit, getter of a design dict)
 DESIGN_COLUMNS = (
     [(a, "length", lambda d, k=k: d["position_mm"][k]) for k, a in enumerate("xyz")]
@@ -100,13 +101,13 @@ class LocationEditor(QWidget):
         lay.addLayout(f)
         self.regions = RecordTable(document, VAR + ("location", "regions"), REGION_COLUMNS,
                                    new_record=self._new_region, edit_text="Edit region",
-                                   title="Regions (boxes; min = max: a plane)", compact=True)
-        self.regions.view.setMinimumHeight(110)
+                                   title="Regions [{length}] (boxes; min = max: a plane)", compact=True)
+        self.regions.view.setMinimumHeight(80)
         lay.addWidget(self.regions)
         self.candidates = RecordTable(document, VAR + ("location", "candidates_mm"), CANDIDATE_COLUMNS,
                                       new_record=lambda recs: list(recs[-1]) if recs else [0.0, 0.0, 0.0],
-                                      edit_text="Edit candidate", title="Candidate points", compact=True)
-        self.candidates.view.setMinimumHeight(110)
+                                      edit_text="Edit candidate", title="Candidate points [{length}]", compact=True)
+        self.candidates.view.setMinimumHeight(80)
         lay.addWidget(self.candidates)
         self.error = ErrorLabel()
         lay.addWidget(self.error)
@@ -165,8 +166,11 @@ class OptimizationPanel(StudyPanel):
 
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
-        self._build_variables()
-        self._build_solver()
+        self.setup_tabs = QTabWidget()
+        self.setup_tabs.tabBar().setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.setup_tabs.addTab(self._build_variables(), "Design variables (thesis Table 2.1)")
+        self.setup_tabs.addTab(self._build_solver(), "Solver (differential evolution + SLSQP)")
+        self.add(self.setup_tabs)
         self.scenario = QLabel()
         self.scenario.setWordWrap(True)
         self.add(self.scenario)
@@ -187,7 +191,7 @@ class OptimizationPanel(StudyPanel):
     # -- construction ---------------------------------------------------------------------
     def _build_variables(self):
         v, d = VariablesModel(), self.document
-        box = QGroupBox("Design variables (thesis Table 2.1)")
+        box = QWidget()
         lay = QHBoxLayout(box)
         f = form()
         self.isolator_type = ChoiceField(d, VAR + ("isolator_type",),
@@ -209,14 +213,14 @@ class OptimizationPanel(StudyPanel):
         f.addRow("Axial stiffness", self.k_axial)
         f.addRow("Axial / radial", self.ratio)
         f.addRow("Orientation angles", self.orientation)
-        lay.addLayout(f, 1)
+        lay.addLayout(f, 4)
         self.location = LocationEditor(d)
-        lay.addWidget(self.location, 1)
-        self.add(box)
+        lay.addWidget(self.location, 7)
+        return box
 
     def _build_solver(self):
         s, d = SettingsModel(), self.document
-        box = QGroupBox("Solver (differential evolution + SLSQP)")
+        box = QWidget()
         row = QHBoxLayout(box)
         left, right = form(), form()
         self.seed = IntField(d, SET + ("seed",), "", default=s.seed, label="Seed", check=NONNEGATIVE,
@@ -249,7 +253,7 @@ class OptimizationPanel(StudyPanel):
             right.addRow(label, w)
         row.addLayout(left, 1)
         row.addLayout(right, 1)
-        self.add(box)
+        return box
 
     def _build_run_bar(self):
         run = QHBoxLayout()
@@ -292,7 +296,7 @@ class OptimizationPanel(StudyPanel):
         self.limits_table = CopyTable()
         self.tabs.addTab(self.limits_table, "Limits")
         self.tabs.addTab(self._build_compare_page(), "Before / after")
-        self.tabs.setMinimumHeight(360)
+        self.tabs.setMinimumHeight(250)
         self.add(self.tabs, 1)
 
     def _build_compare_page(self) -> QWidget:

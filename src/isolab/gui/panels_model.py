@@ -77,6 +77,12 @@ class Panel(QWidget):
             intro.setStyleSheet("color: #444;")
             self.layout_.addWidget(intro)
 
+    def heightForWidth(self, width: int) -> int:
+        # the page's scroll area asks for the height at a width: answer the *minimum* (the
+        # default is the preferred height, which would make every page with wrapped text
+        # scroll long before its tables and plots reach their minimum sizes)
+        return self.layout_.totalMinimumHeightForWidth(width)
+
     def add(self, widget, stretch=0):
         self.layout_.addWidget(widget, stretch)
         return widget
@@ -754,3 +760,5 @@ def fill_limit_table(table: CopyTable, results, units=None) -> None:
         table.fill(["Limit"], [["(no analysis: " + (results.error if results else "not run") + ")"]])
         return
     table.show_table(limits_table(Project(results.model, None), results.limits), units)
+    if table.rowCount() == 0:
+        table.fill(["limit"], [["(no limits set: enter them on the Limits and objective page)"]])

@@ -201,7 +201,8 @@ class SummaryPanel(ResultsPanel):
             f"{len(a.point_names)} reported points ({', '.join(a.point_names)}); analysed in "
             f"{res.elapsed_s * 1e3:.0f} ms.")
         bad = any(not bool(np.all(c.ok)) for c in res.limits)
-        self.verdict.setStyleSheet(f"font-weight: bold; color: {'#c62828' if bad else '#2e7d32'};")
+        color = "#c62828" if bad else ("#2e7d32" if res.limits else "#444")
+        self.verdict.setStyleSheet(f"font-weight: bold; color: {color};")
         self.verdict.setText(conclusion(res.limits))
         self.warnings.show_problems([w.text for w in res.warnings])
         self.key.fill(["Result", "Unit", "Value", "Detail"], self.key_rows(res))

@@ -282,11 +282,12 @@ class PlotView(QWidget):
         self.markers.append(line)
         return line
 
-    def add_hline(self, y, label="", color="#c62828"):
+    def add_hline(self, y, label="", color="#c62828", *, ignore_bounds=False):
+        """A dashed horizontal line (a limit) with its label at the right end, above the line."""
         pen = pg.mkPen(color, width=1.5, style=Qt.PenStyle.DashLine)
         yy = float(self.y_values([y])[0]) if self.scale == "db" else y
-        opts = {"position": 0.05, "color": color, "anchors": [(0, 1), (0, 1)]}
-        line = self._line(0, math.log10(yy) if self.log_y and yy > 0 else yy, pen, label, opts, False)
+        opts = {"position": 0.98, "color": color, "anchors": [(1, 1), (1, 1)]}
+        line = self._line(0, math.log10(yy) if self.log_y and yy > 0 else yy, pen, label, opts, ignore_bounds)
         self.markers.append(line)
         return line
 

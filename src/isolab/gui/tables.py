@@ -73,8 +73,12 @@ class Column:
     kind: str | None = None
     check: Check = ANY
     numeric: bool = True
+    #: False: the header is the label alone (the table's title gives the unit: narrow tables)
+    unit_in_header: bool = True
 
     def header_for(self, units) -> str:
+        if not self.unit_in_header:
+            return self.label
         if self.kind is None or units is None:
             return self.header
         return f"{self.label} [{units.symbol(self.kind)}]"
@@ -98,7 +102,7 @@ def key_column(header, key, *, text=False, choices=(), tooltip="", width=0, labe
 
 
 def vector_column(header, key, index, *, default=(0.0, 0.0, 0.0), tooltip="", width=0, label="", unit="",
-                  kind=None, check=ANY) -> Column:
+                  kind=None, check=ANY, unit_in_header=True) -> Column:
     def get(rec):
         vec = rec.get(key, default)
         return vec[index] if isinstance(vec, (list, tuple)) and len(vec) > index else None
@@ -110,10 +114,11 @@ def vector_column(header, key, index, *, default=(0.0, 0.0, 0.0), tooltip="", wi
         rec[key] = vec
         return rec
 
-    return Column(header, get, put, (), tooltip, width, label or header.split(" [")[0], unit, kind, check)
+    return Column(header, get, put, (), tooltip, width, label or header.split(" [")[0], unit, kind, check,
+                  unit_in_header=unit_in_header)
 
 
-def pair_column(header, index, tooltip="", *, label="", unit="", kind=None, check=ANY) -> Column:
+def pair_column(header, index, tooltip="", *, label="", unit="", kind=None, check=ANY, unit_in_header=True) -> Column:
     """A column of a list of pairs (PSD breakpoints: ``[frequency, level]``)."""
 
     def get(rec):
@@ -124,7 +129,8 @@ def pair_column(header, index, tooltip="", *, label="", unit="", kind=None, chec
         rec[index] = parse_cell(value)
         return rec
 
-    return Column(header, get, put, (), tooltip, 0, label or header.split(" [")[0], unit, kind, check)
+    return Column(header, get, put, (), tooltip, 0, label or header.split(" [")[0], unit, kind, check,
+                  unit_in_header=unit_in_header)
 
 
 def unique_name(prefix, existing) -> str:
@@ -357,20 +363,29 @@ class RecordTable(QWidget):
         )
         self.view.setAlternatingRowColors(True)
         header = self.view.horizontalHeader()
-        header.setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
-        header.setStretchLastSection(stretch_last)
+        header.setMinimumSectionSize(44)
         self.view.verticalHeader().setDefaultSectionSize(24)
-        for i, col in enumerate(self.model.columns):
-            self.view.setColumnWidth(i, col.width or max(56, 7 * len(col.header_for(document.units)) + 12))
+        if stretch_last:
+            header.setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
+            header.setStretchLastSection(stretch_last)
+            for i, col in enumerate(self.model.columns):
+                self.view.setColumnWidth(i, col.width or max(56, 7 * len(col.header_for(document.units)) + 12))
+        else:
+            # every column in view (no horizontal scrolling to reach the last one)
+            header.setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
         self.error = ErrorLabel()
         self.note = NoteLabel()
         self.model.problems.connect(self.error.show_problems)
         document.results_ready.connect(self._show_warnings)
         lay = QVBoxLayout(self)
         lay.setContentsMargins(0, 0, 0, 0)
+        self.title = title
+        self.title_label = None
         if title:
-            lab = QLabel(f"<b>{title}</b>")
-            lay.addWidget(lab)
+            self.title_label = QLabel()
+            lay.addWidget(self.title_label)
+            document.units_changed.connect(self._show_title)
+            self._show_title()
         buttons = QHBoxLayout()
         labels = ("Add", "Copy", "Delete", "↑", "↓") if compact else ("Add", "Duplicate", "Delete", "Move up",
                                                                      "Move down")
@@ -405,6 +420,12 @@ class RecordTable(QWidget):
         forget.setShortcutContext(Qt.ShortcutContext.WidgetShortcut)
         forget.triggered.connect(self.model.clear_rejected)
         self.view.addAction(forget)
+
+    def _show_title(self):
+        """``title`` may hold ``{length}``, ``{stiffness}``... : the display units' symbols."""
+        units = self.document.units
+        self.title_label.setText("<b>" + self.title.format(**{k: units.symbol(k) for k in
+                                                             ("length", "stiffness", "force", "mass")}) + "</b>")
 
     def _show_warnings(self):
         res = self.document.results

@@ -89,11 +89,11 @@ class View3D(QWidget):
         lay.addLayout(bar)
         self.box = gl.GLLinePlotItem(mode="lines", color=_rgba("#444"), width=1.5, antialias=True)
         self.regions = gl.GLLinePlotItem(mode="lines", color=_rgba("#e07b00"), width=1.2, antialias=True)
-        self.deformed = gl.GLLinePlotItem(mode="lines", color=_rgba("#ff7f0e"), width=2.0, antialias=True)
+        self.deformed = gl.GLLinePlotItem(mode="lines", color=_rgba("#c2185b"), width=2.0, antialias=True)
         self.axes = [gl.GLLinePlotItem(mode="lines", color=_rgba(c), width=2.5, antialias=True) for c in AXIS_COLORS]
         self.frame = gl.GLLinePlotItem(mode="lines", width=1.5, antialias=True)
         self.iso = gl.GLScatterPlotItem(color=_rgba("#333"), size=11, pxMode=True)
-        self.moved = gl.GLScatterPlotItem(color=_rgba("#ff7f0e"), size=9, pxMode=True)
+        self.moved = gl.GLScatterPlotItem(color=_rgba("#c2185b"), size=9, pxMode=True)
         self.points = gl.GLScatterPlotItem(color=_rgba("#7b4fb8"), size=12, pxMode=True)
         self.candidates = gl.GLScatterPlotItem(color=_rgba("#e07b00"), size=7, pxMode=True)
         self.cg = gl.GLScatterPlotItem(pos=np.zeros((1, 3)), color=_rgba("#000"), size=9, pxMode=True)

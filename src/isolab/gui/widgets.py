@@ -515,6 +515,17 @@ class VectorField(_LineField):
             self._set_text(line, fmt(self.to_display(value[i])) if ok else "")
 
 
+def _looks_numeric(text: str) -> bool:
+    t = text.strip().replace("−", "-").removesuffix(" %").removesuffix("× limit")
+    if t in ("", "—"):
+        return True
+    try:
+        float(t)
+    except ValueError:
+        return False
+    return True
+
+
 def table_cell_text(value, column, factor=1.0) -> str:
     """A report-table cell as text (the column's format, noise as 0, display factor applied)."""
     if column.fmt == "s" or not isinstance(value, (int, float)) or isinstance(value, bool):
@@ -536,8 +547,11 @@ class CopyTable(QTableWidget):
         self.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
         self.setAlternatingRowColors(True)
         self.verticalHeader().setVisible(False)
-        self.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+        self.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
         self.horizontalHeader().setStretchLastSection(False)
+        self.setTextElideMode(Qt.TextElideMode.ElideRight)
+        self._natural: list[int] = []
+        self._text_cols: set[int] = set()
         self.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
         self.customContextMenuRequested.connect(self._menu)
         copy_action = QAction("Copy", self)
@@ -547,20 +561,57 @@ class CopyTable(QTableWidget):
         self.addAction(copy_action)
 
     def fill(self, headers, rows, *, colors=None) -> None:
-        """Headers and rows of cell texts; ``colors`` maps (row, column) to a QColor name."""
+        """Headers and rows of cell texts; ``colors`` maps (row, column) to a QColor name.
+
+        Columns take the width of their contents; when the table is wider than its view,
+        the text columns (names, "where") are narrowed and elided with their full text as
+        tool tip — numbers are never cut, and the last column (the status) stays in view.
+        """
+        self.setUpdatesEnabled(False)
         self.clear()
         self.setColumnCount(len(headers))
         self.setRowCount(len(rows))
         self.setHorizontalHeaderLabels([str(h) for h in headers])
+        text_cols = set()
         for r, row in enumerate(rows):
             for c, cell in enumerate(row):
-                item = QTableWidgetItem(str(cell))
+                text = str(cell)
+                item = QTableWidgetItem(text)
+                numeric = _looks_numeric(text)
+                if not numeric and text:
+                    text_cols.add(c)
+                    item.setToolTip(text)
                 if c > 0:
                     item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
                 if colors and (r, c) in colors:
                     item.setForeground(pg.mkColor(colors[(r, c)]))
                 self.setItem(r, c, item)
         self.resizeColumnsToContents()
+        self._natural = [self.columnWidth(c) for c in range(self.columnCount())]
+        self._text_cols = text_cols
+        self._fit_columns()
+        self.setUpdatesEnabled(True)
+
+    def _fit_columns(self) -> None:
+        natural = getattr(self, "_natural", [])
+        if not natural or len(natural) != self.columnCount():
+            return
+        widths = list(natural)
+        excess = sum(widths) - self.viewport().width()
+        if excess > 0:
+            for c in sorted(self._text_cols, key=lambda c: -widths[c]):
+                cut = min(excess, max(widths[c] - 90, 0))
+                widths[c] -= cut
+                excess -= cut
+                if excess <= 0:
+                    break
+        for c, w in enumerate(widths):
+            if self.columnWidth(c) != w:
+                self.setColumnWidth(c, w)
+
+    def resizeEvent(self, event):
+        super().resizeEvent(event)
+        self._fit_columns()
 
     def show_table(self, table, units=None) -> None:
         """Render a report :class:`~isolab.report.tables.Table` (the CSV and PDF show the same).
@@ -576,7 +627,8 @@ class CopyTable(QTableWidget):
         headers, factors = [], []
         for c in cols:
             unit, f = units.for_unit(c.unit) if units is not None and c.unit else (c.unit, 1.0)
-            headers.append(pretty(f"{c.name} [{unit}]" if unit else c.name))
+            # two header lines, name and [unit], as in the PDF: narrow numeric columns
+            headers.append(pretty(f"{c.name}\n[{unit}]" if unit else c.name))
             factors.append(f)
         unit_col = next((i for i, c in enumerate(cols) if c.name == "unit"), None)
         rows, colors = [], {}
@@ -606,7 +658,7 @@ class CopyTable(QTableWidget):
         return item.text() if item is not None else ""
 
     def headers(self) -> list[str]:
-        return [self.horizontalHeaderItem(c).text() for c in range(self.columnCount())]
+        return [self.horizontalHeaderItem(c).text().replace("\n", " ") for c in range(self.columnCount())]
 
     def as_tsv(self, selected_only=True) -> str:
         rows = range(self.rowCount())
@@ -615,7 +667,8 @@ class CopyTable(QTableWidget):
         if ranges:
             rows = sorted({r for rg in ranges for r in range(rg.topRow(), rg.bottomRow() + 1)})
             cols = sorted({c for rg in ranges for c in range(rg.leftColumn(), rg.rightColumn() + 1)})
-        lines = ["\t".join(self.horizontalHeaderItem(c).text() for c in cols)]
+        headers = self.headers()
+        lines = ["\t".join(headers[c] for c in cols)]
         for r in rows:
             lines.append("\t".join(self.cell_text(r, c) for c in cols))
         return "\n".join(lines) + "\n"
