@@ -503,8 +503,7 @@ class MainWindow(QMainWindow):
         if not name.endswith(".isoproj"):
             name += ".isoproj"
         if is_example(name):
-            QMessageBox.warning(self, "Not saved", "The bundled examples cannot be overwritten; choose another "
-                                "folder.")
+            self._notify("Not saved", "The bundled examples cannot be overwritten: choose another folder.")
             return False
         return self.save_to(name)
 
@@ -512,8 +511,7 @@ class MainWindow(QMainWindow):
         try:
             saved = self.document.save(path)
         except (OSError, ProjectError, ValueError) as exc:
-            QMessageBox.critical(self, "Save failed", f"Could not save {path}:\n{exc}")
-            self.statusBar().showMessage(f"Save failed: {exc}", 8000)
+            self._notify("Save failed", f"Could not save {path}:\n{exc}")
             return False
         self._add_recent(saved)
         self._remember_folder(saved)
@@ -626,11 +624,15 @@ class MainWindow(QMainWindow):
         self.report_written.emit(path)
 
     def _report_error(self, message):
-        self.statusBar().showMessage(f"Export failed: {message}", 10000)
         self.report_failed.emit(message)
-        self.message_box = QMessageBox(QMessageBox.Icon.Warning, "Export failed", message,
-                                       QMessageBox.StandardButton.Close, self)
-        self.message_box.open()  # not modal-blocking: the window stays usable
+        self._notify("Export failed", message)
+
+    def _notify(self, title: str, message: str):
+        """A warning in the status bar and in a window-modal box that does not block the event loop."""
+        self.statusBar().showMessage(f"{title}: {message.splitlines()[0]}", 10000)
+        self.message_box = QMessageBox(QMessageBox.Icon.Warning, title, message, QMessageBox.StandardButton.Close,
+                                       self)
+        self.message_box.open()
 
     # -- misc -----------------------------------------------------------------------------------
     def about(self):

@@ -4,11 +4,13 @@ Text, numbers and tables are real PDF text (selectable, searchable); every plot 
 a vector figure (:mod:`isolab.report.pdf_vector`). The file is written atomically:
 a failed report leaves any previous file untouched.
 
-Contents: title block and summary (the pass/fail of every limit); 1 design (body,
-isolators, points, layout views, excitation, limits); 2 results (modes and kinetic
-energy, transmissibility, static deflection, harmonic and random response,
-isolation performance, dynamic isolator deflection); 3 Monte Carlo and
-4 optimization when those results are given.
+Contents: title block with the document control (number, revision, author, checker,
+date: the project's ``report`` section) and summary (the pass/fail of every limit and a
+one-line conclusion); 1 design (body, isolators, points, layout views, excitation,
+limits, the model's assumptions); 2 results (modes and kinetic energy,
+transmissibility, static deflection, harmonic and random response, isolation
+performance, dynamic isolator deflection); 3 Monte Carlo and 4 optimization when those
+results are given.
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ from .pdf_story import Story
 from .pdf_style import register_fonts
 from .tables import analysis_tables, limit_checks
 
-__all__ = ["write_pdf_report", "build_pdf_report"]
+__all__ = ["write_pdf_report", "build_pdf_report", "document_control", "conclusion", "assumptions"]
 
 
 def write_pdf_report(project, result: AnalysisResult, path, *, montecarlo=None, optimization=None) -> Path:
@@ -104,16 +106,19 @@ def _title_and_summary(story, project, result, tables, mc, opt):
     if opt is not None:
         analyses.append("optimization")
     system = result.system
-    story.info([
+    story.info(document_control(project) + [
         ("Project file", str(project.path) if project.path else "(not saved)"),
         ("Description", project.model.description or "—"),
-        ("Report date", _now()),
+        ("Written", _now()),
         ("isolab version", __version__),
         ("Model", f"{system.body.mass_kg:g} kg rigid body on {len(system.isolators)} isolators; "
                   f"{len(result.point_names)} reported points ({', '.join(result.point_names)})"),
         ("Analyses", ", ".join(analyses)),
     ])
     story.heading("Summary")
+    checks = limit_checks(project, result)
+    ok = all(bool(np.all(c.ok)) for c in checks)
+    story.text(conclusion(checks), "check_ok" if ok else "check_fail")
     story.bullets(_key_results(result))
     story.table(tables["limits"])
     story.bullets(_extra_summary(result, mc, opt))
@@ -135,6 +140,8 @@ def _design(story, project, result, tables):
         story.table(tables["limit_settings"])
     else:
         story.text("The project sets no limits (optimization.limits).")
+    story.heading("1.4 Assumptions of the model", 2)
+    story.bullets(assumptions(project))
 
 
 def _results(story, project, result, tables, checks):
@@ -184,6 +191,63 @@ def _optimization(story, project, result, opt, number):
         optimum = optimized_project(project, opt)
         if optimum is not None:
             story.figures((fig, "Optimized design. " + caption) for fig, caption in layout_figure(optimum, after))
+
+
+# --------------------------------------------------------------------------- document control
+
+#: the project's ``report`` entries and their labels in the title block
+_CONTROL = (("document_number", "Document number"), ("revision", "Revision"), ("author", "Author"),
+            ("checker", "Checked by"), ("date", "Date"))
+
+
+def document_control(project) -> list:
+    """(label, text) rows of the document-control block; the date defaults to today."""
+    rep = project.model.report
+    rows = []
+    for key, label in _CONTROL:
+        value = getattr(rep, key) if rep is not None else None
+        if key == "date" and not value:
+            value = datetime.now().astimezone().strftime("%Y-%m-%d")
+        rows.append((label, value or "—"))
+    return rows
+
+
+def conclusion(checks) -> str:
+    """One line: every limit met, or which ones fail."""
+    if not checks:
+        return "Conclusion: the project sets no limits; the results below are for information."
+    failed = [c.label for c in checks if not bool(np.all(c.ok))]
+    if not failed:
+        return f"Conclusion: the design meets all {len(checks)} limits checked."
+    return f"Conclusion: the design violates {len(failed)} of {len(checks)} limits: {', '.join(failed)}."
+
+
+def assumptions(project) -> list:
+    """The model's assumptions, as the analyses of this project use them."""
+    m = project.model
+    g = np.asarray(m.gravity_ms2, dtype=float)
+    lines = [
+        "The equipment is one rigid body with 6 degrees of freedom (translations of the centre of mass and small "
+        "rotations about the global axes); a point P moves by u = x + θ × P (linear, small rotations).",
+        "Each isolator is massless: three orthogonal linear springs along its own axes p, q, r, no rotational "
+        "stiffness, oriented by R = Rx(rx) Ry(ry) Rz(rz) (global stiffness Rᵀ diag(k) R).",
+        "Damping is hysteretic (structural): each isolator's stiffness is (1 + iη) k, with k and η independent "
+        "of frequency, amplitude and temperature.",
+        "The base is rigid: it translates identically under every isolator and does not rotate.",
+        f"Static deflection: the weight under gravity [{', '.join(f'{v:g}' for v in g)}] m/s², linear.",
+        "Natural frequencies and modes: K φ = ω² M φ with the storage stiffness K.",
+    ]
+    h = m.excitation.harmonic
+    if h is not None:
+        lines.append(f"Harmonic: steady-state response to each tone, axes {', '.join(h.axes)} in phase with the same "
+                     "amplitude; the sum over tones bounds the combined peak from above.")
+    r = m.excitation.random
+    if r is not None:
+        corr = "uncorrelated" if r.correlation == "uncorrelated" else "fully coherent (in phase)"
+        lines.append(f"Random: stationary base acceleration with the PSD interpolated log-log between its "
+                     f"breakpoints and zero outside them; axes {', '.join(r.axes)} {corr}; RMS values integrate "
+                     "the response PSD on a grid that resolves every resonance.")
+    return lines
 
 
 # --------------------------------------------------------------------------- summary lines
