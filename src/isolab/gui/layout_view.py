@@ -311,7 +311,8 @@ class LayoutPanel(QWidget):
         self.geometry_: Geometry | None = None
         self.animation.changed.connect(self._draw_mode)
         self.tabs.currentChanged.connect(lambda *_: self._draw_mode())
-        document.project_changed.connect(self.redraw)
+        self._drawn_key = None
+        document.project_changed.connect(self._project_changed)
         document.results_ready.connect(self._results_changed)
         document.display_mode_changed.connect(self._mode_changed)
         self._results_changed()
@@ -339,7 +340,23 @@ class LayoutPanel(QWidget):
         return g.corners, g.isolators, g.points
 
     # -- geometry ------------------------------------------------------------------------
+    @staticmethod
+    def geometry_key(model) -> tuple:
+        """What the views draw of a model: a stiffness edit leaves it (and the views) unchanged."""
+        opt = model.optimization
+        loc = opt.variables.location if opt is not None else None
+        return (model.body.dimensions_mm, model.body.box_center_mm,
+                tuple((i.name, tuple(i.position_mm), tuple(i.orientation_deg)) for i in model.isolators),
+                tuple((p.name, tuple(p.position_mm)) for p in model.points),
+                None if loc is None else loc.model_dump_json())
+
+    def _project_changed(self):
+        key = self.geometry_key(self.document.model)
+        if key != self._drawn_key:
+            self.redraw()
+
     def redraw(self):
+        self._drawn_key = self.geometry_key(self.document.model)
         self.geometry_ = Geometry(self.document.model)
         res = self.document.results
         cg = res.analysis.point_names[0] if res is not None and res.ok else "CG"

@@ -184,7 +184,7 @@ class OptimizationPanel(StudyPanel):
         self._run_results = None
         self.connect_runner()
         self.apply_button.clicked.connect(self.apply_design)
-        document.project_changed.connect(self.refresh_problem)
+        self.when_visible(document.project_changed, self.refresh_problem)
         document.units_changed.connect(self._units_changed)
         self.refresh_problem()
 

@@ -67,6 +67,7 @@ class Panel(QWidget):
     def __init__(self, document: ProjectDocument, parent=None):
         super().__init__(parent)
         self.document = document
+        self._pending: dict = {}
         self.layout_ = QVBoxLayout(self)
         self.layout_.setContentsMargins(12, 10, 12, 10)
         head = QLabel(f"<h2 style='margin:0'>{self.title}</h2>")
@@ -76,6 +77,22 @@ class Panel(QWidget):
             intro.setWordWrap(True)
             intro.setStyleSheet("color: #444;")
             self.layout_.addWidget(intro)
+
+    def when_visible(self, signal, slot) -> None:
+        """Connect ``signal`` to ``slot``: it runs at once while the page is shown, else when the
+        page is next shown (a hidden page costs an edit nothing)."""
+        def run(*_):
+            if self.isVisible():
+                slot()
+            else:
+                self._pending[slot] = None
+        signal.connect(run)
+
+    def showEvent(self, event):
+        super().showEvent(event)
+        pending, self._pending = list(self._pending), {}
+        for slot in pending:
+            slot()
 
     def heightForWidth(self, width: int) -> int:
         # the page's scroll area asks for the height at a width: answer the *minimum* (the
@@ -417,7 +434,8 @@ class VibrationPanel(Panel):
         self.tabs.addTab(self.generator, "Profile generator")
         self.add(self.tabs, 1)
         self.file_error = self.add(ErrorLabel())
-        document.project_changed.connect(self.refresh)
+        document.project_changed.connect(self._refresh_boxes)
+        self.when_visible(document.project_changed, self.refresh)
         document.path_changed.connect(self._pick_tab)
         self.refresh()
         self._pick_tab()
@@ -486,12 +504,16 @@ class VibrationPanel(Panel):
         row.addStretch(1)
         return row
 
-    def refresh(self):
+    def _refresh_boxes(self):
         exc = self.document.model.excitation
         for box, present in ((self.harmonic_box, exc.harmonic is not None), (self.random_box, exc.random is not None)):
             box.blockSignals(True)
             box.setChecked(present)
             box.blockSignals(False)
+
+    def refresh(self):
+        self._refresh_boxes()
+        exc = self.document.model.excitation
         self.psd_plot.begin()
         if exc.random is not None:
             psd = AccelerationPsd.from_pairs(exc.random.psd_g2_per_hz)
@@ -689,8 +711,8 @@ class LimitsPanel(Panel):
         lay.addWidget(self.checks)
         self.add(box, 1)
         document.project_changed.connect(self.refresh)
-        document.results_ready.connect(self.refresh_checks)
-        document.units_changed.connect(self.refresh_checks)
+        self.when_visible(document.results_ready, self.refresh_checks)
+        self.when_visible(document.units_changed, self.refresh_checks)
         self.refresh()
         self.refresh_checks()
 

@@ -156,6 +156,10 @@ class PlotView(QWidget):
         self.markers: list = []  # the InfiniteLines (natural frequencies, limits)
         self.labels: list = []  # text items (peak values)
         self._spare_lines: list = []
+        self._spare_texts: list = []
+        self._legend_names: list = []
+        self._title = title
+        self._labels = {"bottom": x_label, "left": y_label}
         self._drawing = None
         pen = pg.mkPen("#888", width=1, style=Qt.PenStyle.DashLine)
         self.vline = pg.InfiniteLine(angle=90, movable=False, pen=pen)
@@ -194,43 +198,53 @@ class PlotView(QWidget):
 
     # -- content ---------------------------------------------------------------------------
     def clear(self) -> None:
-        for item in list(self.curves.values()) + self.markers + self._spare_lines + self.labels:
+        for item in list(self.curves.values()) + self.markers + self._spare_lines + self.labels + self._spare_texts:
             self.plot.removeItem(item)
         self.curves.clear()
         self.markers.clear()
         self.labels.clear()
         self._spare_lines.clear()
+        self._spare_texts.clear()
         self.legend.clear()
+        self._legend_names = []
 
     def begin(self) -> None:
-        """Start a redraw: curves added until :meth:`end` reuse the items of the same names."""
-        self._drawing = {"old": dict(self.curves)}
+        """Start a redraw: curves, lines and labels added until :meth:`end` reuse the items of
+        the previous drawing (creating pyqtgraph items costs far more than updating them)."""
+        self._drawing = {"old": dict(self.curves), "legend": []}
         self.curves = {}
         self._spare_lines = self.markers + self._spare_lines
         self.markers = []
-        for item in self.labels:
-            self.plot.removeItem(item)
+        self._spare_texts = self.labels + self._spare_texts
         self.labels = []
-        self.legend.clear()
 
     def end(self) -> None:
-        """Remove the items the redraw did not reuse."""
+        """Remove the items the redraw did not reuse; the legend is rebuilt only if it changed."""
         if self._drawing is None:
             return
         for item in self._drawing["old"].values():
             self.plot.removeItem(item)
-        for line in self._spare_lines:
-            line.hide()
+        for item in self._spare_lines + self._spare_texts:
+            item.hide()
+        entries = self._drawing["legend"]
+        if [n for n, _ in entries] != self._legend_names or any(
+                self.curves.get(n) is not item for n, item in entries):
+            self.legend.clear()
+            for name, item in entries:
+                self.legend.addItem(item, name)
+            self._legend_names = [n for n, _ in entries]
         self._drawing = None
 
     def set_labels(self, title=None, x_label=None, y_label=None):
-        if title is not None:
+        """Title and axis labels (set only when they change: a label costs milliseconds)."""
+        if title is not None and title != self._title:
+            self._title = title
             self.plot.setTitle(title)
-        if x_label is not None:
-            self.x_label = x_label
+        if x_label is not None and x_label != self._labels.get("bottom"):
+            self.x_label = self._labels["bottom"] = x_label
             self.plot.setLabel("bottom", x_label)
-        if y_label is not None:
-            self.y_label = y_label
+        if y_label is not None and y_label != self._labels.get("left"):
+            self.y_label = self._labels["left"] = y_label
             self.plot.setLabel("left", y_label)
 
     def add_curve(self, name, x, y, *, color=None, width=2, style=None, symbol=None, legend=True, size=7):
@@ -253,7 +267,11 @@ class PlotView(QWidget):
         else:
             curve = self.plot.plot(x, y, name=None, **kwargs)
         if legend:
-            self.legend.addItem(curve, name)
+            if self._drawing is not None:
+                self._drawing["legend"].append((name, curve))
+            else:
+                self.legend.addItem(curve, name)
+                self._legend_names.append(name)
         self.curves[name] = curve
         return curve
 
@@ -299,23 +317,35 @@ class PlotView(QWidget):
         i = int(np.nanargmax(y))
         text = f"{fmt_num(y[i], '.4g')}{' ' + unit if unit else ''} at {fmt_num(x[i], '.4g')} {x_unit}"
         item = self.add_curve(f"peak {name}", [x[i]], [y[i]], color=color, width=0, symbol="o", legend=False, size=9)
-        label = pg.TextItem(text, color=color, anchor=(-0.08, 1.05))
+        if self._spare_texts:
+            label = self._spare_texts.pop(0)
+            label.setText(text, color=color)
+            label.show()
+        else:
+            label = pg.TextItem(text, color=color, anchor=(-0.08, 1.05))
+            self.plot.addItem(label, ignoreBounds=True)
         px = math.log10(x[i]) if self.log_x and x[i] > 0 else x[i]
         py = math.log10(y[i]) if self.log_y and y[i] > 0 else y[i]
         label.setPos(px, py)
-        self.plot.addItem(label, ignoreBounds=True)
         self.labels.append(label)
         return item, text
 
     def set_y_range(self, lo, hi):
-        """Fix the y range in data units (log axes: positive values; a margin is added)."""
+        """Fix the y range in data units (log axes: positive values; a margin is added).
+
+        A range within a few per cent of the current one is kept: the curves of successive
+        edits stay comparable and the axes are not regenerated for nothing."""
         if self.log_y:
             a, b = math.log10(lo), math.log10(hi)
-            pad = 0.05 * (b - a or 1.0)
-            self.plot.setYRange(a - pad, b + pad, padding=0)
         else:
-            pad = 0.05 * (hi - lo or abs(hi) or 1.0)
-            self.plot.setYRange(lo - pad, hi + pad, padding=0)
+            a, b = lo, hi
+        pad = 0.05 * (b - a or abs(b) or 1.0)
+        a, b = a - pad, b + pad
+        cur_a, cur_b = self.plot.getViewBox().viewRange()[1]
+        tol = 0.04 * (b - a)
+        if not (self.plot.getViewBox().autoRangeEnabled()[1]) and abs(cur_a - a) < tol and abs(cur_b - b) < tol:
+            return
+        self.plot.setYRange(a, b, padding=0)
 
     def autorange(self):
         self.plot.enableAutoRange()

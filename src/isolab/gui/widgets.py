@@ -552,6 +552,7 @@ class CopyTable(QTableWidget):
         self.setTextElideMode(Qt.TextElideMode.ElideRight)
         self._natural: list[int] = []
         self._text_cols: set[int] = set()
+        self._headers: list[str] = []
         self.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
         self.customContextMenuRequested.connect(self._menu)
         copy_action = QAction("Copy", self)
@@ -567,27 +568,42 @@ class CopyTable(QTableWidget):
         the text columns (names, "where") are narrowed and elided with their full text as
         tool tip — numbers are never cut, and the last column (the status) stays in view.
         """
+        headers = [str(h) for h in headers]
+        same_shape = (headers == self._headers and len(rows) == self.rowCount()
+                      and all(len(row) == len(headers) for row in rows))
         self.setUpdatesEnabled(False)
-        self.clear()
-        self.setColumnCount(len(headers))
-        self.setRowCount(len(rows))
-        self.setHorizontalHeaderLabels([str(h) for h in headers])
+        if not same_shape:
+            self.clear()
+            self.setColumnCount(len(headers))
+            self.setRowCount(len(rows))
+            self.setHorizontalHeaderLabels(headers)
+            self._headers = headers
         text_cols = set()
+        grew = not same_shape
+        metrics = self.fontMetrics()
         for r, row in enumerate(rows):
             for c, cell in enumerate(row):
                 text = str(cell)
-                item = QTableWidgetItem(text)
                 numeric = _looks_numeric(text)
                 if not numeric and text:
                     text_cols.add(c)
-                    item.setToolTip(text)
-                if c > 0:
-                    item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
-                if colors and (r, c) in colors:
-                    item.setForeground(pg.mkColor(colors[(r, c)]))
-                self.setItem(r, c, item)
-        self.resizeColumnsToContents()
-        self._natural = [self.columnWidth(c) for c in range(self.columnCount())]
+                item = self.item(r, c) if same_shape else None
+                if item is None:
+                    item = QTableWidgetItem(text)
+                    if c > 0:
+                        item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+                    self.setItem(r, c, item)
+                elif item.text() != text:
+                    item.setText(text)  # an edit changes numbers, rarely the shape: update in place
+                    if not grew and metrics.horizontalAdvance(text) + 8 > self._natural[c]:
+                        grew = True
+                item.setToolTip(text if not numeric and text else "")
+                color = colors.get((r, c)) if colors else None
+                if same_shape or color:
+                    item.setForeground(pg.mkColor(color) if color else self.palette().text())
+        if grew:
+            self.resizeColumnsToContents()
+            self._natural = [self.columnWidth(c) for c in range(self.columnCount())]
         self._text_cols = text_cols
         self._fit_columns()
         self.setUpdatesEnabled(True)
