@@ -1,0 +1,603 @@
+"""Shock response of the mount system by modal superposition (SPEC §9).
+
+The base translates by ``u_b(t)`` (acceleration ``a(t) e_j``, one axis j per load
+case); in relative coordinates ``z = q - S u_b`` (``S = [I3; 0]``: the body following
+a rigid base translation, which strains no isolator)
+
+.. math::
+
+    M \\ddot z + C \\dot z + K z = -M S \\ddot u_b, \\qquad
+    z = \\Phi y, \\qquad
+    \\ddot y_r + 2 \\zeta_r \\omega_r \\dot y_r + \\omega_r^2 y_r = -(\\Phi^T M S)_{rj}\\, a(t),
+    \\qquad \\zeta_r = \\eta_r / 2, \\quad \\eta_r = \\frac{\\phi_r^T K_\\eta \\phi_r}{\\lambda_r}
+
+with the mass-normalised undamped modes Φ. Approximations, both standard for
+elastomer mounts in the time domain: hysteretic damping (not causal in the time
+domain) is replaced by the viscous damping equivalent at each mode's own
+frequency, and the off-diagonal terms of ``Φ^T K_η Φ`` (non-proportional damping,
+different loss factors per isolator) are neglected. The frequency-domain analyses
+keep both exactly; for equal loss factors the modal damping is exact at resonance.
+
+Each modal equation is integrated exactly (:mod:`isolab.core.pulse_response`: the
+first-order-hold recursion for piecewise-linear pulses, an exact sine term for the
+half-sine), so the results at the samples carry no time-step error. The outputs:
+
+- absolute acceleration of each point, ``T(P) (z'' + S a) = -T(P) Φ (2ζω y' + ω² y)``
+  (the input term cancels by completeness of the modes) [g];
+- relative displacement across each isolator along its own p, q, r axes,
+  ``R_i T(a_i) z`` (sway space) [m];
+- excursion of the body-box corners relative to the base, ``T(c) z``, per global
+  axis (clearance) [m];
+
+their signed maxima and minima and the times of them, time histories, and the
+maximax shock response spectrum (:mod:`isolab.core.srs`).
+
+Time grid (documented, chosen automatically): during the pulse, every breakpoint
+of the shape plus a uniform fill with step ``min(T/200, T_min/40)`` (T the pulse
+duration, T_min the shortest modal period of the batch); after it a free tail of
+``3 T_max`` (three periods of the lowest mode) sampled every ``T_min/40``. Peaks
+are found on the samples and sharpened by a safeguarded Newton iteration on the
+exact response (:func:`~isolab.core.pulse_response.refine_extrema`), so they are
+exact, not sampled. The tail is lengthened (doubled, up to 48 ``T_max``) until no
+later peak is possible: the envelope ``Σ_r |γ_r G_r(t_end)|`` of the free decay
+at the window end must not exceed the peaks found (``window_complete``).
+
+Frequency-dependent isolators (hook): the modal data come from a
+:class:`ShockModes`; :meth:`ShockModes.from_model` uses the constant stiffness
+and loss factors of a :class:`~isolab.core.analysis.MountModel`. For
+frequency-dependent types build one with, for each mode r, the frequency, shape
+and loss factor of the self-consistent eigenproblem ``K'(f_r) φ_r = ω_r² M φ_r``
+(``η_r = φ_r^T K_η(f_r) φ_r / λ_r``), and pass it as ``modes=``: each mode then
+sees the stiffness at its own frequency (the modes are then not exactly
+orthogonal; the input feed-through ``δ`` below keeps the absolute acceleration
+right to first order).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .assembly import point_transfer, rotation_matrix
+from .errors import ModelError
+from .model import STANDARD_GRAVITY, MountSystem
+from .pulse_response import LinearSignals, PulseResponse, refine_extrema
+from .pulses import ShockCase, ShockPulse
+
+__all__ = [
+    "ShockModes",
+    "ShockExtremes",
+    "ShockHistory",
+    "ShockSpectrum",
+    "ShockResult",
+    "shock_response",
+    "analyze_shock",
+    "box_corners",
+    "MAX_DAMPING_RATIO",
+]
+
+#: modal damping ratios are kept below critical (the modal solution needs a complex pole pair)
+MAX_DAMPING_RATIO = 1.0 - 1e-8
+#: the window is complete when the free-decay envelope is below the peak + this fraction of the group's largest
+_WINDOW_TOLERANCE = 1e-6
+_MAX_TAIL_PERIODS = 48.0
+#: bytes of sampled outputs held at once; larger batches are processed in chunks of designs
+_CHUNK_BYTES = 64e6
+
+
+# --------------------------------------------------------------------------- modal data
+
+
+@dataclass(frozen=True)
+class ShockModes:
+    """The modal data of the shock response (leading batch axes ``...``).
+
+    Attributes
+    ----------
+    frequencies_hz : (..., 6) natural frequency of each mode [Hz]
+    damping_ratio : (..., 6) modal damping ratio ζ_r [-]
+    shapes : (..., 6, 6) mass-normalised mode shapes, one per column
+    mass : (6, 6) mass matrix [kg, kg·m²]
+    stable : (...) bool — False where a mode has no stiffness (results are +inf there)
+    """
+
+    frequencies_hz: np.ndarray
+    damping_ratio: np.ndarray
+    shapes: np.ndarray
+    mass: np.ndarray
+    stable: np.ndarray
+
+    @classmethod
+    def from_model(cls, model) -> "ShockModes":
+        """Modes of a (batched) :class:`~isolab.core.analysis.MountModel`, ζ_r = η_r / 2.
+
+        ``η_r = φ_r^T K_η φ_r / λ_r`` is the modal loss factor (the energy-weighted
+        loss factor of the isolators in mode r).
+        """
+        modal = model.modal
+        phi = modal.shapes
+        lam = modal.eigenvalues
+        k_eta = np.einsum("...ir,...ij,...jr->...r", phi, model.matrices.damping_stiffness, phi)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            eta = np.where(lam > 0, k_eta / np.where(lam > 0, lam, 1.0), 0.0)
+        return cls(
+            frequencies_hz=modal.frequencies_hz,
+            damping_ratio=0.5 * eta,
+            shapes=phi,
+            mass=np.asarray(model.matrices.mass, dtype=float),
+            stable=np.asarray(modal.stable),
+        )
+
+    @property
+    def batch_shape(self) -> tuple:
+        return self.frequencies_hz.shape[:-1]
+
+
+# --------------------------------------------------------------------------- results
+
+
+@dataclass(frozen=True)
+class ShockExtremes:
+    """Signed extremes of responses over time and when they occur.
+
+    Attributes
+    ----------
+    maximum, minimum : (..., C, X, 3) — largest and smallest value
+    maximum_time_s, minimum_time_s : (..., C, X, 3) — their times [s]
+    """
+
+    maximum: np.ndarray
+    maximum_time_s: np.ndarray
+    minimum: np.ndarray
+    minimum_time_s: np.ndarray
+
+    @property
+    def peak(self) -> np.ndarray:
+        """Largest magnitude ``max(maximum, -minimum)``."""
+        return np.maximum(self.maximum, -self.minimum) + 0.0  # + 0.0: no -0.0 in output
+
+    @property
+    def peak_time_s(self) -> np.ndarray:
+        return np.where(self.maximum >= -self.minimum, self.maximum_time_s, self.minimum_time_s)
+
+
+@dataclass(frozen=True)
+class ShockHistory:
+    """Time histories for plots, exact at their samples.
+
+    Attributes
+    ----------
+    time_s : (C, N) sample times of each case [s] (uniform, plus the pulse breakpoints)
+    input_g : (C, N) base acceleration [g]
+    acceleration_g : (..., C, P, 3, N) absolute acceleration of each point [g]
+    isolator_deflection_m : (..., C, n, 3, N) deflection along p, q, r [m]
+    """
+
+    time_s: np.ndarray
+    input_g: np.ndarray
+    acceleration_g: np.ndarray
+    isolator_deflection_m: np.ndarray
+
+
+@dataclass(frozen=True)
+class ShockSpectrum:
+    """Maximax shock response spectra (absolute acceleration of a base-excited SDOF).
+
+    Attributes
+    ----------
+    frequencies_hz : (F,) oscillator frequencies [Hz]
+    q : float — oscillator quality factor, ζ = 1/(2Q)
+    input_g : (C, F) spectrum of the input pulse [g]
+    acceleration_g : (..., C, P, 3, F) spectrum of the response at each point and axis [g]
+    """
+
+    frequencies_hz: np.ndarray
+    q: float
+    input_g: np.ndarray
+    acceleration_g: np.ndarray
+
+
+@dataclass(frozen=True)
+class ShockResult:
+    """Shock response of a (batched) mount system to its load cases.
+
+    Attributes
+    ----------
+    cases : tuple of ShockCase (C)
+    input_peak_g : (C,) peak of each input pulse [g]
+    acceleration : ShockExtremes [g], (..., C, P, 3) — absolute acceleration of the points
+    isolator_deflection : ShockExtremes [m], (..., C, n, 3) — along each isolator's p, q, r
+    corner_excursion : ShockExtremes [m], (..., C, K, 3) — box corners relative to the base
+    corners_m : (..., K, 3) the corners used (box corners, or the isolator attachment points) [m]
+    window_s : (..., C) end of the analysed time window [s]
+    time_step_s : (C,) largest integration step during the pulse [s]
+    window_complete : (..., C) bool — no later peak is possible (see the module docstring)
+    stable : (...) bool — False for layouts with a rigid-body mode (their peaks are +inf)
+    history, spectrum : ShockHistory, ShockSpectrum or None (when asked for)
+    point_names, isolator_names : names when known (from :func:`analyze_shock`)
+    """
+
+    cases: tuple
+    input_peak_g: np.ndarray
+    acceleration: ShockExtremes
+    isolator_deflection: ShockExtremes
+    corner_excursion: ShockExtremes
+    corners_m: np.ndarray
+    window_s: np.ndarray
+    time_step_s: np.ndarray
+    window_complete: np.ndarray
+    stable: np.ndarray
+    history: ShockHistory | None = None
+    spectrum: ShockSpectrum | None = None
+    point_names: tuple = field(default=())
+    isolator_names: tuple = field(default=())
+
+    @property
+    def case_names(self) -> list:
+        return [c.name for c in self.cases]
+
+    @property
+    def acceleration_g(self) -> np.ndarray:
+        """(..., C, P, 3) peak absolute acceleration per point and axis [g]."""
+        return self.acceleration.peak
+
+    @property
+    def isolator_deflection_m(self) -> np.ndarray:
+        """(..., C, n, 3) peak deflection of each isolator along p, q, r [m]."""
+        return self.isolator_deflection.peak
+
+    @property
+    def corner_excursion_m(self) -> np.ndarray:
+        """(..., C, K, 3) peak excursion of each corner per global axis [m]."""
+        return self.corner_excursion.peak
+
+    @property
+    def clearance_m(self) -> np.ndarray:
+        """(..., C, 3) clearance needed per global axis: the largest corner excursion [m]."""
+        return self.corner_excursion.peak.max(axis=-2)
+
+    @property
+    def sway_envelope_m(self) -> tuple:
+        """(lowest, highest) excursion of each corner over all cases, each (..., K, 3) [m]."""
+        return self.corner_excursion.minimum.min(axis=-3), self.corner_excursion.maximum.max(axis=-3)
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def box_corners(size_m, center_m=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """(8, 3) corners of the body box of edge lengths ``size_m`` (3,) centred at ``center_m`` [m]."""
+    size = np.asarray(size_m, dtype=float).reshape(-1)
+    center = np.asarray(center_m, dtype=float).reshape(-1)
+    if size.size != 3 or not np.all(np.isfinite(size)) or np.any(size <= 0):
+        raise ModelError(f"body.dimensions_mm: expected 3 positive numbers, got {size.tolist()}")
+    if center.size != 3 or not np.all(np.isfinite(center)):
+        raise ModelError(f"body.box_center_mm: expected 3 finite numbers, got {center.tolist()}")
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    return center + 0.5 * signs * size
+
+
+def _poles(frequencies_hz, damping_ratio):
+    """σ_r = -ζω + iω√(1-ζ²) and c_r = 1/(2iω√(1-ζ²)) of the modes (y = 2 Re(c G))."""
+    w = 2 * np.pi * frequencies_hz
+    zeta = np.clip(damping_ratio, 0.0, MAX_DAMPING_RATIO)
+    wd = w * np.sqrt(1 - zeta**2)
+    return -zeta * w + 1j * wd, 1.0 / (2j * wd)
+
+
+@dataclass
+class _PulseRun:
+    """One pulse on a chunk of designs: its response samples and output signals."""
+
+    response: PulseResponse
+    poles: np.ndarray  # (S, 6)
+    states: np.ndarray  # (S, K+1, 6)
+    gamma: np.ndarray  # (S, A*O, 6)
+    delta: np.ndarray  # (S, A*O)
+    times: np.ndarray  # (M,)
+    values: np.ndarray  # (S, M, A*O)
+
+    @classmethod
+    def sample(cls, response, poles, states, gamma, delta, tail_s):
+        times = np.concatenate([response.nodes_s, tail_s])
+        g = np.concatenate([states, response.tail(poles, states[:, -1, :], tail_s)], axis=-2)
+        a = response.segments.acceleration_g(times)
+        values = g.real @ np.swapaxes(gamma.real, -1, -2) - g.imag @ np.swapaxes(gamma.imag, -1, -2)
+        values += a[:, None] * delta[:, None, :]
+        return cls(response, poles, states, gamma, delta, times, values)
+
+    def signals(self) -> LinearSignals:
+        return LinearSignals(self.response, self.poles, self.states, self.gamma, self.delta)
+
+    def extremes(self):
+        """(max, t_max, min, t_min), each (S, A*O), refined to the exact extrema."""
+        out = []
+        m = len(self.times)
+        sig = self.signals()
+        for sign, arg in ((1.0, np.argmax), (-1.0, np.argmin)):
+            i = arg(self.values, axis=-2)  # (S, A*O)
+            v = np.take_along_axis(self.values, i[:, None, :], axis=-2)[:, 0, :]
+            t_mid = self.times[i]
+            t_lo = self.times[np.maximum(i - 1, 0)]
+            t_hi = self.times[np.minimum(i + 1, m - 1)]
+            t, v = refine_extrema(sig, t_lo, t_mid, t_hi, v, sign)
+            out += [v, t]
+        return tuple(out)
+
+    def envelope_end(self) -> np.ndarray:
+        """Σ_r |γ_r G_r(t_end)|: no value after the window exceeds it, (S, A*O)."""
+        g_end = self.response.tail(self.poles, self.states[:, -1, :], self.times[-1:])[:, 0, :]
+        return np.abs(self.gamma * g_end[:, None, :]).sum(axis=-1)
+
+
+def _output_coefficients(modes_chunk, axes, l_acc, l_disp):
+    """γ (S, A*O, 6) and δ (S, A*O) for the acceleration rows l_acc and displacement rows l_disp.
+
+    l_acc : (S, Oa, 6) rows T(P) Φ; l_disp : (S, Od, 6) rows (R) T(X) Φ.
+    """
+    freq, zeta, phi, mass = modes_chunk
+    sigma, c = _poles(freq, zeta)
+    part = -np.swapaxes(phi, -1, -2) @ mass[:, :3] * STANDARD_GRAVITY  # (S, 6, 3) [m/s² per g]
+    gammas, deltas = [], []
+    for j in axes:
+        b = 2 * c * part[:, :, j]  # y_r = Re(b_r G_r) [m per g·s]
+        g_acc = l_acc * (b * sigma**2)[:, None, :] / STANDARD_GRAVITY
+        g_disp = l_disp * b[:, None, :]
+        # input feed-through: T(P)(Φ Φ^T M S + S)_j, zero by completeness for consistent modes
+        d_acc = np.einsum("sor,sr->so", l_acc, part[:, :, j]) / STANDARD_GRAVITY
+        d_acc += np.tile(np.eye(3)[j], l_acc.shape[1] // 3)
+        gammas.append(np.concatenate([g_acc, g_disp], axis=1))
+        deltas.append(np.concatenate([d_acc, np.zeros(l_disp.shape[:2])], axis=1))
+    return sigma, np.concatenate(gammas, axis=1), np.concatenate(deltas, axis=1)
+
+
+def _history_times(pulse: ShockPulse, end_s: float, samples: int) -> np.ndarray:
+    breaks = pulse.breakpoints_s()
+    before = breaks[1:] - 1e-9 * pulse.duration_s  # left limits, so that jumps plot as jumps
+    n = max(samples - 2 * len(breaks), 2)
+    t = np.concatenate([np.linspace(0.0, end_s, n), breaks, before])
+    return np.unique(t[(t >= 0) & (t <= end_s)])[:samples] if len(t) > samples else np.unique(t)
+
+
+# --------------------------------------------------------------------------- the analysis
+
+
+def shock_response(
+    model,
+    cases,
+    points_m,
+    corners_m=None,
+    *,
+    modes: ShockModes | None = None,
+    srs_frequencies_hz=None,
+    q: float = 10.0,
+    history_samples: int = 0,
+    pulse_steps: int = 200,
+    samples_per_period: int = 40,
+    tail_periods: float = 3.0,
+) -> ShockResult:
+    """Peak responses of a (batched) mount system to shock load cases.
+
+    Parameters
+    ----------
+    model : MountModel — (batched) system; ``model.arrays`` gives the isolators
+    cases : sequence of ShockCase (see :func:`~isolab.core.pulses.shock_cases`)
+    points_m : (P, 3) or (..., P, 3) — response points relative to the CG [m] (CG first,
+        as :func:`~isolab.core.analysis.response_points`)
+    corners_m : (K, 3) or (..., K, 3) — body-box corners [m] (:func:`box_corners`);
+        default: the isolator attachment points
+    modes : ShockModes — modal data; default ``ShockModes.from_model(model)`` (the
+        hook for frequency-dependent isolators)
+    srs_frequencies_hz : (F,) — compute the maximax SRS at these frequencies [Hz]
+    q : float — SRS quality factor (ζ = 1/(2Q))
+    history_samples : int — time histories with about this many samples (0: none)
+    pulse_steps, samples_per_period, tail_periods : time-grid settings (module docstring)
+
+    Returns
+    -------
+    ShockResult
+    """
+    cases = tuple(cases)
+    if not cases:
+        raise ModelError("excitation.shock: expected at least one load case")
+    for i, c in enumerate(cases):
+        if not isinstance(c, ShockCase):
+            raise ModelError(f"excitation.shock: case {i} is not a ShockCase")
+    for key, value, low in (("pulse_steps", pulse_steps, 1), ("samples_per_period", samples_per_period, 4)):
+        if int(value) != value or value < low:
+            raise ModelError(f"shock {key}: expected an integer >= {low}, got {value!r}")
+    if not (math.isfinite(tail_periods) and tail_periods > 0):
+        raise ModelError(f"shock tail_periods: expected a positive number, got {tail_periods!r}")
+    if modes is None:
+        modes = ShockModes.from_model(model)
+    batch = modes.batch_shape
+    s_count = int(np.prod(batch, dtype=int))
+    arrays = model.arrays
+
+    def flat(x, tail_ndim):
+        x = np.asarray(x, dtype=float)
+        return np.broadcast_to(x, batch + x.shape[x.ndim - tail_ndim:]).reshape((s_count,) + x.shape[x.ndim - tail_ndim:])
+
+    stable = np.broadcast_to(np.asarray(modes.stable, dtype=bool), batch).reshape(-1)
+    freq = flat(modes.frequencies_hz, 1).copy()
+    zeta = flat(modes.damping_ratio, 1)
+    phi = flat(modes.shapes, 2)
+    points = flat(points_m, 2)
+    iso_pos = flat(arrays.positions_m, 2)
+    iso_rot = rotation_matrix(flat(arrays.orientation_rad, 2))
+    corners = iso_pos if corners_m is None else flat(corners_m, 2)
+    n_p, n_i, n_c = points.shape[1], iso_pos.shape[1], corners.shape[1]
+
+    # grid from the stable members; unstable ones get a harmless stand-in and +inf at the end
+    ok_f = freq[stable] if np.any(stable) else np.ones((1, 6))
+    f_lo = float(ok_f[:, 0].min())
+    f_hi = float(ok_f[:, -1].max())
+    if not (f_lo > 0 and math.isfinite(f_hi)):
+        raise ModelError("shock: the natural frequencies must be positive and finite")
+    freq[~stable] = np.linspace(f_lo, f_hi, 6)
+    period_min, period_max = 1.0 / f_hi, 1.0 / f_lo
+
+    # output rows L = T(X) Φ (accelerations) and R T(X) Φ, T(X) Φ (displacements)
+    l_acc = (point_transfer(points) @ phi[:, None]).reshape(s_count, 3 * n_p, 6)
+    l_iso = (iso_rot @ point_transfer(iso_pos) @ phi[:, None]).reshape(s_count, 3 * n_i, 6)
+    l_cor = (point_transfer(corners) @ phi[:, None]).reshape(s_count, 3 * n_c, 6)
+    l_disp = np.concatenate([l_iso, l_cor], axis=1)
+    n_out = 3 * (n_p + n_i + n_c)
+    groups = [(0, 3 * n_p), (3 * n_p, 3 * (n_p + n_i)), (3 * (n_p + n_i), n_out)]
+
+    pulses = list(dict.fromkeys(c.pulse for c in cases))
+    c_count = len(cases)
+    res = {k: np.empty((s_count, c_count, n_out)) for k in ("max", "tmax", "min", "tmin")}
+    window = np.empty((s_count, c_count))
+    complete = np.empty((s_count, c_count), dtype=bool)
+    step = np.empty(c_count)
+    hist = None
+    if history_samples:
+        hist = {"t": [None] * c_count, "in": [None] * c_count,
+                "acc": np.empty((s_count, c_count, 3 * n_p, int(history_samples))),
+                "iso": np.empty((s_count, c_count, 3 * n_i, int(history_samples)))}
+    srs_parts = []
+
+    for pulse in pulses:
+        idx = [i for i, c in enumerate(cases) if c.pulse == pulse]
+        axes = sorted({cases[i].axis for i in idx})
+        h_pulse = min(pulse.duration_s / pulse_steps, period_min / samples_per_period)
+        response = PulseResponse(pulse.segments(h_pulse))
+        h_tail = period_min / samples_per_period
+        samples_est = len(response.nodes_s) + tail_periods * period_max / h_tail
+        chunk = max(1, int(_CHUNK_BYTES // (8 * 3 * samples_est * len(axes) * n_out + 1)))
+        for lo in range(0, s_count, chunk):
+            sl = slice(lo, min(lo + chunk, s_count))
+            sigma, gamma, delta = _output_coefficients(
+                (freq[sl], zeta[sl], phi[sl], modes.mass), axes, l_acc[sl], l_disp[sl])
+            states = response.node_states(sigma)
+            periods = tail_periods
+            while True:
+                n_tail = int(math.ceil(periods * period_max / h_tail))
+                tail = pulse.duration_s + h_tail * np.arange(1, n_tail + 1)
+                run = _PulseRun.sample(response, sigma, states, gamma, delta, tail)
+                vmax, tmax, vmin, tmin = run.extremes()
+                env = run.envelope_end()
+                done = _window_done(env, vmax, vmin, groups, len(axes)) | ~stable[sl, None]
+                if np.all(done) or periods >= _MAX_TAIL_PERIODS:
+                    break
+                periods = min(2 * periods, _MAX_TAIL_PERIODS)
+            for i in idx:
+                a = axes.index(cases[i].axis)
+                cols = slice(a * n_out, (a + 1) * n_out)
+                if cases[i].polarity > 0:
+                    res["max"][sl, i], res["tmax"][sl, i] = vmax[:, cols], tmax[:, cols]
+                    res["min"][sl, i], res["tmin"][sl, i] = vmin[:, cols], tmin[:, cols]
+                else:
+                    res["max"][sl, i], res["tmax"][sl, i] = -vmin[:, cols], tmin[:, cols]
+                    res["min"][sl, i], res["tmin"][sl, i] = -vmax[:, cols], tmax[:, cols]
+                window[sl, i] = run.times[-1]
+                complete[sl, i] = np.all(done[:, cols], axis=-1)
+                step[i] = float(np.max(np.diff(response.nodes_s)))
+            if hist is not None:
+                _fill_history(hist, run, cases, idx, axes, n_out, n_p, n_i, sl, pulse, int(history_samples))
+            if srs_frequencies_hz is not None:
+                srs_parts.append((pulse, idx, axes, sl, run))
+
+    unstable = ~stable
+    if np.any(unstable):
+        for key, value in (("max", np.inf), ("min", -np.inf), ("tmax", 0.0), ("tmin", 0.0)):
+            res[key][unstable] = value
+        complete[unstable] = False
+
+    def extremes(lo, hi, count):
+        shape = batch + (c_count, count, 3)
+        return ShockExtremes(*(res[k][:, :, lo:hi].reshape(shape) for k in ("max", "tmax", "min", "tmin")))
+
+    history = None
+    if hist is not None:
+        n_h = int(history_samples)
+        hist["acc"][unstable] = np.inf
+        hist["iso"][unstable] = np.inf
+        history = ShockHistory(
+            time_s=np.array(hist["t"]),
+            input_g=np.array(hist["in"]),
+            acceleration_g=hist["acc"].reshape(batch + (c_count, n_p, 3, n_h)),
+            isolator_deflection_m=hist["iso"].reshape(batch + (c_count, n_i, 3, n_h)),
+        )
+    spectrum = None
+    if srs_frequencies_hz is not None:
+        from .srs import shock_spectra
+
+        spectrum = shock_spectra(srs_parts, cases, srs_frequencies_hz, q, s_count, n_p, batch, stable)
+
+    return ShockResult(
+        cases=cases,
+        input_peak_g=np.array([c.pulse.peak_g for c in cases]),
+        acceleration=extremes(*groups[0], n_p),
+        isolator_deflection=extremes(*groups[1], n_i),
+        corner_excursion=extremes(*groups[2], n_c),
+        corners_m=corners.reshape(batch + (n_c, 3)),
+        window_s=window.reshape(batch + (c_count,)),
+        time_step_s=step,
+        window_complete=complete.reshape(batch + (c_count,)),
+        stable=stable.reshape(batch),
+        history=history,
+        spectrum=spectrum,
+    )
+
+
+def _window_done(env, vmax, vmin, groups, n_axes):
+    """(S, A*O) True where the free-decay envelope after the window is below the peaks found."""
+    s = env.shape[0]
+    n_out = env.shape[1] // n_axes
+    e = env.reshape(s, n_axes, n_out)
+    hi = vmax.reshape(s, n_axes, n_out)
+    lo = -vmin.reshape(s, n_axes, n_out)
+    done = np.empty(e.shape, dtype=bool)
+    for a, b in groups:
+        if a == b:
+            continue
+        peak = np.maximum(hi[:, :, a:b], lo[:, :, a:b])
+        tol = _WINDOW_TOLERANCE * peak.max(axis=-1, keepdims=True)
+        done[:, :, a:b] = (e[:, :, a:b] <= np.maximum(hi[:, :, a:b], 0) + tol) & (
+            e[:, :, a:b] <= np.maximum(lo[:, :, a:b], 0) + tol)
+    return done.reshape(s, n_axes * n_out)
+
+
+def _fill_history(hist, run: _PulseRun, cases, idx, axes, n_out, n_p, n_i, sl, pulse, samples):
+    t = _history_times(pulse, float(run.times[-1]), samples)
+    if len(t) < samples:  # pad with the last time so that all cases have the same length
+        t = np.concatenate([t, np.full(samples - len(t), t[-1])])
+    (g,) = run.response.at(run.poles, run.states, t)
+    a = run.response.segments.acceleration_g(t)
+    values = g.real @ np.swapaxes(run.gamma.real, -1, -2) - g.imag @ np.swapaxes(run.gamma.imag, -1, -2)
+    values += a[:, None] * run.delta[:, None, :]  # (S, N, A*O)
+    for i in idx:
+        s = cases[i].polarity
+        base = axes.index(cases[i].axis) * n_out
+        hist["t"][i] = t
+        hist["in"][i] = s * a
+        hist["acc"][sl, i] = s * np.swapaxes(values[:, :, base:base + 3 * n_p], -1, -2)
+        hist["iso"][sl, i] = s * np.swapaxes(values[:, :, base + 3 * n_p:base + 3 * (n_p + n_i)], -1, -2)
+
+
+def analyze_shock(system: MountSystem, cases, box_size_m=None, box_center_m=(0.0, 0.0, 0.0), *,
+                  srs_frequencies_hz=None, q: float = 10.0, history_samples: int = 2000, modes=None) -> ShockResult:
+    """Shock analysis of one mount system at its reported points (CG first).
+
+    Without ``box_size_m`` the clearance is that of the isolator attachment points.
+
+    Raises
+    ------
+    UnstableLayoutError
+        when the isolators leave a rigid-body mode.
+    """
+    from dataclasses import replace
+
+    from .analysis import MountModel, response_points
+
+    model = MountModel.build(system.arrays())
+    model.modal.require_stable()
+    names, positions = response_points(system)
+    corners = None if box_size_m is None else box_corners(box_size_m, box_center_m)
+    result = shock_response(model, cases, positions, corners, modes=modes, srs_frequencies_hz=srs_frequencies_hz,
+                            q=q, history_samples=history_samples)
+    return replace(result, point_names=tuple(names), isolator_names=tuple(i.name for i in system.isolators))
