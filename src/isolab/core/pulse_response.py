@@ -41,9 +41,9 @@ from .pulses import PulseSegments
 
 __all__ = ["phi1", "phi2", "PulseResponse", "LinearSignals", "refine_extrema"]
 
-#: |x| below which φ1, φ2 are summed from their series (error < 1e-20)
+#: |x| below which φ1, φ2 are summed from their series (error < 1e-18)
 _SERIES_RADIUS = 0.5
-_SERIES_TERMS = 20
+_SERIES_TERMS = 22
 #: largest |Re σ| Δt inside one block of the scaled cumulative sum
 _BLOCK_EXPONENT = 200.0
 #: Taylor coefficients 1/(m+n)! of φ_n
@@ -52,16 +52,23 @@ _SERIES = {n: [1.0 / math.factorial(m + n) for m in range(_SERIES_TERMS)] for n 
 
 def _phi(x, n: int) -> np.ndarray:
     x = np.asarray(x, dtype=complex)
-    small = np.abs(x) < _SERIES_RADIUS
-    xs = np.where(small, x, 0.0)
-    coef = _SERIES[n]
-    series = np.full(x.shape, coef[-1], dtype=complex)
-    for c in coef[-2::-1]:
-        series = series * xs + c
-    xl = np.where(small, 1.0, x)
-    with np.errstate(over="ignore", invalid="ignore"):
-        direct = np.expm1(xl) / xl if n == 1 else (np.expm1(xl) - xl) / (xl * xl)
-    return np.where(small, series, direct)
+    out = np.empty(x.shape, dtype=complex)
+    mag = np.abs(x)
+    small = mag < _SERIES_RADIUS
+    if np.any(small):
+        xs = x[small]
+        # enough terms for r^m/(m+n)! < 1e-18 at the largest |x| present
+        r = float(mag[small].max())
+        terms = next((m for m in range(1, _SERIES_TERMS) if r**m * _SERIES[n][m] < 1e-18), _SERIES_TERMS)
+        series = np.full(xs.shape, _SERIES[n][terms - 1], dtype=complex)
+        for c in _SERIES[n][terms - 2::-1]:
+            series = series * xs + c
+        out[small] = series
+    if not np.all(small):
+        xl = x[~small]
+        with np.errstate(over="ignore", invalid="ignore"):
+            out[~small] = np.expm1(xl) / xl if n == 1 else (np.expm1(xl) - xl) / (xl * xl)
+    return out
 
 
 def phi1(x) -> np.ndarray:
@@ -119,23 +126,26 @@ class PulseResponse:
         return a
 
     def increment(self, sigma, k, tau) -> np.ndarray:
-        """∫_0^τ e^{σ(τ-u)} a(t_k + u) du on segment k (broadcast of sigma, k, tau)."""
-        sigma = np.asarray(sigma, dtype=complex)
-        k = np.asarray(k)
-        tau = np.asarray(tau, dtype=float)
-        x = sigma * tau
-        out = self._a0[k] * tau * phi1(x) + self._a1[k] * tau**2 * phi2(x)
+        """∫_0^τ e^{σ(τ-u)} a(t_k + u) du on segment k (broadcast of sigma, k, tau).
+
+        Zero on the tail segment k = K (no input), which is skipped.
+        """
+        sigma, k, tau = np.broadcast_arrays(np.asarray(sigma, dtype=complex), np.asarray(k),
+                                            np.asarray(tau, dtype=float))
+        out = np.zeros(sigma.shape, dtype=complex)
+        active = k < self.segment_count
+        if not np.any(active):
+            return out
+        s, kk, ta = sigma[active], k[active], tau[active]
+        x = s * ta
+        inc = self._a0[kk] * ta * phi1(x) + self._a1[kk] * ta**2 * phi2(x)
         if self._has_sine:
-            amp = self._amp[k]
-            active = amp != 0
-            # the tail segment (no sine) may have a long tau: keep its exponentials finite
-            ts = np.where(active, tau, 0.0)
             w = self._omega
-            tk = self._t[k]
-            e = np.exp(sigma * ts)
-            plus = np.exp(1j * w * tk) * phi1((1j * w - sigma) * ts)
-            minus = np.exp(-1j * w * tk) * phi1((-1j * w - sigma) * ts)
-            out = out + np.where(active, amp * ts * e * (plus - minus) / 2j, 0.0)
+            tk = self._t[kk]
+            plus = np.exp(1j * w * tk) * phi1((1j * w - s) * ta)
+            minus = np.exp(-1j * w * tk) * phi1((-1j * w - s) * ta)
+            inc = inc + self._amp[kk] * ta * np.exp(x) * (plus - minus) / 2j
+        out[active] = inc
         return out
 
     # ------------------------------------------------------------------ states
@@ -192,8 +202,7 @@ class PulseResponse:
         """
         sigma = np.asarray(sigma, dtype=complex)
         t = np.asarray(t, dtype=float)
-        k = np.clip(np.searchsorted(self.nodes_s, t, side="right") - 1, 0, self.segment_count)
-        tau = t - self.nodes_s[k]
+        k, tau = self.locate(t)
         if t.ndim == 1:
             g_k = states[..., k, :]
         else:
@@ -201,16 +210,27 @@ class PulseResponse:
             full = np.broadcast_to(states, batch + states.shape[-2:])
             idx = np.broadcast_to(k[..., None], batch + (t.shape[-1], states.shape[-1]))
             g_k = np.take_along_axis(full, idx, axis=-2)
-        s = sigma[..., None, :]
-        kq, tq = k[..., None], tau[..., None]
-        g = np.exp(s * tq) * g_k + self.increment(s, kq, tq)
+        return self.propagate(sigma[..., None, :], g_k, k[..., None], tau[..., None], order)
+
+    def propagate(self, sigma, g_k, k, tau, order: int = 0):
+        """G at ``t_k + tau`` from ``G(t_k) = g_k`` on segment k (all arguments broadcast).
+
+        Returns G and its time derivatives up to ``order`` (``G' = σG + a``, ``G'' = σG' + a'``).
+        """
+        g = np.exp(sigma * tau) * g_k + self.increment(sigma, k, tau)
         out = [g]
         if order >= 1:
-            g1 = s * g + self.input_g(kq, tq, 0)
+            g1 = sigma * g + self.input_g(k, tau, 0)
             out.append(g1)
             if order >= 2:
-                out.append(s * g1 + self.input_g(kq, tq, 1))
+                out.append(sigma * g1 + self.input_g(k, tau, 1))
         return tuple(out)
+
+    def locate(self, t):
+        """Segment index k (K for the tail) and local time tau of times t [s]."""
+        t = np.asarray(t, dtype=float)
+        k = np.clip(np.searchsorted(self.nodes_s, t, side="right") - 1, 0, self.segment_count)
+        return k, t - self.nodes_s[k]
 
 
 @dataclass(frozen=True)
@@ -236,9 +256,7 @@ class LinearSignals:
         """o, o', o'' at times t (B..., S) [s], one time per signal; each (B..., S)."""
         g, g1, g2 = self.response.at(self.poles, self.states, t, order=2)
         gam = self.gamma
-        t = np.asarray(t, dtype=float)
-        k = np.clip(np.searchsorted(self.response.nodes_s, t, side="right") - 1, 0, self.response.segment_count)
-        tau = t - self.response.nodes_s[k]
+        k, tau = self.response.locate(t)
         a = [self.response.input_g(k, tau, m) for m in range(3)]
         return tuple(np.sum((gam * x).real, axis=-1) + self.delta * am for x, am in zip((g, g1, g2), a))
 
@@ -262,20 +280,30 @@ def refine_extrema(signals: LinearSignals, t_lo, t_mid, t_hi, value_mid, sign, i
     (t, value) : (B..., S) — time [s] and value of the extremum
     """
     sign = np.asarray(sign, dtype=float)
-    _, d_mid, _ = signals.evaluate(t_mid)
+    best_t = np.array(t_mid, dtype=float)
+    best_v = np.array(value_mid, dtype=float)
+    _, d_mid, _ = signals.evaluate(best_t)
     up = sign * d_mid > 0
     lo = np.where(up, t_mid, t_lo)
     hi = np.where(up, t_hi, t_mid)
-    t = np.array(t_mid, dtype=float)
-    for _ in range(iterations):
-        _, d1, d2 = signals.evaluate(t)
+    # converged when no time moves by more than this (the value is then exact to ~1e-18)
+    still = 1e-9 * (np.asarray(t_hi) - np.asarray(t_lo))
+    t = best_t
+    last = False
+    for i in range(iterations + 1):
+        v, d1, d2 = signals.evaluate(t)
+        better = sign * v > sign * best_v
+        best_t = np.where(better, t, best_t)
+        best_v = np.where(better, v, best_v)
+        if last or i == iterations:
+            break
         d1, d2 = sign * d1, sign * d2
         lo = np.where(d1 > 0, t, lo)
         hi = np.where(d1 > 0, hi, t)
         with np.errstate(divide="ignore", invalid="ignore"):
             newton = t - d1 / d2
-        ok = (d2 < 0) & (newton > lo) & (newton < hi)
-        t = np.where(ok, newton, 0.5 * (lo + hi))
-    value, _, _ = signals.evaluate(t)
-    better = sign * value > sign * np.asarray(value_mid)
-    return np.where(better, t, t_mid), np.where(better, value, value_mid)
+        ok = (d2 < 0) & (newton >= lo) & (newton <= hi)
+        t_new = np.where(ok, newton, 0.5 * (lo + hi))
+        last = bool(np.all(np.abs(t_new - t) <= still))
+        t = t_new
+    return best_t, best_v

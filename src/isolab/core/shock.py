@@ -287,43 +287,63 @@ def _poles(frequencies_hz, damping_ratio):
     return -zeta * w + 1j * wd, 1.0 / (2j * wd)
 
 
+#: sampled values held at once while searching for the extremes (cache-sized blocks of designs)
+_BLOCK_VALUES = 1e6
+
+
+def _real_form(g, gamma, delta, a):
+    """Re(γ G) + δ a = C @ H with real C (S, O, 2R+1) and H (S, 2R+1, Q), from (S, Q, R) G, (S, O, R) γ."""
+    h = np.concatenate([g.real, g.imag, np.broadcast_to(a[:, None], g.shape[:-1] + (1,))], axis=-1)
+    c = np.concatenate([gamma.real, -gamma.imag, delta[..., None]], axis=-1)
+    return c, np.ascontiguousarray(np.swapaxes(h, -1, -2))
+
+
+def _combine(g, gamma, delta, a):
+    """Re(γ G) + δ a, (S, O, Q) for (S, Q, R) G, (S, O, R) γ, (S, O) δ, (Q,) a."""
+    c, h = _real_form(g, gamma, delta, a)
+    return c @ h
+
+
 @dataclass
 class _PulseRun:
-    """One pulse on a chunk of designs: its response samples and output signals."""
+    """One pulse on a chunk of designs: the exact response and its output signals."""
 
     response: PulseResponse
     poles: np.ndarray  # (S, 6)
     states: np.ndarray  # (S, K+1, 6)
     gamma: np.ndarray  # (S, A*O, 6)
     delta: np.ndarray  # (S, A*O)
-    times: np.ndarray  # (M,)
-    values: np.ndarray  # (S, M, A*O)
-
-    @classmethod
-    def sample(cls, response, poles, states, gamma, delta, tail_s):
-        times = np.concatenate([response.nodes_s, tail_s])
-        g = np.concatenate([states, response.tail(poles, states[:, -1, :], tail_s)], axis=-2)
-        a = response.segments.acceleration_g(times)
-        values = g.real @ np.swapaxes(gamma.real, -1, -2) - g.imag @ np.swapaxes(gamma.imag, -1, -2)
-        values += a[:, None] * delta[:, None, :]
-        return cls(response, poles, states, gamma, delta, times, values)
+    times: np.ndarray  # (M,) search samples: the pulse nodes and the tail
 
     def signals(self) -> LinearSignals:
         return LinearSignals(self.response, self.poles, self.states, self.gamma, self.delta)
 
     def extremes(self):
         """(max, t_max, min, t_min), each (S, A*O), refined to the exact extrema."""
+        times = self.times
+        tail = times[len(self.response.nodes_s):]
+        g = np.concatenate([self.states, self.response.tail(self.poles, self.states[:, -1, :], tail)], axis=-2)
+        c, h = _real_form(g, self.gamma, self.delta, self.response.segments.acceleration_g(times))
+        s_count, o_count = self.gamma.shape[:2]
+        m = len(times)
+        i_max = np.empty((s_count, o_count), dtype=int)
+        i_min = np.empty((s_count, o_count), dtype=int)
+        v_max = np.empty((s_count, o_count))
+        v_min = np.empty((s_count, o_count))
+        block = max(1, int(_BLOCK_VALUES // (o_count * m)))
+        for lo in range(0, s_count, block):  # blocks of designs, so that the samples stay in cache
+            sl = slice(lo, lo + block)
+            values = c[sl] @ h[sl]  # (s, A*O, M)
+            i_max[sl] = np.argmax(values, axis=-1)
+            i_min[sl] = np.argmin(values, axis=-1)
+            v_max[sl] = np.take_along_axis(values, i_max[sl][:, :, None], axis=-1)[:, :, 0]
+            v_min[sl] = np.take_along_axis(values, i_min[sl][:, :, None], axis=-1)[:, :, 0]
         out = []
-        m = len(self.times)
         sig = self.signals()
-        for sign, arg in ((1.0, np.argmax), (-1.0, np.argmin)):
-            i = arg(self.values, axis=-2)  # (S, A*O)
-            v = np.take_along_axis(self.values, i[:, None, :], axis=-2)[:, 0, :]
-            t_mid = self.times[i]
-            t_lo = self.times[np.maximum(i - 1, 0)]
-            t_hi = self.times[np.minimum(i + 1, m - 1)]
-            t, v = refine_extrema(sig, t_lo, t_mid, t_hi, v, sign)
-            out += [v, t]
+        for sign, i, v in ((1.0, i_max, v_max), (-1.0, i_min, v_min)):
+            t_lo = times[np.maximum(i - 1, 0)]
+            t_hi = times[np.minimum(i + 1, m - 1)]
+            out += list(refine_extrema(sig, t_lo, times[i], t_hi, v, sign))[::-1]
         return tuple(out)
 
     def envelope_end(self) -> np.ndarray:
@@ -473,17 +493,10 @@ def shock_response(
             sigma, gamma, delta = _output_coefficients(
                 (freq[sl], zeta[sl], phi[sl], modes.mass), axes, l_acc[sl], l_disp[sl])
             states = response.node_states(sigma)
-            periods = tail_periods
-            while True:
-                n_tail = int(math.ceil(periods * period_max / h_tail))
-                tail = pulse.duration_s + h_tail * np.arange(1, n_tail + 1)
-                run = _PulseRun.sample(response, sigma, states, gamma, delta, tail)
-                vmax, tmax, vmin, tmin = run.extremes()
-                env = run.envelope_end()
-                done = _window_done(env, vmax, vmin, groups, len(axes)) | ~stable[sl, None]
-                if np.all(done) or periods >= _MAX_TAIL_PERIODS:
-                    break
-                periods = min(2 * periods, _MAX_TAIL_PERIODS)
+            stable_c = stable[sl]
+            vmax, tmax, vmin, tmin, end, done, run = _run_window(
+                response, sigma, states, gamma, delta, pulse.duration_s, h_tail, tail_periods * period_max,
+                max(tail_periods, _MAX_TAIL_PERIODS) * period_max, groups, len(axes), stable_c)
             for i in idx:
                 a = axes.index(cases[i].axis)
                 cols = slice(a * n_out, (a + 1) * n_out)
@@ -493,13 +506,14 @@ def shock_response(
                 else:
                     res["max"][sl, i], res["tmax"][sl, i] = -vmin[:, cols], tmin[:, cols]
                     res["min"][sl, i], res["tmin"][sl, i] = -vmax[:, cols], tmax[:, cols]
-                window[sl, i] = run.times[-1]
+                window[sl, i] = end
                 complete[sl, i] = np.all(done[:, cols], axis=-1)
                 step[i] = float(np.max(np.diff(response.nodes_s)))
             if hist is not None:
-                _fill_history(hist, run, cases, idx, axes, n_out, n_p, n_i, sl, pulse, int(history_samples))
+                _fill_history(hist, run, float(end.max()), cases, idx, axes, n_out, n_p, n_i, sl, pulse,
+                              int(history_samples))
             if srs_frequencies_hz is not None:
-                srs_parts.append((pulse, idx, axes, sl, run))
+                srs_parts.append((pulse, idx, axes, sl, run, float(end.max()), h_tail))
 
     unstable = ~stable
     if np.any(unstable):
@@ -544,6 +558,40 @@ def shock_response(
     )
 
 
+def _run_window(response, sigma, states, gamma, delta, duration, h_tail, tail_s, cap_s, groups, n_axes, stable):
+    """Extremes over a window long enough that no later peak is possible.
+
+    The free tail lasts ``tail_s``; members whose free-decay envelope at the window end
+    still exceeds their peaks are run again (only they) with the tail doubled, up to
+    ``cap_s``.
+
+    Returns (max, t_max, min, t_min, window_end (S,), done (S, A*O), the first run).
+    """
+    members = np.arange(sigma.shape[0])
+    length = tail_s
+    out, first = None, None
+    while True:
+        tail = duration + h_tail * np.arange(1, int(math.ceil(length / h_tail)) + 1)
+        run = _PulseRun(response, sigma[members], states[members], gamma[members], delta[members],
+                        np.concatenate([response.nodes_s, tail]))
+        ext = run.extremes()
+        done = _window_done(run.envelope_end(), ext[0], ext[2], groups, n_axes) | ~stable[members, None]
+        if out is None:
+            first = run
+            out = [np.array(x) for x in ext] + [np.full(sigma.shape[0], run.times[-1]), done]
+        else:
+            for store, new in zip(out[:4], ext):
+                store[members] = new
+            out[4][members] = run.times[-1]
+            out[5][members] = done
+        again = ~np.all(done, axis=-1)
+        if not np.any(again) or length >= cap_s:
+            break
+        members = members[again]
+        length = min(2 * length, cap_s)
+    return (*out, first)
+
+
 def _window_done(env, vmax, vmin, groups, n_axes):
     """(S, A*O) True where the free-decay envelope after the window is below the peaks found."""
     s = env.shape[0]
@@ -562,21 +610,20 @@ def _window_done(env, vmax, vmin, groups, n_axes):
     return done.reshape(s, n_axes * n_out)
 
 
-def _fill_history(hist, run: _PulseRun, cases, idx, axes, n_out, n_p, n_i, sl, pulse, samples):
-    t = _history_times(pulse, float(run.times[-1]), samples)
+def _fill_history(hist, run: _PulseRun, end_s, cases, idx, axes, n_out, n_p, n_i, sl, pulse, samples):
+    t = _history_times(pulse, end_s, samples)
     if len(t) < samples:  # pad with the last time so that all cases have the same length
         t = np.concatenate([t, np.full(samples - len(t), t[-1])])
     (g,) = run.response.at(run.poles, run.states, t)
     a = run.response.segments.acceleration_g(t)
-    values = g.real @ np.swapaxes(run.gamma.real, -1, -2) - g.imag @ np.swapaxes(run.gamma.imag, -1, -2)
-    values += a[:, None] * run.delta[:, None, :]  # (S, N, A*O)
+    values = _combine(g, run.gamma, run.delta, a)  # (S, A*O, N)
     for i in idx:
         s = cases[i].polarity
         base = axes.index(cases[i].axis) * n_out
         hist["t"][i] = t
         hist["in"][i] = s * a
-        hist["acc"][sl, i] = s * np.swapaxes(values[:, :, base:base + 3 * n_p], -1, -2)
-        hist["iso"][sl, i] = s * np.swapaxes(values[:, :, base + 3 * n_p:base + 3 * (n_p + n_i)], -1, -2)
+        hist["acc"][sl, i] = s * values[:, base:base + 3 * n_p]
+        hist["iso"][sl, i] = s * values[:, base + 3 * n_p:base + 3 * (n_p + n_i)]
 
 
 def analyze_shock(system: MountSystem, cases, box_size_m=None, box_center_m=(0.0, 0.0, 0.0), *,
