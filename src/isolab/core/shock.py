@@ -32,15 +32,20 @@ half-sine), so the results at the samples carry no time-step error. The outputs:
 their signed maxima and minima and the times of them, time histories, and the
 maximax shock response spectrum (:mod:`isolab.core.srs`).
 
-Time grid (documented, chosen automatically): during the pulse, every breakpoint
+Time grid (chosen automatically, per design): during the pulse, every breakpoint
 of the shape plus a uniform fill with step ``min(T/200, T_min/40)`` (T the pulse
-duration, T_min the shortest modal period of the batch); after it a free tail of
-``3 T_max`` (three periods of the lowest mode) sampled every ``T_min/40``. Peaks
-are found on the samples and sharpened by a safeguarded Newton iteration on the
-exact response (:func:`~isolab.core.pulse_response.refine_extrema`), so they are
-exact, not sampled. The tail is lengthened (doubled, up to 48 ``T_max``) until no
-later peak is possible: the envelope ``Σ_r |γ_r G_r(t_end)|`` of the free decay
-at the window end must not exceed the peaks found (``window_complete``).
+duration, T_min the shortest modal period in the batch); after it a free tail of
+three periods of the design's lowest mode, sampled every ``T_r/40`` for the
+shortest period ``T_r`` among the modes still alive (free decay above 1e-8: a soft
+mode of a poor layout does not force the fast modes' step over its whole tail).
+Peaks are found on the samples and sharpened by a safeguarded Newton iteration on
+the exact response (:func:`~isolab.core.pulse_response.refine_extrema`), so they are
+exact, not sampled (times of peaks to ~1e-10 s). A design's tail is doubled (up to
+48 periods of its lowest mode) until no later peak is possible: the envelope
+``Σ_r |γ_r G_r(t_end)|`` of the free decay at the window end must not exceed the
+peaks found (within 1e-6 of the largest output of the same kind;
+``window_complete``). Designs are processed in groups of similar sample counts,
+each group one set of batched array operations.
 
 Frequency-dependent isolators (hook): the modal data come from a
 :class:`ShockModes`; :meth:`ShockModes.from_model` uses the constant stiffness
@@ -83,6 +88,8 @@ MAX_DAMPING_RATIO = 1.0 - 1e-8
 #: the window is complete when the free-decay envelope is below the peak + this fraction of the group's largest
 _WINDOW_TOLERANCE = 1e-6
 _MAX_TAIL_PERIODS = 48.0
+#: a mode whose free decay has fallen below this fraction no longer sets the tail's time step
+_ALIVE = 1e-8
 #: bytes of sampled outputs held at once; larger batches are processed in chunks of designs
 _CHUNK_BYTES = 64e6
 
@@ -287,13 +294,93 @@ def _poles(frequencies_hz, damping_ratio):
     return -zeta * w + 1j * wd, 1.0 / (2j * wd)
 
 
+def _output_coefficients(freq, zeta, phi, mass, axes, l_acc, l_disp):
+    """Poles σ (S, 6), γ (S, A*O, 6) and δ (S, A*O) of the outputs for base axes ``axes``.
+
+    l_acc : (S, Oa, 6) rows T(P) Φ (accelerations [g]); l_disp : (S, Od, 6) rows
+    R T(X) Φ or T(X) Φ (displacements [m]). Outputs are ``Re Σ_r γ_r G_r + δ a``.
+    """
+    sigma, c = _poles(freq, zeta)
+    part = -np.swapaxes(phi, -1, -2) @ mass[:, :3] * STANDARD_GRAVITY  # (S, 6, 3) [m/s² per g]
+    gammas, deltas = [], []
+    for j in axes:
+        b = 2 * c * part[:, :, j]  # y_r = Re(b_r G_r) [m]
+        g_acc = l_acc * (b * sigma**2)[:, None, :] / STANDARD_GRAVITY  # -(2ζω y' + ω² y) = Re(b σ² G)
+        g_disp = l_disp * b[:, None, :]
+        # input feed-through T(P)(Φ Φ^T M S + S) e_j: zero by completeness for consistent modes
+        d_acc = np.einsum("sor,sr->so", l_acc, part[:, :, j]) / STANDARD_GRAVITY
+        d_acc += np.tile(np.eye(3)[j], l_acc.shape[1] // 3)
+        gammas.append(np.concatenate([g_acc, g_disp], axis=1))
+        deltas.append(np.concatenate([d_acc, np.zeros(l_disp.shape[:2])], axis=1))
+    return sigma, np.concatenate(gammas, axis=1), np.concatenate(deltas, axis=1)
+
+
+# --------------------------------------------------------------------------- time grid
+
+
+def _tail_grid(freq, zeta, length, samples_per_period, counts_only=False):
+    """Sample times after the pulse, per design: (S, M) offsets [s] (padded with the last), or counts (S,).
+
+    Multirate: while mode r is alive (its free decay ``e^{-ζ_r ω_r τ}`` above
+    ``_ALIVE``) the step is at most ``T_r / samples_per_period``; a mode that has died
+    no longer constrains it. Every design ends exactly at its ``length``.
+    """
+    s_count = freq.shape[0]
+    period = 1.0 / freq
+    with np.errstate(divide="ignore"):
+        alive = np.where(zeta > 0, math.log(1 / _ALIVE) / (np.maximum(zeta, 1e-300) * 2 * np.pi * freq), np.inf)
+    order = np.argsort(alive, axis=1)
+    a_sorted = np.take_along_axis(alive, order, axis=1)
+    p_sorted = np.take_along_axis(period, order, axis=1)
+    # phase p runs while the modes p.. (in order of decay) are alive
+    suffix = np.minimum.accumulate(p_sorted[:, ::-1], axis=1)[:, ::-1]
+    steps = np.concatenate([suffix, period.max(axis=1, keepdims=True)], axis=1) / samples_per_period
+    bounds = np.concatenate([np.zeros((s_count, 1)), np.minimum(a_sorted, length[:, None]), length[:, None]], axis=1)
+    starts, ends = bounds[:, :-1], bounds[:, 1:]
+    counts = np.where(ends > starts, np.ceil((ends - starts) / steps * (1 - 1e-12)), 0).astype(int)
+    total = counts.sum(axis=1)
+    if counts_only:
+        return total
+    m = int(total.max())
+    out = np.repeat(length[:, None], m, axis=1)
+    flat_counts = counts.ravel()
+    phase = np.repeat(np.arange(flat_counts.size), flat_counts)
+    first = np.cumsum(flat_counts) - flat_counts
+    local = np.arange(phase.size) - first[phase]
+    t = np.minimum(starts.ravel()[phase] + steps.ravel()[phase] * (local + 1), ends.ravel()[phase])
+    design = phase // counts.shape[1]
+    design_first = np.cumsum(total) - total
+    out[design, np.arange(phase.size) - design_first[design]] = t
+    return out
+
+
+def _chunks(counts, nodes, outputs):
+    """Groups of designs (index arrays) of similar sample counts, each within the memory budget."""
+    order = np.argsort(counts, kind="stable")
+    groups, start = [], 0
+    while start < order.size:
+        stop = start + 1
+        while stop < order.size:
+            widest = counts[order[stop]] + nodes
+            if (stop + 1 - start) * widest * outputs * 24 > _CHUNK_BYTES or \
+                    counts[order[stop]] > 2 * counts[order[start]] + 64:
+                break
+            stop += 1
+        groups.append(order[start:stop])
+        start = stop
+    return groups
+
+
+# --------------------------------------------------------------------------- search
+
+
 #: sampled values held at once while searching for the extremes (cache-sized blocks of designs)
 _BLOCK_VALUES = 1e6
 
 
 def _real_form(g, gamma, delta, a):
     """Re(γ G) + δ a = C @ H with real C (S, O, 2R+1) and H (S, 2R+1, Q), from (S, Q, R) G, (S, O, R) γ."""
-    h = np.concatenate([g.real, g.imag, np.broadcast_to(a[:, None], g.shape[:-1] + (1,))], axis=-1)
+    h = np.concatenate([g.real, g.imag, np.broadcast_to(a[..., None], g.shape[:-1] + (1,))], axis=-1)
     c = np.concatenate([gamma.real, -gamma.imag, delta[..., None]], axis=-1)
     return c, np.ascontiguousarray(np.swapaxes(h, -1, -2))
 
@@ -306,26 +393,34 @@ def _combine(g, gamma, delta, a):
 
 @dataclass
 class _PulseRun:
-    """One pulse on a chunk of designs: the exact response and its output signals."""
+    """One pulse on a group of designs: the exact response and its output signals."""
 
     response: PulseResponse
     poles: np.ndarray  # (S, 6)
     states: np.ndarray  # (S, K+1, 6)
     gamma: np.ndarray  # (S, A*O, 6)
     delta: np.ndarray  # (S, A*O)
-    times: np.ndarray  # (M,) search samples: the pulse nodes and the tail
+    tail: np.ndarray  # (S, Mt) sample times after the pulse [s], per design
 
     def signals(self) -> LinearSignals:
         return LinearSignals(self.response, self.poles, self.states, self.gamma, self.delta)
 
+    @property
+    def end_s(self) -> np.ndarray:
+        """(S,) end of each design's window [s]."""
+        return self.tail[:, -1]
+
     def extremes(self):
         """(max, t_max, min, t_min), each (S, A*O), refined to the exact extrema."""
-        times = self.times
-        tail = times[len(self.response.nodes_s):]
-        g = np.concatenate([self.states, self.response.tail(self.poles, self.states[:, -1, :], tail)], axis=-2)
-        c, h = _real_form(g, self.gamma, self.delta, self.response.segments.acceleration_g(times))
+        nodes = self.response.nodes_s
         s_count, o_count = self.gamma.shape[:2]
-        m = len(times)
+        times = np.concatenate([np.broadcast_to(nodes, (s_count, nodes.size)), self.tail], axis=1)  # (S, M)
+        dt = self.tail - self.response.duration_s
+        g_tail = self.states[:, -1, None, :] * np.exp(self.poles[:, None, :] * dt[:, :, None])
+        g = np.concatenate([self.states, g_tail], axis=1)
+        a = np.concatenate([self.response.segments.acceleration_g(nodes), np.zeros(self.tail.shape[1])])
+        c, h = _real_form(g, self.gamma, self.delta, a)
+        m = times.shape[1]
         i_max = np.empty((s_count, o_count), dtype=int)
         i_min = np.empty((s_count, o_count), dtype=int)
         v_max = np.empty((s_count, o_count))
@@ -341,44 +436,97 @@ class _PulseRun:
         out = []
         sig = self.signals()
         for sign, i, v in ((1.0, i_max, v_max), (-1.0, i_min, v_min)):
-            t_lo = times[np.maximum(i - 1, 0)]
-            t_hi = times[np.minimum(i + 1, m - 1)]
-            out += list(refine_extrema(sig, t_lo, times[i], t_hi, v, sign))[::-1]
+            t_mid = np.take_along_axis(times, i, axis=1)
+            t_lo = np.take_along_axis(times, np.maximum(i - 1, 0), axis=1)
+            t_hi = np.take_along_axis(times, np.minimum(i + 1, m - 1), axis=1)
+            t, value = refine_extrema(sig, t_lo, t_mid, t_hi, v, sign)
+            out += [value, t]
         return tuple(out)
 
     def envelope_end(self) -> np.ndarray:
         """Σ_r |γ_r G_r(t_end)|: no value after the window exceeds it, (S, A*O)."""
-        g_end = self.response.tail(self.poles, self.states[:, -1, :], self.times[-1:])[:, 0, :]
+        dt = self.end_s - self.response.duration_s
+        g_end = self.states[:, -1, :] * np.exp(self.poles * dt[:, None])
         return np.abs(self.gamma * g_end[:, None, :]).sum(axis=-1)
 
 
-def _output_coefficients(modes_chunk, axes, l_acc, l_disp):
-    """γ (S, A*O, 6) and δ (S, A*O) for the acceleration rows l_acc and displacement rows l_disp.
+def _run_window(response, sigma, states, gamma, delta, freq, zeta, length, cap, samples_per_period, groups, n_axes,
+                stable):
+    """Extremes over windows long enough that no later peak is possible.
 
-    l_acc : (S, Oa, 6) rows T(P) Φ; l_disp : (S, Od, 6) rows (R) T(X) Φ.
+    Each design's free tail lasts ``length`` (S,) first; designs whose free-decay
+    envelope at the window end still exceeds their peaks are run again (only they)
+    with the tail doubled, up to ``cap`` (S,).
+
+    Returns (max, t_max, min, t_min, window_end (S,), done (S, A*O), the first run).
     """
-    freq, zeta, phi, mass = modes_chunk
-    sigma, c = _poles(freq, zeta)
-    part = -np.swapaxes(phi, -1, -2) @ mass[:, :3] * STANDARD_GRAVITY  # (S, 6, 3) [m/s² per g]
-    gammas, deltas = [], []
-    for j in axes:
-        b = 2 * c * part[:, :, j]  # y_r = Re(b_r G_r) [m per g·s]
-        g_acc = l_acc * (b * sigma**2)[:, None, :] / STANDARD_GRAVITY
-        g_disp = l_disp * b[:, None, :]
-        # input feed-through: T(P)(Φ Φ^T M S + S)_j, zero by completeness for consistent modes
-        d_acc = np.einsum("sor,sr->so", l_acc, part[:, :, j]) / STANDARD_GRAVITY
-        d_acc += np.tile(np.eye(3)[j], l_acc.shape[1] // 3)
-        gammas.append(np.concatenate([g_acc, g_disp], axis=1))
-        deltas.append(np.concatenate([d_acc, np.zeros(l_disp.shape[:2])], axis=1))
-    return sigma, np.concatenate(gammas, axis=1), np.concatenate(deltas, axis=1)
+    members = np.arange(sigma.shape[0])
+    length = np.array(length, dtype=float)
+    out, first = None, None
+    while True:
+        tail = response.duration_s + _tail_grid(freq[members], zeta[members], length[members], samples_per_period)
+        run = _PulseRun(response, sigma[members], states[members], gamma[members], delta[members], tail)
+        ext = run.extremes()
+        done = _window_done(run.envelope_end(), ext[0], ext[2], groups, n_axes) | ~stable[members, None]
+        if out is None:
+            first = run
+            out = [np.array(x) for x in ext] + [run.end_s.copy(), done]
+        else:
+            for store, new in zip(out[:4], ext):
+                store[members] = new
+            out[4][members] = run.end_s
+            out[5][members] = done
+        again = ~np.all(done, axis=-1) & (length[members] < cap[members])
+        if not np.any(again):
+            break
+        members = members[again]
+        length[members] = np.minimum(2 * length[members], cap[members])
+    return (*out, first)
+
+
+def _window_done(env, vmax, vmin, groups, n_axes):
+    """(S, A*O) True where the free-decay envelope after the window is below the peaks found."""
+    s = env.shape[0]
+    n_out = env.shape[1] // n_axes
+    e = env.reshape(s, n_axes, n_out)
+    hi = vmax.reshape(s, n_axes, n_out)
+    lo = -vmin.reshape(s, n_axes, n_out)
+    done = np.ones(e.shape, dtype=bool)
+    for a, b in groups:
+        if a == b:
+            continue
+        peak = np.maximum(hi[:, :, a:b], lo[:, :, a:b])
+        tol = _WINDOW_TOLERANCE * peak.max(axis=-1, keepdims=True)
+        done[:, :, a:b] = (e[:, :, a:b] <= np.maximum(hi[:, :, a:b], 0) + tol) & (
+            e[:, :, a:b] <= np.maximum(lo[:, :, a:b], 0) + tol)
+    return done.reshape(s, n_axes * n_out)
 
 
 def _history_times(pulse: ShockPulse, end_s: float, samples: int) -> np.ndarray:
+    """``samples`` plot times on [0, end]: uniform, plus the pulse breakpoints and their left limits."""
     breaks = pulse.breakpoints_s()
-    before = breaks[1:] - 1e-9 * pulse.duration_s  # left limits, so that jumps plot as jumps
-    n = max(samples - 2 * len(breaks), 2)
-    t = np.concatenate([np.linspace(0.0, end_s, n), breaks, before])
-    return np.unique(t[(t >= 0) & (t <= end_s)])[:samples] if len(t) > samples else np.unique(t)
+    before = breaks[1:] - 1e-9 * pulse.duration_s  # so that jumps plot as jumps
+    special = np.concatenate([breaks, before])
+    special = special[(special >= 0) & (special <= end_s)]
+    uniform = np.linspace(0.0, end_s, max(samples - special.size, 2))
+    t = np.unique(np.concatenate([uniform, special]))
+    if t.size < samples:  # pad with the last time so that every case has the same length
+        t = np.concatenate([t, np.full(samples - t.size, t[-1])])
+    return t[:samples]
+
+
+def _fill_history(hist, run: _PulseRun, end_s, cases, idx, axes, n_out, n_p, n_i, members, pulse, samples):
+    t = _history_times(pulse, end_s, samples)
+    (g,) = run.response.at(run.poles, run.states, t)
+    a = run.response.segments.acceleration_g(t)
+    values = _combine(g, run.gamma, run.delta, a)  # (S, A*O, N)
+    for i in idx:
+        s = cases[i].polarity
+        base = axes.index(cases[i].axis) * n_out
+        hist["t"][i] = t
+        hist["in"][i] = s * a
+        hist["acc"][members, i] = s * values[:, base:base + 3 * n_p]
+        hist["iso"][members, i] = s * values[:, base + 3 * n_p:base + 3 * (n_p + n_i)]
 
 
 # --------------------------------------------------------------------------- the analysis
@@ -412,7 +560,7 @@ def shock_response(
         hook for frequency-dependent isolators)
     srs_frequencies_hz : (F,) — compute the maximax SRS at these frequencies [Hz]
     q : float — SRS quality factor (ζ = 1/(2Q))
-    history_samples : int — time histories with about this many samples (0: none)
+    history_samples : int — time histories of this many samples (0: none)
     pulse_steps, samples_per_period, tail_periods : time-grid settings (module docstring)
 
     Returns
@@ -425,11 +573,18 @@ def shock_response(
     for i, c in enumerate(cases):
         if not isinstance(c, ShockCase):
             raise ModelError(f"excitation.shock: case {i} is not a ShockCase")
-    for key, value, low in (("pulse_steps", pulse_steps, 1), ("samples_per_period", samples_per_period, 4)):
+    for key, value, low in (("pulse_steps", pulse_steps, 1), ("samples_per_period", samples_per_period, 4),
+                            ("history_samples", history_samples, 0)):
         if int(value) != value or value < low:
             raise ModelError(f"shock {key}: expected an integer >= {low}, got {value!r}")
+    if history_samples == 1:
+        raise ModelError("shock history_samples: expected 0 (no histories) or at least 2")
     if not (math.isfinite(tail_periods) and tail_periods > 0):
         raise ModelError(f"shock tail_periods: expected a positive number, got {tail_periods!r}")
+    if srs_frequencies_hz is not None:
+        from .srs import check_srs_settings
+
+        check_srs_settings(srs_frequencies_hz, q)
     if modes is None:
         modes = ShockModes.from_model(model)
     batch = modes.batch_shape
@@ -438,11 +593,12 @@ def shock_response(
 
     def flat(x, tail_ndim):
         x = np.asarray(x, dtype=float)
-        return np.broadcast_to(x, batch + x.shape[x.ndim - tail_ndim:]).reshape((s_count,) + x.shape[x.ndim - tail_ndim:])
+        tail = x.shape[x.ndim - tail_ndim:]
+        return np.broadcast_to(x, batch + tail).reshape((s_count,) + tail)
 
     stable = np.broadcast_to(np.asarray(modes.stable, dtype=bool), batch).reshape(-1)
     freq = flat(modes.frequencies_hz, 1).copy()
-    zeta = flat(modes.damping_ratio, 1)
+    zeta = np.clip(flat(modes.damping_ratio, 1), 0.0, MAX_DAMPING_RATIO)
     phi = flat(modes.shapes, 2)
     points = flat(points_m, 2)
     iso_pos = flat(arrays.positions_m, 2)
@@ -450,14 +606,13 @@ def shock_response(
     corners = iso_pos if corners_m is None else flat(corners_m, 2)
     n_p, n_i, n_c = points.shape[1], iso_pos.shape[1], corners.shape[1]
 
-    # grid from the stable members; unstable ones get a harmless stand-in and +inf at the end
+    # unstable members get a harmless stand-in and +inf at the end
     ok_f = freq[stable] if np.any(stable) else np.ones((1, 6))
-    f_lo = float(ok_f[:, 0].min())
-    f_hi = float(ok_f[:, -1].max())
+    f_lo, f_hi = float(ok_f.min()), float(ok_f.max())
     if not (f_lo > 0 and math.isfinite(f_hi)):
         raise ModelError("shock: the natural frequencies must be positive and finite")
-    freq[~stable] = np.linspace(f_lo, f_hi, 6)
-    period_min, period_max = 1.0 / f_hi, 1.0 / f_lo
+    freq[~stable] = np.geomspace(f_lo, f_hi, 6)
+    period_min = 1.0 / f_hi
 
     # output rows L = T(X) Φ (accelerations) and R T(X) Φ, T(X) Φ (displacements)
     l_acc = (point_transfer(points) @ phi[:, None]).reshape(s_count, 3 * n_p, 6)
@@ -479,41 +634,40 @@ def shock_response(
                 "acc": np.empty((s_count, c_count, 3 * n_p, int(history_samples))),
                 "iso": np.empty((s_count, c_count, 3 * n_i, int(history_samples)))}
     srs_parts = []
+    slowest = freq.min(axis=1)
+    tail0 = tail_periods / slowest
+    cap = max(tail_periods, _MAX_TAIL_PERIODS) / slowest
 
     for pulse in pulses:
         idx = [i for i, c in enumerate(cases) if c.pulse == pulse]
         axes = sorted({cases[i].axis for i in idx})
-        h_pulse = min(pulse.duration_s / pulse_steps, period_min / samples_per_period)
-        response = PulseResponse(pulse.segments(h_pulse))
-        h_tail = period_min / samples_per_period
-        samples_est = len(response.nodes_s) + tail_periods * period_max / h_tail
-        chunk = max(1, int(_CHUNK_BYTES // (8 * 3 * samples_est * len(axes) * n_out + 1)))
-        for lo in range(0, s_count, chunk):
-            sl = slice(lo, min(lo + chunk, s_count))
-            sigma, gamma, delta = _output_coefficients(
-                (freq[sl], zeta[sl], phi[sl], modes.mass), axes, l_acc[sl], l_disp[sl])
+        response = PulseResponse(pulse.segments(min(pulse.duration_s / pulse_steps, period_min / samples_per_period)))
+        counts = _tail_grid(freq, zeta, tail0, samples_per_period, counts_only=True)
+        for members in _chunks(counts, len(response.nodes_s), len(axes) * n_out):
+            sigma, gamma, delta = _output_coefficients(freq[members], zeta[members], phi[members], modes.mass, axes,
+                                                       l_acc[members], l_disp[members])
             states = response.node_states(sigma)
-            stable_c = stable[sl]
             vmax, tmax, vmin, tmin, end, done, run = _run_window(
-                response, sigma, states, gamma, delta, pulse.duration_s, h_tail, tail_periods * period_max,
-                max(tail_periods, _MAX_TAIL_PERIODS) * period_max, groups, len(axes), stable_c)
+                response, sigma, states, gamma, delta, freq[members], zeta[members], tail0[members], cap[members],
+                samples_per_period, groups, len(axes), stable[members])
             for i in idx:
                 a = axes.index(cases[i].axis)
                 cols = slice(a * n_out, (a + 1) * n_out)
                 if cases[i].polarity > 0:
-                    res["max"][sl, i], res["tmax"][sl, i] = vmax[:, cols], tmax[:, cols]
-                    res["min"][sl, i], res["tmin"][sl, i] = vmin[:, cols], tmin[:, cols]
+                    res["max"][members, i], res["tmax"][members, i] = vmax[:, cols], tmax[:, cols]
+                    res["min"][members, i], res["tmin"][members, i] = vmin[:, cols], tmin[:, cols]
                 else:
-                    res["max"][sl, i], res["tmax"][sl, i] = -vmin[:, cols], tmin[:, cols]
-                    res["min"][sl, i], res["tmin"][sl, i] = -vmax[:, cols], tmax[:, cols]
-                window[sl, i] = end
-                complete[sl, i] = np.all(done[:, cols], axis=-1)
+                    res["max"][members, i], res["tmax"][members, i] = -vmin[:, cols], tmin[:, cols]
+                    res["min"][members, i], res["tmin"][members, i] = -vmax[:, cols], tmax[:, cols]
+                window[members, i] = end
+                complete[members, i] = np.all(done[:, cols], axis=-1)
                 step[i] = float(np.max(np.diff(response.nodes_s)))
             if hist is not None:
-                _fill_history(hist, run, float(end.max()), cases, idx, axes, n_out, n_p, n_i, sl, pulse,
+                _fill_history(hist, run, float(end.max()), cases, idx, axes, n_out, n_p, n_i, members, pulse,
                               int(history_samples))
             if srs_frequencies_hz is not None:
-                srs_parts.append((pulse, idx, axes, sl, run, float(end.max()), h_tail))
+                tail_step = float(np.min(1.0 / freq[members])) / samples_per_period
+                srs_parts.append((pulse, idx, axes, members, run, float(end.max()), tail_step))
 
     unstable = ~stable
     if np.any(unstable):
@@ -556,74 +710,6 @@ def shock_response(
         history=history,
         spectrum=spectrum,
     )
-
-
-def _run_window(response, sigma, states, gamma, delta, duration, h_tail, tail_s, cap_s, groups, n_axes, stable):
-    """Extremes over a window long enough that no later peak is possible.
-
-    The free tail lasts ``tail_s``; members whose free-decay envelope at the window end
-    still exceeds their peaks are run again (only they) with the tail doubled, up to
-    ``cap_s``.
-
-    Returns (max, t_max, min, t_min, window_end (S,), done (S, A*O), the first run).
-    """
-    members = np.arange(sigma.shape[0])
-    length = tail_s
-    out, first = None, None
-    while True:
-        tail = duration + h_tail * np.arange(1, int(math.ceil(length / h_tail)) + 1)
-        run = _PulseRun(response, sigma[members], states[members], gamma[members], delta[members],
-                        np.concatenate([response.nodes_s, tail]))
-        ext = run.extremes()
-        done = _window_done(run.envelope_end(), ext[0], ext[2], groups, n_axes) | ~stable[members, None]
-        if out is None:
-            first = run
-            out = [np.array(x) for x in ext] + [np.full(sigma.shape[0], run.times[-1]), done]
-        else:
-            for store, new in zip(out[:4], ext):
-                store[members] = new
-            out[4][members] = run.times[-1]
-            out[5][members] = done
-        again = ~np.all(done, axis=-1)
-        if not np.any(again) or length >= cap_s:
-            break
-        members = members[again]
-        length = min(2 * length, cap_s)
-    return (*out, first)
-
-
-def _window_done(env, vmax, vmin, groups, n_axes):
-    """(S, A*O) True where the free-decay envelope after the window is below the peaks found."""
-    s = env.shape[0]
-    n_out = env.shape[1] // n_axes
-    e = env.reshape(s, n_axes, n_out)
-    hi = vmax.reshape(s, n_axes, n_out)
-    lo = -vmin.reshape(s, n_axes, n_out)
-    done = np.empty(e.shape, dtype=bool)
-    for a, b in groups:
-        if a == b:
-            continue
-        peak = np.maximum(hi[:, :, a:b], lo[:, :, a:b])
-        tol = _WINDOW_TOLERANCE * peak.max(axis=-1, keepdims=True)
-        done[:, :, a:b] = (e[:, :, a:b] <= np.maximum(hi[:, :, a:b], 0) + tol) & (
-            e[:, :, a:b] <= np.maximum(lo[:, :, a:b], 0) + tol)
-    return done.reshape(s, n_axes * n_out)
-
-
-def _fill_history(hist, run: _PulseRun, end_s, cases, idx, axes, n_out, n_p, n_i, sl, pulse, samples):
-    t = _history_times(pulse, end_s, samples)
-    if len(t) < samples:  # pad with the last time so that all cases have the same length
-        t = np.concatenate([t, np.full(samples - len(t), t[-1])])
-    (g,) = run.response.at(run.poles, run.states, t)
-    a = run.response.segments.acceleration_g(t)
-    values = _combine(g, run.gamma, run.delta, a)  # (S, A*O, N)
-    for i in idx:
-        s = cases[i].polarity
-        base = axes.index(cases[i].axis) * n_out
-        hist["t"][i] = t
-        hist["in"][i] = s * a
-        hist["acc"][sl, i] = s * values[:, base:base + 3 * n_p]
-        hist["iso"][sl, i] = s * values[:, base + 3 * n_p:base + 3 * (n_p + n_i)]
 
 
 def analyze_shock(system: MountSystem, cases, box_size_m=None, box_center_m=(0.0, 0.0, 0.0), *,

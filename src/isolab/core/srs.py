@@ -43,7 +43,7 @@ from .errors import ModelError
 from .pulse_response import LinearSignals, PulseResponse, refine_extrema
 from .pulses import ShockPulse
 
-__all__ = ["srs_frequencies_hz", "pulse_spectrum", "response_spectrum", "shock_spectra"]
+__all__ = ["srs_frequencies_hz", "pulse_spectrum", "response_spectrum", "shock_spectra", "check_srs_settings"]
 
 #: samples per oscillator period on the search grid (the peaks are then refined)
 SAMPLES_PER_PERIOD = 32
@@ -64,7 +64,8 @@ def srs_frequencies_hz(f_min_hz: float = 1.0, f_max_hz: float = 2000.0, per_octa
     return np.geomspace(f_min_hz, f_max_hz, n)
 
 
-def _check(frequencies_hz, q):
+def check_srs_settings(frequencies_hz, q) -> np.ndarray:
+    """The frequencies as a (F,) array, or ModelError for bad frequencies or Q."""
     f = np.asarray(frequencies_hz, dtype=float).reshape(-1)
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
         raise ModelError("SRS frequencies: expected positive finite frequencies [Hz]")
@@ -75,7 +76,7 @@ def _check(frequencies_hz, q):
 
 def pulse_spectrum(pulse: ShockPulse, frequencies_hz, q: float = 10.0) -> np.ndarray:
     """(F,) maximax SRS of a pulse [g] at ``frequencies_hz`` with quality factor ``q``."""
-    f = _check(frequencies_hz, q)
+    f = check_srs_settings(frequencies_hz, q)
     response = PulseResponse(pulse.segments(pulse.duration_s / 200))
     empty = np.zeros((1, 0), dtype=complex)
     out = response_spectrum(response, empty, np.zeros((1, 1, 0), dtype=complex), np.zeros((1, 0, 0), dtype=complex),
@@ -101,7 +102,7 @@ def response_spectrum(response: PulseResponse, poles, states, gamma, delta, freq
     -------
     (S, Z, F) maximax absolute acceleration [g]
     """
-    f = _check(frequencies_hz, q)
+    f = check_srs_settings(frequencies_hz, q)
     poles = np.asarray(poles, dtype=complex)
     zeta = 1.0 / (2 * q)
     w = 2 * np.pi * f
@@ -235,10 +236,10 @@ def shock_spectra(parts, cases, frequencies_hz, q, s_count, n_points, batch, sta
     """The :class:`~isolab.core.shock.ShockSpectrum` of :func:`~isolab.core.shock.shock_response` runs."""
     from .shock import ShockSpectrum
 
-    f = _check(frequencies_hz, q)
+    f = check_srs_settings(frequencies_hz, q)
     inputs = {}
     out = np.zeros((s_count, len(cases), 3 * n_points, f.size))
-    for pulse, idx, axes, sl, run, window_s, tail_step in parts:
+    for pulse, idx, axes, members, run, window_s, tail_step in parts:
         if pulse not in inputs:
             inputs[pulse] = pulse_spectrum(pulse, f, q)
         n_out = run.gamma.shape[1] // len(axes)
@@ -247,7 +248,7 @@ def shock_spectra(parts, cases, frequencies_hz, q, s_count, n_points, batch, sta
                                  window_s, tail_step)
         for i in idx:
             a = axes.index(cases[i].axis)
-            out[sl, i] = spec[:, a * 3 * n_points:(a + 1) * 3 * n_points]
+            out[members, i] = spec[:, a * 3 * n_points:(a + 1) * 3 * n_points]
     out[~stable] = np.inf
     return ShockSpectrum(
         frequencies_hz=f,
