@@ -6,7 +6,7 @@ from .errors import Cancelled, IsolabError, ModelError, UnstableLayoutError
 from .excitation import AXES, HarmonicExcitation, RandomExcitation, Tone, axes_mask
 from .frequency_response import ModalReceptance, direct_transmissibility
 from .cancel import CancelToken, check_cancel, report_progress
-from .limits import LIMIT_NAMES, LimitCheck, Limits, evaluate_limits, psd_envelope_excess
+from .limits import LIMIT_NAMES, LIMIT_SPECS, LIMITS, LimitCheck, LimitSpec, Limits, evaluate_limits, psd_envelope_excess
 from .grid import log_grid, resolving_grid
 from .harmonic import HarmonicResult, harmonic_response
 from .modal import DOF_NAMES, ModalResult, modal_analysis
@@ -16,7 +16,7 @@ from .random_response import RandomResult, isolation_performance_pct, random_res
 from .static import StaticResult, static_deflection
 
 __all__ = [
-    "CancelToken", "check_cancel", "report_progress", "LIMIT_NAMES", "LimitCheck", "Limits",
+    "CancelToken", "check_cancel", "report_progress", "LIMIT_NAMES", "LIMIT_SPECS", "LIMITS", "LimitCheck", "LimitSpec", "Limits",
     "evaluate_limits", "psd_envelope_excess",
     "AXES", "AccelerationPsd", "AnalysisResult", "Cancelled", "DOF_NAMES", "HarmonicExcitation",
     "HarmonicResult", "IsolabError", "Isolator", "ModalReceptance", "ModalResult", "ModelError",

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ModelError
-from .model import STANDARD_GRAVITY
+from .units import STANDARD_GRAVITY
 from .psd import AccelerationPsd
 
 __all__ = [

@@ -21,7 +21,7 @@ import numpy as np
 from .assembly import rotation_matrix
 from .excitation import HarmonicExcitation
 from .frequency_response import ModalReceptance
-from .model import STANDARD_GRAVITY
+from .units import STANDARD_GRAVITY
 
 __all__ = ["HarmonicResult", "harmonic_response"]
 

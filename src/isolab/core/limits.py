@@ -1,6 +1,12 @@
-"""Design limits (thesis §2.6.4, SPEC §5) and their evaluation on (batched) results.
+"""Design limits (thesis §2.6.4, SPEC §5): the registry, the values and their evaluation.
 
-Each limit becomes a :class:`LimitCheck`: the worst value over points, axes, tones
+:data:`LIMITS` is the one description of every limit isolab knows — its key in the
+project file, its SI name, labels, unit, sense, the excitation it needs, what it
+applies to and how it is measured on results. The project schema, ``Project.limits()``,
+the GUI form, the reports, the command line and the optimizer all read it, so a new
+limit is one :class:`LimitSpec` here, its measuring function, and its tests.
+
+Each set limit becomes a :class:`LimitCheck`: the worst value over points, axes, tones
 and isolators, the limit, and the margin. Analysis reports, Monte Carlo (probability
 of exceeding) and the optimizer (penalties and SLSQP constraints) all use this one
 evaluation.
@@ -9,60 +15,326 @@ evaluation.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any, Callable
 
 import numpy as np
 
+from .errors import ModelError
 from .harmonic import HarmonicResult
 from .modal import ModalResult
 from .psd import AccelerationPsd
 from .random_response import RandomResult
 from .static import StaticResult
+from .units import si_per_unit, unit_per_si
 
-__all__ = ["Limits", "LimitCheck", "evaluate_limits", "psd_envelope_excess", "LIMIT_NAMES"]
-
-#: file key, label, display unit, SI -> display scale, sense ("max": value <= limit)
-_TABLE = {
-    "random_acceleration_grms": ("random acceleration", "g-rms", 1.0, "max"),
-    "random_displacement_mm_rms": ("random displacement", "mm-rms", 1e3, "max"),
-    "harmonic_acceleration_g": ("harmonic acceleration (each tone)", "g", 1.0, "max"),
-    "harmonic_displacement_mm": ("harmonic displacement (each tone)", "mm", 1e3, "max"),
-    "static_deflection_mm": ("static isolator deflection", "mm", 1e3, "max"),
-    "static_rotation_deg": ("static body rotation", "deg", 180 / np.pi, "max"),
-    "psd_envelope_g2_per_hz": ("response PSD / envelope", "-", 1.0, "max"),
-    "alignment_min_hz": ("alignment: first natural frequency", "Hz", 1.0, "min"),
-    "stability_min_hz": ("stability: first natural frequency", "Hz", 1.0, "min"),
-}
-LIMIT_NAMES = tuple(_TABLE)
+__all__ = [
+    "LimitSpec", "LIMITS", "LIMIT_SPECS", "LIMIT_NAMES", "Limits", "LimitCheck", "LimitInputs", "Measured",
+    "evaluate_limits", "psd_envelope_excess",
+]
 
 
 @dataclass(frozen=True)
-class Limits:
-    """Limits in SI; None = not set.
+class LimitInputs:
+    """What a limit can be measured on (leading batch axes allowed on the results).
 
     Attributes
     ----------
-    random_acceleration_grms : g-rms, each point and axis
-    random_displacement_m_rms : m-rms
-    harmonic_acceleration_g : g, each point, axis and tone
-    harmonic_displacement_m : m
-    static_deflection_m : m, each isolator and global axis
-    static_rotation_rad : rad, each axis
-    alignment_min_hz, stability_min_hz : Hz, first natural frequency at least this
-    psd_envelope : AccelerationPsd — response acceleration PSD at most this [g²/Hz]
+    modal : ModalResult
+    static, harmonic, random : the results that were computed, else None
+    point_names, isolator_names : labels of the worst entry (unbatched results only)
     """
 
-    random_acceleration_grms: float | None = None
-    random_displacement_m_rms: float | None = None
-    harmonic_acceleration_g: float | None = None
-    harmonic_displacement_m: float | None = None
-    static_deflection_m: float | None = None
-    static_rotation_rad: float | None = None
-    alignment_min_hz: float | None = None
-    stability_min_hz: float | None = None
-    psd_envelope: AccelerationPsd | None = None
+    modal: ModalResult
+    static: StaticResult | None = None
+    harmonic: HarmonicResult | None = None
+    random: RandomResult | None = None
+    point_names: list | None = None
+    isolator_names: list | None = None
+
+    @property
+    def batched(self) -> bool:
+        return self.modal.frequencies_hz.ndim > 1
+
+
+@dataclass(frozen=True)
+class Measured:
+    """A limited quantity measured on results: the worst value, where, every entry.
+
+    ``value`` (...) is the worst entry (max for "max" limits, the value for one-entry
+    limits); ``entries`` (..., E) every value the limit applies to, or None for a limit
+    whose entries must not be constrained one by one (see :class:`LimitCheck`).
+    """
+
+    value: np.ndarray
+    where: str = ""
+    entries: np.ndarray | None = None
+
+
+#: measure(inputs, limit_si) -> Measured, or None when the needed result was not computed
+Measure = Callable[[LimitInputs, Any], "Measured | None"]
+
+
+@dataclass(frozen=True)
+class LimitSpec:
+    """One kind of limit.
+
+    Attributes
+    ----------
+    key : str — key in ``optimization.limits`` of a project file (carries the file unit)
+    field : str — name of the SI value in :class:`Limits`
+    label : str — what is limited, as a setting ("static isolator deflection")
+    check_label : str — the row of a limit check ("harmonic acceleration (each tone)")
+    form_label : str — the GUI form's label
+    unit : str — unit of the file value (a key of :data:`isolab.core.units.UNIT_FACTORS`)
+    sense : "max" (value <= limit) or "min" (value >= limit)
+    needs : "random", "harmonic" or None — the excitation without which it cannot be checked
+    applies_to : str — the entries it bounds ("each isolator and global axis, at most")
+    measure : Measure — how the worst value is found on results
+    value_kind : "number" or "psd" (a breakpoint table [[Hz, g²/Hz], ...])
+    allow_zero : bool — the file value may be 0 (else it must be positive)
+    check_unit : str — unit of the checked value when it differs from ``unit`` (the PSD
+        envelope is checked as a ratio "-")
+    gradual : callable ``(inputs, limit_si) -> (...)`` or None — a relative violation that
+        grows smoothly with the excess, for the penalties of the optimizer's global search
+        (thesis Eq. 73 for the PSD envelope); None: the relative violation ``-margin``
+    """
+
+    key: str
+    field: str
+    label: str
+    check_label: str
+    form_label: str
+    unit: str
+    sense: str
+    needs: str | None
+    applies_to: str
+    measure: Measure = field(repr=False, compare=False)
+    value_kind: str = "number"
+    allow_zero: bool = False
+    check_unit: str | None = None
+    gradual: Callable[[LimitInputs, Any], np.ndarray] | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def si_per_unit(self) -> float:
+        return si_per_unit(self.unit)
+
+    @property
+    def scale(self) -> float:
+        """SI -> display factor of the checked value."""
+        return unit_per_si(self.check_unit or self.unit)
+
+    def to_si(self, file_value, where: str = ""):
+        """The file's value in SI (a number, or an AccelerationPsd for a PSD table)."""
+        if self.value_kind == "psd":
+            return AccelerationPsd.from_pairs(file_value, where or f"optimization.limits.{self.key}")
+        return float(file_value) * self.si_per_unit
+
+    def to_file(self, si_value):
+        """Inverse of :meth:`to_si`: the value as written in a project file."""
+        if self.value_kind == "psd":
+            return si_value.as_pairs()
+        return float(si_value) * unit_per_si(self.unit)
+
+
+# --------------------------------------------------------------------------- measuring
+
+_AXES = ("x", "y", "z")
+
+
+def _argmax_where(values, labels):
+    """Text naming the entry of the worst (unbatched) value."""
+    if values.size == 0:
+        return ""
+    idx = np.unravel_index(int(np.nanargmax(values)), values.shape)
+    return ", ".join(lab[i] for lab, i in zip(labels, idx) if lab is not None)
+
+
+def _worst(inputs: LimitInputs, arr, n_axes, labels) -> Measured:
+    """Largest |value| over the last ``n_axes`` axes, the entry's name, every entry."""
+    arr = np.asarray(arr, dtype=float)
+    flat = np.abs(arr).reshape(arr.shape[: arr.ndim - n_axes] + (-1,))
+    where = "" if inputs.batched else _argmax_where(np.abs(arr), labels)
+    return Measured(flat.max(axis=-1), where, flat)
+
+
+def _points(inputs):
+    return None if inputs.point_names is None else list(inputs.point_names)
+
+
+def _isolators(inputs):
+    return None if inputs.isolator_names is None else list(inputs.isolator_names)
+
+
+def _tones(inputs):
+    return [f"{f:g} Hz" for f in inputs.harmonic.frequencies_hz]
+
+
+def _random_acceleration(inputs, _limit):
+    if inputs.random is None:
+        return None
+    return _worst(inputs, inputs.random.acceleration_grms, 2, (_points(inputs), _AXES))
+
+
+def _random_displacement(inputs, _limit):
+    if inputs.random is None:
+        return None
+    return _worst(inputs, inputs.random.displacement_rms_m, 2, (_points(inputs), _AXES))
+
+
+def _harmonic_acceleration(inputs, _limit):
+    if inputs.harmonic is None:
+        return None
+    return _worst(inputs, inputs.harmonic.acceleration_g, 3, (_tones(inputs), _points(inputs), _AXES))
+
+
+def _harmonic_displacement(inputs, _limit):
+    if inputs.harmonic is None:
+        return None
+    return _worst(inputs, inputs.harmonic.displacement_m, 3, (_tones(inputs), _points(inputs), _AXES))
+
+
+def _static_deflection(inputs, _limit):
+    if inputs.static is None:
+        return None
+    return _worst(inputs, inputs.static.isolator_deflection_m, 2, (_isolators(inputs), _AXES))
+
+
+def _static_rotation(inputs, _limit):
+    if inputs.static is None:
+        return None
+    return _worst(inputs, inputs.static.rotation_rad, 1, (("about x", "about y", "about z"),))
+
+
+def _psd_envelope(inputs, envelope: AccelerationPsd):
+    """Ratio response PSD / envelope, worst over the grid inside the envelope's range.
+
+    One ratio per grid frequency moves with the grid, so the entries are not
+    constrained one by one (``entries`` = None).
+    """
+    random = inputs.random
+    if random is None:
+        return None
+    f = random.frequencies_hz
+    inside = (f >= envelope.f_min) & (f <= envelope.f_max)
+    env = envelope(f[inside])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = random.acceleration_psd_g2_per_hz[..., inside, :, :] / env[:, None, None]
+    ratio = np.where(np.isfinite(ratio), ratio, np.where(env[:, None, None] > 0, 0.0, np.inf))
+    freqs = [f"{x:.4g} Hz" for x in f[inside]]
+    m = _worst(inputs, ratio, 3, (freqs, _points(inputs), _AXES))
+    return Measured(m.value, m.where)
+
+
+def _psd_envelope_gradual(inputs, envelope: AccelerationPsd):
+    """Eq. 73 integrated over frequency, relative to the envelope's own mean square."""
+    if inputs.random is None:
+        return None
+    return psd_envelope_excess(envelope, inputs.random, integrate=True) / envelope.mean_square_g2()
+
+
+def _first_frequency(inputs, _limit):
+    return Measured(inputs.modal.frequencies_hz[..., 0], "mode 1")
+
+
+#: every limit, in the order of reports and checks
+LIMITS: tuple[LimitSpec, ...] = (
+    LimitSpec("random_acceleration_grms", "random_acceleration_grms", "random acceleration", "random acceleration",
+              "Random acceleration", "g-rms", "max", "random", "each point and axis, at most", _random_acceleration),
+    LimitSpec("random_displacement_mm_rms", "random_displacement_m_rms", "random displacement", "random displacement",
+              "Random displacement", "mm-rms", "max", "random", "each point and axis, at most", _random_displacement),
+    LimitSpec("harmonic_acceleration_g", "harmonic_acceleration_g", "harmonic acceleration",
+              "harmonic acceleration (each tone)", "Harmonic acceleration", "g", "max", "harmonic",
+              "each point, axis and single tone, at most", _harmonic_acceleration),
+    LimitSpec("harmonic_displacement_mm", "harmonic_displacement_m", "harmonic displacement",
+              "harmonic displacement (each tone)", "Harmonic displacement", "mm", "max", "harmonic",
+              "each point, axis and single tone, at most", _harmonic_displacement),
+    LimitSpec("static_deflection_mm", "static_deflection_m", "static isolator deflection",
+              "static isolator deflection", "Static deflection", "mm", "max", None,
+              "each isolator and global axis, at most", _static_deflection),
+    LimitSpec("static_rotation_deg", "static_rotation_rad", "static body rotation", "static body rotation",
+              "Static rotation", "deg", "max", None, "each axis, at most", _static_rotation),
+    LimitSpec("psd_envelope_g2_per_hz", "psd_envelope", "response PSD envelope", "response PSD / envelope",
+              "Response PSD envelope", "g^2/Hz", "max", "random", "each point and axis over its range, at most",
+              _psd_envelope, value_kind="psd", check_unit="-", gradual=_psd_envelope_gradual),
+    LimitSpec("alignment_min_hz", "alignment_min_hz", "alignment", "alignment: first natural frequency",
+              "Alignment: f₁ at least", "Hz", "min", None, "first natural frequency, at least", _first_frequency,
+              allow_zero=True),
+    LimitSpec("stability_min_hz", "stability_min_hz", "stability", "stability: first natural frequency",
+              "Stability: f₁ at least", "Hz", "min", None, "first natural frequency, at least", _first_frequency,
+              allow_zero=True),
+)
+
+#: file key -> LimitSpec
+LIMIT_SPECS = {spec.key: spec for spec in LIMITS}
+#: the file keys, in registry order
+LIMIT_NAMES = tuple(LIMIT_SPECS)
+_BY_FIELD = {spec.field: spec for spec in LIMITS}
+
+
+# --------------------------------------------------------------------------- values
+
+
+class Limits:
+    """The limits of a design in SI, by the registry's SI field names; unset = None.
+
+    ``Limits(static_deflection_m=1.5e-3, stability_min_hz=10)``; read them as
+    attributes (``limits.static_deflection_m``, None when not set) or as
+    ``limits.items()`` (spec, SI value) of the set ones in registry order.
+    """
+
+    __slots__ = ("_values",)
+
+    def __init__(self, **values):
+        unknown = sorted(set(values) - set(_BY_FIELD))
+        if unknown:
+            raise TypeError(f"Limits: unknown limit {unknown[0]!r}; expected one of {', '.join(_BY_FIELD)}")
+        object.__setattr__(self, "_values", {k: v for k, v in values.items() if v is not None})
+
+    @classmethod
+    def from_file(cls, file_values: dict, where: str = "optimization.limits") -> "Limits":
+        """From ``{file key: value in the file unit}`` (None = not set); raises ModelError."""
+        values = {}
+        for key, value in file_values.items():
+            spec = LIMIT_SPECS.get(key)
+            if spec is None:
+                raise ModelError(f"{where}.{key}: unknown limit; expected one of {', '.join(LIMIT_NAMES)}")
+            if value is not None:
+                values[spec.field] = spec.to_si(value, f"{where}.{key}")
+        return cls(**values)
+
+    def __getattr__(self, name):
+        if name in _BY_FIELD:
+            return self._values.get(name)
+        raise AttributeError(name)
+
+    def __setattr__(self, name, value):
+        raise AttributeError("Limits are immutable")
+
+    def __eq__(self, other):
+        return isinstance(other, Limits) and self._values == other._values
+
+    __hash__ = None  # type: ignore[assignment]  # values may be PSD tables
+
+    def __repr__(self):
+        return "Limits(" + ", ".join(f"{k}={v!r}" for k, v in self._values.items()) + ")"
+
+    def items(self) -> list[tuple[LimitSpec, Any]]:
+        """(spec, SI value) of every set limit, in registry order."""
+        return [(spec, self._values[spec.field]) for spec in LIMITS if spec.field in self._values]
+
+    def specs(self) -> list[LimitSpec]:
+        """The specs of the set limits, in registry order."""
+        return [spec for spec, _ in self.items()]
+
+    def needs(self, excitation: str) -> bool:
+        """Is a limit set that needs this excitation ("random", "harmonic")?"""
+        return any(spec.needs == excitation for spec in self.specs())
 
     def is_empty(self) -> bool:
-        return all(getattr(self, k) is None for k in self.__dataclass_fields__)
+        return not self._values
+
+
+# --------------------------------------------------------------------------- checks
 
 
 @dataclass(frozen=True)
@@ -87,6 +359,16 @@ class LimitCheck:
     value: np.ndarray
     where: str = ""
     entries: np.ndarray | None = field(default=None, compare=False, repr=False)
+    gradual: np.ndarray | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def spec(self) -> LimitSpec:
+        return LIMIT_SPECS[self.name]
+
+    def with_values(self, value, entries=None, where: str = "", gradual=None) -> "LimitCheck":
+        """The same limit with other values (e.g. a slice or a concatenation of a batch)."""
+        return LimitCheck(self.name, self.label, self.unit, self.scale, self.sense, self.limit,
+                          np.asarray(value, dtype=float), where, entries, gradual)
 
     @property
     def margin(self) -> np.ndarray:
@@ -117,12 +399,14 @@ class LimitCheck:
         return self.limit * self.scale
 
 
-def _argmax_where(values, labels):
-    """Text naming the entry of the worst (unbatched) value."""
-    if values.size == 0:
-        return ""
-    idx = np.unravel_index(int(np.nanargmax(values)), values.shape)
-    return ", ".join(lab[i] for lab, i in zip(labels, idx) if lab is not None)
+def _check(spec: LimitSpec, limit_si, measured: Measured, inputs: LimitInputs, gradual: bool) -> LimitCheck:
+    value = np.asarray(measured.value, dtype=float)
+    entries = value[..., None] if measured.entries is None else measured.entries
+    # a PSD envelope is checked as the ratio response / envelope against 1
+    limit = 1.0 if spec.value_kind == "psd" else float(limit_si)
+    smooth = spec.gradual(inputs, limit_si) if gradual and spec.gradual is not None else None
+    return LimitCheck(spec.key, spec.check_label, spec.check_unit or spec.unit, spec.scale, spec.sense, limit, value,
+                      "" if inputs.batched else measured.where, entries, smooth)
 
 
 def psd_envelope_excess(envelope: AccelerationPsd, random: RandomResult, integrate: bool = False) -> np.ndarray:
@@ -152,67 +436,20 @@ def evaluate_limits(
     random: RandomResult | None = None,
     point_names=None,
     isolator_names=None,
+    *,
+    gradual: bool = False,
 ) -> list[LimitCheck]:
-    """Every set limit that the given results can check, in the order of :data:`LIMIT_NAMES`.
+    """Every set limit that the given results can check, in the order of :data:`LIMITS`.
 
     A limit on a response that was not computed (e.g. a harmonic limit without
     harmonic excitation) is skipped. Names, when given, label the worst entry for
-    unbatched results.
+    unbatched results. ``gradual=True`` also computes :attr:`LimitCheck.gradual` for
+    the limits that define one (the optimizer's penalties).
     """
+    inputs = LimitInputs(modal, static, harmonic, random, point_names, isolator_names)
     checks = []
-    batched = modal.frequencies_hz.ndim > 1
-    axes = ("x", "y", "z")
-
-    def add(name, limit, value, where="", entries=None):
-        label, unit, scale, sense = _TABLE[name]
-        value = np.asarray(value, dtype=float)
-        entries = value[..., None] if entries is None else entries
-        checks.append(LimitCheck(name, label, unit, scale, sense, float(limit), value,
-                                 "" if batched else where, entries))
-
-    def worst(arr, n_axes, labels):
-        flat = np.abs(arr).reshape(arr.shape[: arr.ndim - n_axes] + (-1,))
-        value = flat.max(axis=-1)
-        where = "" if batched else _argmax_where(np.abs(arr), labels)
-        return value, where, flat
-
-    pts = list(point_names) if point_names is not None else None
-    isos = list(isolator_names) if isolator_names is not None else None
-    if random is not None:
-        if limits.random_acceleration_grms is not None:
-            v, w, e = worst(random.acceleration_grms, 2, (pts, axes))
-            add("random_acceleration_grms", limits.random_acceleration_grms, v, w, e)
-        if limits.random_displacement_m_rms is not None:
-            v, w, e = worst(random.displacement_rms_m, 2, (pts, axes))
-            add("random_displacement_mm_rms", limits.random_displacement_m_rms, v, w, e)
-    if harmonic is not None:
-        tones = [f"{f:g} Hz" for f in harmonic.frequencies_hz]
-        if limits.harmonic_acceleration_g is not None:
-            v, w, e = worst(harmonic.acceleration_g, 3, (tones, pts, axes))
-            add("harmonic_acceleration_g", limits.harmonic_acceleration_g, v, w, e)
-        if limits.harmonic_displacement_m is not None:
-            v, w, e = worst(harmonic.displacement_m, 3, (tones, pts, axes))
-            add("harmonic_displacement_mm", limits.harmonic_displacement_m, v, w, e)
-    if static is not None:
-        if limits.static_deflection_m is not None:
-            v, w, e = worst(static.isolator_deflection_m, 2, (isos, axes))
-            add("static_deflection_mm", limits.static_deflection_m, v, w, e)
-        if limits.static_rotation_rad is not None:
-            v, w, e = worst(static.rotation_rad, 1, (("about x", "about y", "about z"),))
-            add("static_rotation_deg", limits.static_rotation_rad, v, w, e)
-    if random is not None and limits.psd_envelope is not None:
-        f = random.frequencies_hz
-        inside = (f >= limits.psd_envelope.f_min) & (f <= limits.psd_envelope.f_max)
-        env = limits.psd_envelope(f[inside])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ratio = random.acceleration_psd_g2_per_hz[..., inside, :, :] / env[:, None, None]
-        ratio = np.where(np.isfinite(ratio), ratio, np.where(env[:, None, None] > 0, 0.0, np.inf))
-        freqs = [f"{x:.4g} Hz" for x in f[inside]]
-        v, w, e = worst(ratio, 3, (freqs, pts, axes))
-        add("psd_envelope_g2_per_hz", 1.0, v, w)
-    first = modal.frequencies_hz[..., 0]
-    if limits.alignment_min_hz is not None:
-        add("alignment_min_hz", limits.alignment_min_hz, first, "mode 1")
-    if limits.stability_min_hz is not None:
-        add("stability_min_hz", limits.stability_min_hz, first, "mode 1")
+    for spec, limit in limits.items():
+        measured = spec.measure(inputs, limit)
+        if measured is not None:
+            checks.append(_check(spec, limit, measured, inputs, gradual))
     return checks

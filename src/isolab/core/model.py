@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ModelError
+from .units import STANDARD_GRAVITY
 
 __all__ = [
     "RigidBody",
@@ -26,8 +27,6 @@ __all__ = [
     "STANDARD_GRAVITY",
 ]
 
-#: standard gravity [m/s²]; 1 g in every acceleration conversion
-STANDARD_GRAVITY = 9.80665
 
 
 def _vector3(value, name, *, positive=False, nonnegative=False):

@@ -20,7 +20,7 @@ import numpy as np
 from .assembly import rotation_matrix
 from .excitation import RandomExcitation
 from .frequency_response import ModalReceptance
-from .model import STANDARD_GRAVITY
+from .units import STANDARD_GRAVITY
 from .psd import quadrature_weights
 
 __all__ = ["RandomResult", "random_response", "isolation_performance_pct"]

@@ -29,6 +29,7 @@ from pathlib import Path
 from ..core.errors import IsolabError
 from ..core.excitation import Tone
 from ..core.psd import AccelerationPsd
+from ..core.units import MM_PER_M
 from .atomic import write_text_atomically
 from .schema import ToneModel
 
@@ -278,7 +279,7 @@ def _tone_row(t):
         return t.frequency_hz, t.acceleration_g, t.displacement_mm, t.label or ""
     if isinstance(t, Tone):
         if t.given_as == "displacement":
-            return t.frequency_hz, None, t.displacement_m * 1e3, ""
+            return t.frequency_hz, None, t.displacement_m * MM_PER_M, ""
         return t.frequency_hz, t.acceleration_g, None, ""
     raise TypeError(f"expected ToneModel or Tone, got {type(t).__name__}")
 

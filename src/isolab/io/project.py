@@ -23,6 +23,7 @@ from ..core.model import Isolator, MountSystem, PointOfInterest, RigidBody
 from ..core.psd import AccelerationPsd
 from .atomic import write_text_atomically
 from .schema import FORMAT, ProjectModel
+from ..core.units import M_PER_MM
 
 __all__ = [
     "ProjectError",
@@ -36,8 +37,6 @@ __all__ = [
     "EXAMPLES_DIR",
     "example_paths",
 ]
-
-MM = 1e-3
 
 def _examples_dir() -> Path:
     here = Path(__file__).resolve()
@@ -258,7 +257,7 @@ class Project:
         isolators = tuple(
             Isolator(
                 name=iso.name,
-                position_m=np.array(iso.position_mm) * MM,
+                position_m=np.array(iso.position_mm) * M_PER_MM,
                 stiffness_n_per_m=np.array(iso.stiffness_n_per_m),
                 loss_factor=iso.loss_factor,
                 orientation_rad=np.radians(iso.orientation_deg),
@@ -267,7 +266,7 @@ class Project:
             for i, iso in enumerate(m.isolators)
         )
         points = tuple(
-            PointOfInterest(p.name, np.array(p.position_mm) * MM, where=f"points[{i}]")
+            PointOfInterest(p.name, np.array(p.position_mm) * M_PER_MM, where=f"points[{i}]")
             for i, p in enumerate(m.points)
         )
         return MountSystem(body, isolators, np.array(m.gravity_ms2), points)
@@ -279,7 +278,7 @@ class Project:
         tones = tuple(
             Tone(t.frequency_hz, t.acceleration_g)
             if t.acceleration_g is not None
-            else Tone.from_displacement(t.frequency_hz, t.displacement_mm * MM)
+            else Tone.from_displacement(t.frequency_hz, t.displacement_mm * M_PER_MM)
             for t in h.tones
         )
         return HarmonicExcitation(tones, tuple(h.axes))
@@ -296,25 +295,7 @@ class Project:
         opt = self.model.optimization
         if opt is None:
             return Limits()
-        lim = opt.limits
-
-        def scaled(v, k):
-            return None if v is None else v * k
-
-        envelope = None
-        if lim.psd_envelope_g2_per_hz is not None:
-            envelope = AccelerationPsd.from_pairs(lim.psd_envelope_g2_per_hz, "optimization.limits.psd_envelope_g2_per_hz")
-        return Limits(
-            random_acceleration_grms=lim.random_acceleration_grms,
-            random_displacement_m_rms=scaled(lim.random_displacement_mm_rms, MM),
-            harmonic_acceleration_g=lim.harmonic_acceleration_g,
-            harmonic_displacement_m=scaled(lim.harmonic_displacement_mm, MM),
-            static_deflection_m=scaled(lim.static_deflection_mm, MM),
-            static_rotation_rad=scaled(lim.static_rotation_deg, np.pi / 180),
-            alignment_min_hz=lim.alignment_min_hz,
-            stability_min_hz=lim.stability_min_hz,
-            psd_envelope=envelope,
-        )
+        return Limits.from_file(opt.limits.model_dump())
 
     def montecarlo_settings(self, samples=None, seed=None):
         """The ``montecarlo`` section as core settings in SI (mm -> m, deg -> rad).
@@ -331,9 +312,9 @@ class Project:
             seed=mc.seed if seed is None else seed,
             stiffness_pct=mc.stiffness_pct,
             loss_factor_pct=mc.loss_factor_pct,
-            position_m=mc.position_mm * MM,
+            position_m=mc.position_mm * M_PER_MM,
             orientation_rad=math.radians(mc.orientation_deg),
-            point_m=mc.point_mm * MM,
+            point_m=mc.point_mm * M_PER_MM,
             distribution=mc.distribution,
         )
 

@@ -9,10 +9,10 @@ import numpy as np
 
 from .. import __version__
 from ..core.analysis import AnalysisResult
+from ..core.units import MM_PER_M
 
 __all__ = ["analysis_to_dict", "to_json_text"]
 
-MM = 1e3  # m -> mm
 
 
 def _list(a, scale=1.0):
@@ -31,14 +31,14 @@ def analysis_to_dict(result: AnalysisResult) -> dict:
             "kinetic_energy_fraction": _list(modal.kinetic_energy_fraction),
         },
         "static": {
-            "cg_translation_mm": _list(static.cg_translation_m, MM),
+            "cg_translation_mm": _list(static.cg_translation_m, MM_PER_M),
             "rotation_deg": _list(np.degrees(static.rotation_rad)),
             "isolators": [
                 {
                     "name": iso.name,
-                    "deflection_mm": _list(static.isolator_deflection_m[i], MM),
+                    "deflection_mm": _list(static.isolator_deflection_m[i], MM_PER_M),
                     "force_n": _list(static.isolator_force_n[i]),
-                    "deflection_local_mm": _list(static.isolator_deflection_local_m[i], MM),
+                    "deflection_local_mm": _list(static.isolator_deflection_local_m[i], MM_PER_M),
                     "force_local_n": _list(static.isolator_force_local_n[i]),
                 }
                 for i, iso in enumerate(system.isolators)
@@ -54,16 +54,16 @@ def analysis_to_dict(result: AnalysisResult) -> dict:
                 {
                     "name": name,
                     "acceleration_g": _list(h.acceleration_g[:, p, :]),
-                    "displacement_mm": _list(h.displacement_m[:, p, :], MM),
+                    "displacement_mm": _list(h.displacement_m[:, p, :], MM_PER_M),
                     "acceleration_sum_g": _list(h.acceleration_sum_g[p]),
-                    "displacement_sum_mm": _list(h.displacement_sum_m[p], MM),
+                    "displacement_sum_mm": _list(h.displacement_sum_m[p], MM_PER_M),
                 }
                 for p, name in enumerate(result.point_names)
             ],
             "isolators": [
                 {
                     "name": iso.name,
-                    "deflection_mm": _list(h.isolator_deflection_m[:, i, :], MM),
+                    "deflection_mm": _list(h.isolator_deflection_m[:, i, :], MM_PER_M),
                     "force_n": _list(h.isolator_force_n[:, i, :]),
                 }
                 for i, iso in enumerate(system.isolators)
@@ -78,7 +78,7 @@ def analysis_to_dict(result: AnalysisResult) -> dict:
                 {
                     "name": name,
                     "acceleration_grms": _list(r.acceleration_grms[p]),
-                    "displacement_mm_rms": _list(r.displacement_rms_m[p], MM),
+                    "displacement_mm_rms": _list(r.displacement_rms_m[p], MM_PER_M),
                     "isolation_performance_pct": float(perf[p]),
                 }
                 for p, name in enumerate(result.point_names)
@@ -86,8 +86,8 @@ def analysis_to_dict(result: AnalysisResult) -> dict:
             "isolators": [
                 {
                     "name": iso.name,
-                    "deflection_mm_rms": _list(r.isolator_deflection_rms_m[i], MM),
-                    "deflection_mm_3sigma": _list(r.isolator_deflection_rms_m[i], 3 * MM),
+                    "deflection_mm_rms": _list(r.isolator_deflection_rms_m[i], MM_PER_M),
+                    "deflection_mm_3sigma": _list(r.isolator_deflection_rms_m[i], 3 * MM_PER_M),
                     "force_n_rms": _list(r.isolator_force_rms_n[i]),
                 }
                 for i, iso in enumerate(system.isolators)

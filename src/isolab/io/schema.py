@@ -8,9 +8,11 @@ converted to SI only in :mod:`isolab.io.project`.
 from __future__ import annotations
 
 import math
+from ..core.limits import LIMITS
+from ..core.units import STANDARD_GRAVITY
 from typing import Annotated, Literal, Optional, Union
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, create_model, field_validator, model_validator
 from pydantic.functional_validators import AfterValidator, BeforeValidator
 
 __all__ = [
@@ -367,16 +369,19 @@ class ObjectiveModel(_Strict):
     weights: dict[str, NonNegativeNumber] = {}
 
 
-class LimitsModel(_Strict):
-    random_acceleration_grms: Optional[PositiveNumber] = None
-    random_displacement_mm_rms: Optional[PositiveNumber] = None
-    harmonic_acceleration_g: Optional[PositiveNumber] = None
-    harmonic_displacement_mm: Optional[PositiveNumber] = None
-    static_deflection_mm: Optional[PositiveNumber] = None
-    static_rotation_deg: Optional[PositiveNumber] = None
-    alignment_min_hz: Optional[NonNegativeNumber] = None
-    stability_min_hz: Optional[NonNegativeNumber] = None
-    psd_envelope_g2_per_hz: Optional[Pairs] = None
+def _limit_field(spec):
+    if spec.value_kind == "psd":
+        return (Optional[Pairs], None)
+    return (Optional[NonNegativeNumber if spec.allow_zero else PositiveNumber], None)
+
+
+#: ``optimization.limits``: one optional key per limit of the registry (isolab.core.limits.LIMITS)
+LimitsModel = create_model(
+    "LimitsModel",
+    __base__=_Strict,
+    __doc__="Every limit optional; keys, units and signs from the limit registry.",
+    **{spec.key: _limit_field(spec) for spec in LIMITS},
+)
 
 
 class RegionModel(_Strict):
@@ -445,7 +450,7 @@ class ProjectModel(_Strict):
     name: str = Field(min_length=1)
     description: str = ""
     body: BodyModel
-    gravity_ms2: Vector3 = [0.0, -9.80665, 0.0]
+    gravity_ms2: Vector3 = [0.0, -STANDARD_GRAVITY, 0.0]
     isolators: list[IsolatorModel] = Field(min_length=1)
     points: list[PointModel] = []
     excitation: ExcitationModel = ExcitationModel()

@@ -31,14 +31,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.analysis import MountModel, random_grid
-from ..core.limits import LimitCheck, evaluate_limits, psd_envelope_excess
+from ..core.limits import evaluate_limits
 from .problem import OptimizationProblem
+from ..core.units import MM_PER_M
 
 __all__ = ["Evaluation", "Evaluator", "FEASIBILITY_TOLERANCE"]
 
 #: a limit holds when its margin is at least -this (as LimitCheck.ok)
 FEASIBILITY_TOLERANCE = 1e-9
-MM = 1e3
 
 
 @dataclass
@@ -100,44 +100,28 @@ class Evaluator:
         self.density = float(density)
         self.workers = int(workers)
         self.penalty_scale = problem.unisolated_objective()
-        self.unstable_score = self.penalty_scale * (len(self._limit_names_guess()) + 2)
+        self.unstable_score = self.penalty_scale * (len(problem.limits.specs()) + 2)
         self.loss_min = float(np.min(problem.base.loss_factor)) if problem.base.loss_factor.size else 0.1
         self.max_grid = max_grid
         self.designs_evaluated = 0
         self._pool = ThreadPoolExecutor(self.workers) if self.workers > 1 else None
-        self._envelope_area = None
-        if problem.limits.psd_envelope is not None:
-            self._envelope_area = problem.limits.psd_envelope.mean_square_g2()
 
     def close(self):
         if self._pool is not None:
             self._pool.shutdown(wait=True)
             self._pool = None
 
-    def _limit_names_guess(self):
-        lim = self.problem.limits
-        return [k for k in lim.__dataclass_fields__ if getattr(lim, k) is not None]
-
     # ---------------------------------------------------------------------------------------------
 
     @property
     def needs_random(self) -> bool:
         p = self.problem
-        lim = p.limits
-        return p.random is not None and (
-            p.excitation == "random"
-            or lim.random_acceleration_grms is not None
-            or lim.random_displacement_m_rms is not None
-            or lim.psd_envelope is not None
-        )
+        return p.random is not None and (p.excitation == "random" or p.limits.needs("random"))
 
     @property
     def needs_harmonic(self) -> bool:
         p = self.problem
-        lim = p.limits
-        return p.harmonic is not None and (
-            p.excitation == "harmonic" or lim.harmonic_acceleration_g is not None or lim.harmonic_displacement_m is not None
-        )
+        return p.harmonic is not None and (p.excitation == "harmonic" or p.limits.needs("harmonic"))
 
     def grid_for(self, X, density=None):
         """The random-analysis grid that resolves the resonances of every design in X."""
@@ -181,12 +165,9 @@ class Evaluator:
             if self.needs_harmonic:
                 harmonic = model.harmonic(p.point_positions_m, p.harmonic, isolators=False)
             static = model.static()
-            checks = evaluate_limits(p.limits, model.modal, static, harmonic, random)
+            checks = evaluate_limits(p.limits, model.modal, static, harmonic, random, gradual=True)
             objective = self._objective(random, harmonic)
-            excess = None
-            if random is not None and p.limits.psd_envelope is not None:
-                excess = psd_envelope_excess(p.limits.psd_envelope, random, integrate=True) / self._envelope_area
-        return self._score(X, objective, checks, stable, excess, 0 if grid is None else len(grid))
+        return self._score(X, objective, checks, stable, 0 if grid is None else len(grid))
 
     def _split(self, X, model, density):
         """Evaluate groups of similar natural frequencies, each on its own (short) grid."""
@@ -203,12 +184,12 @@ class Evaluator:
     def _objective(self, random, harmonic):
         p = self.problem
         if p.excitation == "random":
-            r = random.acceleration_grms if p.quantity == "acceleration" else random.displacement_rms_m * MM
+            r = random.acceleration_grms if p.quantity == "acceleration" else random.displacement_rms_m * MM_PER_M
         else:
-            r = harmonic.acceleration_sum_g if p.quantity == "acceleration" else harmonic.displacement_sum_m * MM
+            r = harmonic.acceleration_sum_g if p.quantity == "acceleration" else harmonic.displacement_sum_m * MM_PER_M
         return np.einsum("...pi,p->...", r, p.weights)
 
-    def _score(self, X, objective, checks, stable, excess, grid_size) -> Evaluation:
+    def _score(self, X, objective, checks, stable, grid_size) -> Evaluation:
         S = X.shape[0]
         L = len(checks)
         penalties = np.zeros((S, L))
@@ -220,9 +201,7 @@ class Evaluator:
             v = np.where(margin < -FEASIBILITY_TOLERANCE, -margin, 0.0)
             v = np.where(np.isfinite(v), v, 0.0)
             violation[:, i] = v
-            gradual = v
-            if c.name == "psd_envelope_g2_per_hz" and excess is not None:
-                gradual = excess
+            gradual = v if c.gradual is None else c.gradual
             penalties[:, i] = np.where(v > 0, self.penalty_scale * (1.0 + gradual), 0.0)
         stable = stable & finite
         objective = np.where(stable, objective, np.inf)
@@ -237,8 +216,8 @@ def _concatenate(X, parts) -> Evaluation:
         values = np.concatenate([p.checks[i].value for p in parts])
         entries = [p.checks[i].entries for p in parts]
         same = all(e is not None and e.shape[1:] == entries[0].shape[1:] for e in entries)
-        checks.append(LimitCheck(c.name, c.label, c.unit, c.scale, c.sense, c.limit, values, "",
-                                 np.concatenate(entries) if same else values[:, None]))
+        gradual = None if c.gradual is None else np.concatenate([p.checks[i].gradual for p in parts])
+        checks.append(c.with_values(values, np.concatenate(entries) if same else values[:, None], gradual=gradual))
     return Evaluation(
         X=X,
         objective=np.concatenate([p.objective for p in parts]),
@@ -252,7 +231,7 @@ def _concatenate(X, parts) -> Evaluation:
 
 
 def _take(ev: Evaluation, idx) -> Evaluation:
-    checks = [LimitCheck(c.name, c.label, c.unit, c.scale, c.sense, c.limit, c.value[idx], "",
-                         None if c.entries is None else c.entries[idx]) for c in ev.checks]
+    checks = [c.with_values(c.value[idx], None if c.entries is None else c.entries[idx],
+                            gradual=None if c.gradual is None else c.gradual[idx]) for c in ev.checks]
     return Evaluation(ev.X[idx], ev.objective[idx], checks, ev.stable[idx], ev.penalties[idx],
                       ev.violation[idx], ev.score[idx], ev.grid_size)

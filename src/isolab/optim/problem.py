@@ -36,10 +36,10 @@ from ..core.errors import ModelError
 from ..core.excitation import HarmonicExcitation, RandomExcitation
 from ..core.limits import Limits
 from ..core.model import STANDARD_GRAVITY, MountArrays, MountSystem
+from ..core.units import M_PER_MM
 
 __all__ = ["Variable", "LocationSpace", "OptimizationProblem", "SCENARIOS"]
 
-MM = 1e-3
 AXIS_INDEX = {"p": 0, "q": 1, "r": 2}
 _AXES = ("x", "y", "z")
 _WHERE = "optimization.variables"
@@ -357,22 +357,15 @@ class OptimizationProblem:
         )
 
     def _check_excitation(self):
-        lim = self.limits
         if self.excitation == "random" and self.random is None:
             raise ModelError("optimization.objective.excitation: 'random' needs excitation.random in the project")
         if self.excitation == "harmonic" and self.harmonic is None:
             raise ModelError("optimization.objective.excitation: 'harmonic' needs excitation.harmonic in the project")
-        needs = {
-            "random_acceleration_grms": (lim.random_acceleration_grms, self.random, "random"),
-            "random_displacement_mm_rms": (lim.random_displacement_m_rms, self.random, "random"),
-            "psd_envelope_g2_per_hz": (lim.psd_envelope, self.random, "random"),
-            "harmonic_acceleration_g": (lim.harmonic_acceleration_g, self.harmonic, "harmonic"),
-            "harmonic_displacement_mm": (lim.harmonic_displacement_m, self.harmonic, "harmonic"),
-        }
-        for key, (value, exc, kind) in needs.items():
-            if value is not None and exc is None:
+        available = {"random": self.random, "harmonic": self.harmonic}
+        for spec in self.limits.specs():
+            if spec.needs is not None and available.get(spec.needs) is None:
                 raise ModelError(
-                    f"optimization.limits.{key}: this limit needs excitation.{kind} in the project "
+                    f"optimization.limits.{spec.key}: this limit needs excitation.{spec.needs} in the project "
                     "(remove the limit or add the excitation)"
                 )
 
@@ -547,7 +540,7 @@ class OptimizationProblem:
                 ang.append(np.degrees(np.asarray(iso.orientation_rad, float)))
             else:
                 get = iso.get if isinstance(iso, dict) else (lambda k, d=None, _i=iso: getattr(_i, k, d))
-                pos.append(np.asarray(get("position_mm"), float) * MM)
+                pos.append(np.asarray(get("position_mm"), float) * M_PER_MM)
                 stiff.append(np.asarray(get("stiffness_n_per_m"), float))
                 ang.append(np.asarray(get("orientation_deg", [0.0, 0.0, 0.0]) or [0.0, 0.0, 0.0], float))
         pos, stiff, ang = np.array(pos), np.array(stiff), np.array(ang)
@@ -581,7 +574,7 @@ class OptimizationProblem:
         for i, iso in enumerate(self.system.isolators):
             out.append({
                 "name": iso.name,
-                "position_mm": [_clean(v) for v in arrays.positions_m[i] / MM],
+                "position_mm": [_clean(v) for v in arrays.positions_m[i] / M_PER_MM],
                 "stiffness_n_per_m": [_clean(v) for v in arrays.stiffness_n_per_m[i]],
                 "loss_factor": float(iso.loss_factor),
                 "orientation_deg": [_clean(v) for v in np.degrees(arrays.orientation_rad[i])],
@@ -616,12 +609,12 @@ class OptimizationProblem:
             f = np.geomspace(psd.f_min, psd.f_max, 4000)
             f = np.unique(np.concatenate([f, psd.frequencies_hz]))
             disp = psd(f) * (STANDARD_GRAVITY / (2 * np.pi * f) ** 2) ** 2
-            return n_axes * float(np.sqrt(loglog_integrate(f, disp))) / MM
+            return n_axes * float(np.sqrt(loglog_integrate(f, disp))) / M_PER_MM
         amp = exc.amplitudes_g
         if self.quantity == "acceleration":
             return n_axes * float(amp.sum())
         w2 = (2 * np.pi * exc.frequencies_hz) ** 2
-        return n_axes * float((amp * STANDARD_GRAVITY / w2).sum()) / MM
+        return n_axes * float((amp * STANDARD_GRAVITY / w2).sum()) / M_PER_MM
 
     def describe(self) -> str:
         """One line per variable: name, bounds, kind."""
@@ -644,7 +637,7 @@ def _location_space(loc, n_isolators) -> LocationSpace:
             raise ModelError(f"{w}.regions: not used with kind candidates (give candidates_mm only)")
         if loc.grid_mm is not None:
             raise ModelError(f"{w}.grid_mm: not used with kind candidates")
-        cands = np.array(loc.candidates_mm, dtype=float) * MM
+        cands = np.array(loc.candidates_mm, dtype=float) * M_PER_MM
         if len(cands) < n_isolators:
             raise ModelError(
                 f"{w}.candidates_mm: {len(cands)} candidate points for {n_isolators} isolators; "
@@ -659,14 +652,14 @@ def _location_space(loc, n_isolators) -> LocationSpace:
         raise ModelError(f"{w}.candidates_mm: only used with kind candidates, not {loc.kind}")
     boxes = []
     for i, r in enumerate(loc.regions):
-        lo = np.array([r.x_mm[0], r.y_mm[0], r.z_mm[0]]) * MM
-        hi = np.array([r.x_mm[1], r.y_mm[1], r.z_mm[1]]) * MM
+        lo = np.array([r.x_mm[0], r.y_mm[0], r.z_mm[0]]) * M_PER_MM
+        hi = np.array([r.x_mm[1], r.y_mm[1], r.z_mm[1]]) * M_PER_MM
         boxes.append((lo, hi))
     if loc.kind == "continuous":
         if loc.grid_mm is not None:
             raise ModelError(f"{w}.grid_mm: only used with kind discrete (continuous regions have no grid)")
         return LocationSpace("continuous", boxes)
-    space = LocationSpace("discrete", boxes, grid_step_m=loc.grid_mm * MM)
+    space = LocationSpace("discrete", boxes, grid_step_m=loc.grid_mm * M_PER_MM)
     if space.n_points < n_isolators:
         raise ModelError(
             f"{w}.grid_mm: the grid has {space.n_points} points for {n_isolators} isolators; "

@@ -39,17 +39,16 @@ from ..core.model import Isolator
 from .objective import Evaluator
 from .problem import OptimizationProblem
 from .result import BestSoFar, OptimizationResult, limit_status
+from ..core.units import M_PER_MM
 
 __all__ = ["SolverSettings", "optimize", "optimize_project", "objective_of"]
 
-MM = 1e-3
 #: share of the time limit for the global search when a polish follows
 _GLOBAL_SHARE = 0.7
 #: SLSQP keeps each limit entry this far inside (relative); random-response limits
 #: a little more, for the difference between the polish grid and analyze's
 _CONSTRAINT_MARGIN = 1e-7
 _RANDOM_CONSTRAINT_MARGIN = 5e-4
-_RANDOM_LIMITS = ("random_acceleration_grms", "random_displacement_mm_rms", "psd_envelope_g2_per_hz")
 #: progress reports and best-so-far snapshots: at most one per this interval [s] within
 #: a phase (a GUI redraws on each); the end of a phase always reports
 _REPORT_INTERVAL_S = 0.1
@@ -357,7 +356,7 @@ class _Polisher:
             f = ev.objective / f_scale
             margins = []
             for c in ev.checks:
-                eps = _RANDOM_CONSTRAINT_MARGIN if c.name in _RANDOM_LIMITS else _CONSTRAINT_MARGIN
+                eps = _RANDOM_CONSTRAINT_MARGIN if c.spec.needs == "random" else _CONSTRAINT_MARGIN
                 margins.append(c.entry_margins - eps)
             cons = np.concatenate(margins, axis=1) if margins else np.zeros((Z.shape[0], 0))
             bad = ~ev.stable
@@ -585,16 +584,16 @@ def _local_phase(tracker, problem, evaluator, settings, seeds, state):
 def objective_of(problem: OptimizationProblem, result) -> float:
     """Eq. 70/71 from an :class:`~isolab.core.analysis.AnalysisResult` (CG first)."""
     if problem.excitation == "random":
-        r = result.random.acceleration_grms if problem.quantity == "acceleration" else result.random.displacement_rms_m / MM
+        r = result.random.acceleration_grms if problem.quantity == "acceleration" else result.random.displacement_rms_m / M_PER_MM
     else:
         h = result.harmonic
-        r = h.acceleration_sum_g if problem.quantity == "acceleration" else h.displacement_sum_m / MM
+        r = h.acceleration_sum_g if problem.quantity == "acceleration" else h.displacement_sum_m / M_PER_MM
     return float(np.einsum("pi,p->", r, problem.weights))
 
 
 def _system_from_design(problem, design):
     isolators = [
-        Isolator(d["name"], np.array(d["position_mm"]) * MM, np.array(d["stiffness_n_per_m"]), d["loss_factor"],
+        Isolator(d["name"], np.array(d["position_mm"]) * M_PER_MM, np.array(d["stiffness_n_per_m"]), d["loss_factor"],
                  np.radians(d["orientation_deg"]))
         for d in design
     ]

@@ -13,10 +13,10 @@ import numpy as np
 from ..core.analysis import AnalysisResult
 from ..core.excitation import AXES
 from .tables import Column, Table
+from ..core.units import MM_PER_M
 
 __all__ = ["Transmissibility", "transmissibility", "frequency_range", "excited_axes", "curve_tables"]
 
-MM = 1e3
 
 
 @dataclass(frozen=True)
@@ -82,7 +82,7 @@ def curve_tables(project, result: AnalysisResult, trans: Transmissibility | None
                 cols.append(Column(f"{name} {a}", "g^2/Hz"))
                 data.append(r.acceleration_psd_g2_per_hz[:, p, i])
                 dcols.append(Column(f"{name} {a}", "mm^2/Hz"))
-                ddata.append(r.displacement_psd_m2_per_hz[:, p, i] * MM**2)
+                ddata.append(r.displacement_psd_m2_per_hz[:, p, i] * MM_PER_M**2)
         out["response_acceleration_psd"] = Table(
             "response_acceleration_psd", "Response acceleration PSD", tuple(cols),
             [tuple(float(v) for v in row) for row in np.column_stack(data)],

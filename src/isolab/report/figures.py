@@ -14,6 +14,7 @@ from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, NullLoca
 
 from ..core.excitation import AXES
 from .curves import Transmissibility
+from ..core.units import MM_PER_M
 
 __all__ = ["AXIS_COLORS", "STYLE", "transmissibility_figures", "psd_figures", "mark_natural_frequencies",
            "chunks", "new_figure", "grid_figure", "top_legend", "decade_label", "minor_grid", "log_axes"]
@@ -39,7 +40,6 @@ STYLE = {
     "legend.frameon": False,
 }
 
-MM = 1e3
 
 
 def new_figure(width_in, height_in) -> Figure:
@@ -215,10 +215,10 @@ def psd_figures(result, width_in=6.8, max_rows=1, envelope=None) -> list:
         for k, p in enumerate(rows):
             name = result.point_names[p]
             acc = r.acceleration_psd_g2_per_hz[:, p, :]
-            disp = r.displacement_psd_m2_per_hz[:, p, :] * MM**2
+            disp = r.displacement_psd_m2_per_hz[:, p, :] * MM_PER_M**2
             for col, data, unit, rms, rms_unit in (
                 (0, acc, "g²/Hz", r.acceleration_grms[p], "g-rms"),
-                (1, disp, "mm²/Hz", r.displacement_rms_m[p] * MM, "mm-rms"),
+                (1, disp, "mm²/Hz", r.displacement_rms_m[p] * MM_PER_M, "mm-rms"),
             ):
                 ax = axs[k, col]
                 log_axes(ax)

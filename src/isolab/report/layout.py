@@ -20,10 +20,10 @@ from matplotlib.patches import Rectangle
 
 from ..core.assembly import rotation_matrix
 from .figures import AXIS_COLORS
+from ..core.units import MM_PER_M
 
 __all__ = ["body_box_mm", "design_space_mm", "layout_figure"]
 
-MM = 1e3
 #: view name -> (horizontal axis, vertical axis, invert horizontal, invert vertical, title)
 VIEWS = {
     "top": (0, 2, False, True, "top view, x-z (from +y)"),
@@ -40,7 +40,7 @@ def body_box_mm(project, result):
         half = np.array(body.dimensions_mm) / 2
         return centre - half, centre + half, True
     pts = np.vstack([np.array([iso.position_mm for iso in project.model.isolators]),
-                     np.asarray(result.point_positions_m) * MM])
+                     np.asarray(result.point_positions_m) * MM_PER_M])
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     pad = np.maximum(0.05 * (hi - lo).max(), 1.0)
     return lo - pad, hi + pad, False
@@ -76,7 +76,7 @@ def layout_figure(project, result, width_in=6.8, max_height_in=7.0):
     """[(Figure, caption)] with the three views and a legend."""
     iso_pos = np.array([iso.position_mm for iso in project.model.isolators], dtype=float)
     rot = rotation_matrix(np.radians(np.array([iso.orientation_deg for iso in project.model.isolators], dtype=float)))
-    pts = np.asarray(result.point_positions_m) * MM
+    pts = np.asarray(result.point_positions_m) * MM_PER_M
     names = list(result.point_names)
     lo, hi, from_dims = body_box_mm(project, result)
     size = float((hi - lo).max())

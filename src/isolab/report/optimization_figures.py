@@ -6,6 +6,7 @@ import numpy as np
 from matplotlib.ticker import MaxNLocator
 
 from ..core.excitation import AXES
+from ..core.units import MM_PER_M
 from .figures import AXIS_COLORS, new_figure
 from .optimization_tables import objective_before
 
@@ -72,14 +73,14 @@ def _before_after(project, result, opt, width_in):
         if quantity == "acceleration":
             pick = (result.random.acceleration_grms, after.random.acceleration_grms, "random RMS acceleration", "g-rms")
         else:
-            pick = (result.random.displacement_rms_m * 1e3, after.random.displacement_rms_m * 1e3,
+            pick = (result.random.displacement_rms_m * MM_PER_M, after.random.displacement_rms_m * MM_PER_M,
                     "random RMS displacement", "mm-rms")
     elif result.harmonic is not None and after.harmonic is not None:
         if quantity == "acceleration":
             pick = (result.harmonic.acceleration_sum_g, after.harmonic.acceleration_sum_g,
                     "harmonic acceleration, sum over tones", "g")
         else:
-            pick = (result.harmonic.displacement_sum_m * 1e3, after.harmonic.displacement_sum_m * 1e3,
+            pick = (result.harmonic.displacement_sum_m * MM_PER_M, after.harmonic.displacement_sum_m * MM_PER_M,
                     "harmonic displacement, sum over tones", "mm")
     if pick is None:
         a2.set_visible(False)

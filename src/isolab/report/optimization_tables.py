@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.analysis import AnalysisResult
+from ..core.units import MM_PER_M
 from .tables import Column, Table, limit_checks
 
 __all__ = ["objective_before", "optimization_tables", "optimization_curves", "optimized_project"]
@@ -110,8 +111,8 @@ def _comparison(project, result, opt) -> Table | None:
     rows = []
     for i, (b, a) in enumerate(zip(result.modal.frequencies_hz, after.modal.frequencies_hz)):
         rows.append((f"natural frequency {i + 1}", float(b), float(a), "Hz"))
-    b_st = np.abs(result.static.isolator_deflection_m).max() * 1e3
-    a_st = np.abs(after.static.isolator_deflection_m).max() * 1e3
+    b_st = np.abs(result.static.isolator_deflection_m).max() * MM_PER_M
+    a_st = np.abs(after.static.isolator_deflection_m).max() * MM_PER_M
     rows.append(("largest static isolator deflection", float(b_st), float(a_st), "mm"))
     if result.random is not None and after.random is not None:
         for p, name in enumerate(result.point_names):

@@ -22,6 +22,7 @@ import numpy as np
 from .. import __version__
 from ..core.analysis import AnalysisResult
 from ..io.atomic import require_folder, write_files_atomically
+from ..core.units import MM_PER_M
 from .curves import excited_axes, transmissibility
 from .figures import STYLE, psd_figures, transmissibility_figures
 from .layout import layout_figure
@@ -191,7 +192,7 @@ def _optimization(story, project, result, opt, number):
 def _key_results(result: AnalysisResult) -> list:
     lines = ["Natural frequencies: " + ", ".join(f"{x:.4f}" for x in result.modal.frequencies_hz) + " Hz"]
     st = result.static
-    defl = np.abs(st.isolator_deflection_m) * 1e3
+    defl = np.abs(st.isolator_deflection_m) * MM_PER_M
     i, a = np.unravel_index(int(np.argmax(defl)), defl.shape)
     names = [iso.name for iso in result.system.isolators]
     lines.append(f"Largest static isolator deflection: {defl[i, a]:.5g} mm ({names[i]}, {'xyz'[a]}); "

@@ -12,16 +12,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.analysis import AnalysisResult
-from ..core.limits import LIMIT_NAMES, LimitCheck, evaluate_limits
+from ..core.limits import LIMITS, LimitCheck, evaluate_limits
 from ..core.modal import DOF_NAMES
 from ..core.psd import loglog_segment_integral
+from ..core.units import MM_PER_M
 
 __all__ = [
     "Column", "Table", "limit_checks", "design_tables", "modal_tables", "static_tables",
-    "harmonic_tables", "random_tables", "limits_table", "analysis_tables", "LIMIT_SETTINGS",
+    "harmonic_tables", "random_tables", "limits_table", "analysis_tables",
 ]
 
-MM = 1e3  # m -> mm
 XYZ = ("x", "y", "z")
 PQR = ("p", "q", "r")
 
@@ -91,37 +91,12 @@ def _floats(values, scale=1.0):
 
 # --------------------------------------------------------------------------- limits
 
-#: file key -> (label, unit, what it applies to) for the limits a project sets
-LIMIT_SETTINGS = {
-    "random_acceleration_grms": ("random acceleration", "g-rms", "each point and axis, at most"),
-    "random_displacement_mm_rms": ("random displacement", "mm-rms", "each point and axis, at most"),
-    "harmonic_acceleration_g": ("harmonic acceleration", "g", "each point, axis and single tone, at most"),
-    "harmonic_displacement_mm": ("harmonic displacement", "mm", "each point, axis and single tone, at most"),
-    "static_deflection_mm": ("static isolator deflection", "mm", "each isolator and global axis, at most"),
-    "static_rotation_deg": ("static body rotation", "deg", "each axis, at most"),
-    "psd_envelope_g2_per_hz": ("response PSD envelope", "g^2/Hz", "each point and axis over its range, at most"),
-    "alignment_min_hz": ("alignment", "Hz", "first natural frequency, at least"),
-    "stability_min_hz": ("stability", "Hz", "first natural frequency, at least"),
-}
-
-_NEEDS = {
-    "random_acceleration_grms": "random", "random_displacement_mm_rms": "random",
-    "psd_envelope_g2_per_hz": "random", "harmonic_acceleration_g": "harmonic",
-    "harmonic_displacement_mm": "harmonic",
-}
-
-
-def _limit_model(project):
-    opt = project.model.optimization
-    return None if opt is None else opt.limits
-
-
 def _set_limits(project) -> dict:
-    """{file key: value as in the file} of the limits the project sets, in LIMIT_NAMES order."""
-    lim = _limit_model(project)
-    if lim is None:
+    """{LimitSpec: value as in the file} of the limits the project sets, in registry order."""
+    opt = project.model.optimization
+    if opt is None:
         return {}
-    return {k: getattr(lim, k) for k in LIMIT_NAMES if getattr(lim, k, None) is not None}
+    return {spec: getattr(opt.limits, spec.key) for spec in LIMITS if getattr(opt.limits, spec.key) is not None}
 
 
 def limit_checks(project, result: AnalysisResult) -> list[LimitCheck]:
@@ -144,11 +119,10 @@ def limits_table(project, checks) -> Table:
         sense = "max" if c.sense == "max" else "min"
         rows.append((c.label, sense, c.display_limit, float(c.display_value), c.unit, c.where,
                      float(c.margin) * 100.0, "PASS" if ok else "FAIL"))
-    for key in _set_limits(project):
-        if key not in checked:
-            label = LIMIT_SETTINGS[key][0]
-            rows.append((label, "", None, None, LIMIT_SETTINGS[key][1], "", None,
-                         f"not checked: no {_NEEDS.get(key, 'matching')} excitation"))
+    for spec in _set_limits(project):
+        if spec.key not in checked:
+            rows.append((spec.label, "", None, None, spec.unit, "", None,
+                         f"not checked: no {spec.needs or 'matching'} excitation"))
     n_fail = sum(1 for r in rows if r[7] == "FAIL")
     if not rows:
         note = "The project sets no limits (optimization.limits)."
@@ -196,7 +170,7 @@ def design_tables(project, result: AnalysisResult) -> list[Table]:
     out.append(Table(
         "points", "Reported points (CG first)",
         _cols("point") + _axis_cols("", "mm", ".6g"),
-        [(name, *_floats(pos, MM)) for name, pos in zip(result.point_names, result.point_positions_m)],
+        [(name, *_floats(pos, MM_PER_M)) for name, pos in zip(result.point_names, result.point_positions_m)],
         "Positions from the CG in global axes.",
     ))
 
@@ -205,7 +179,7 @@ def design_tables(project, result: AnalysisResult) -> list[Table]:
     if h is not None and exc is not None:
         rows = []
         for i, (tm, tone) in enumerate(zip(h.tones, exc.tones)):
-            rows.append((i + 1, tm.label or "", tone.frequency_hz, tone.acceleration_g, tone.displacement_m * MM,
+            rows.append((i + 1, tm.label or "", tone.frequency_hz, tone.acceleration_g, tone.displacement_m * MM_PER_M,
                          "acceleration" if tm.acceleration_g is not None else "displacement"))
         out.append(Table(
             "tones", "Harmonic excitation: tones",
@@ -238,11 +212,10 @@ def design_tables(project, result: AnalysisResult) -> list[Table]:
     settings = _set_limits(project)
     if settings:
         rows = []
-        for key, value in settings.items():
-            label, unit, applies = LIMIT_SETTINGS[key]
-            if key == "psd_envelope_g2_per_hz":
+        for spec, value in settings.items():
+            if spec.value_kind == "psd":
                 value = "; ".join(f"{a:g} Hz: {b:g}" for a, b in value)
-            rows.append((label, value, unit, applies))
+            rows.append((spec.label, value, spec.unit, spec.applies_to))
         out.append(Table("limit_settings", "Limits", _cols("limit", ("value", "", ".6g"), ("unit", "", "s"),
                                                             "applies to"), rows))
     return out
@@ -283,12 +256,12 @@ def static_tables(project, result: AnalysisResult) -> list[Table]:
     st = result.static
     names = [iso.name for iso in result.system.isolators]
     limits = project.limits()
-    lim_mm = None if limits.static_deflection_m is None else limits.static_deflection_m * MM
+    lim_mm = None if limits.static_deflection_m is None else limits.static_deflection_m * MM_PER_M
     lim_deg = None if limits.static_rotation_rad is None else np.degrees(limits.static_rotation_rad)
     rot_deg = np.degrees(st.rotation_rad)
-    body_rows = [("CG translation", "mm", *_floats(st.cg_translation_m, MM)), ("body rotation", "deg", *_floats(rot_deg))]
+    body_rows = [("CG translation", "mm", *_floats(st.cg_translation_m, MM_PER_M)), ("body rotation", "deg", *_floats(rot_deg))]
     body_hl = {(1, c) for _, c in _beyond(rot_deg[None, :], lim_deg, 2)}
-    defl = st.isolator_deflection_m * MM
+    defl = st.isolator_deflection_m * MM_PER_M
     note = "Deflection = displacement of the isolator's body end (base fixed), global axes and the isolator's own p, q, r."
     if lim_mm is not None:
         note += f" Cells beyond the {lim_mm:g} mm limit are marked."
@@ -298,7 +271,7 @@ def static_tables(project, result: AnalysisResult) -> list[Table]:
               "Small rotations about the global X, Y, Z axes.", frozenset(body_hl)),
         Table("static_isolators", "Static deflection under gravity: isolators",
               _cols("isolator") + _axis_cols("d", "mm") + _axis_cols("d", "mm", ".5g", PQR),
-              [(n, *_floats(defl[i]), *_floats(st.isolator_deflection_local_m[i], MM)) for i, n in enumerate(names)],
+              [(n, *_floats(defl[i]), *_floats(st.isolator_deflection_local_m[i], MM_PER_M)) for i, n in enumerate(names)],
               note, frozenset(_beyond(defl, lim_mm, 1))),
         Table("static_isolator_forces", "Static isolator forces",
               _cols("isolator") + _axis_cols("F", "N") + _axis_cols("F", "N", ".5g", PQR),
@@ -313,24 +286,24 @@ def harmonic_tables(project, result: AnalysisResult) -> list[Table]:
         return []
     limits = project.limits()
     lim_g = limits.harmonic_acceleration_g
-    lim_mm = None if limits.harmonic_displacement_m is None else limits.harmonic_displacement_m * MM
+    lim_mm = None if limits.harmonic_displacement_m is None else limits.harmonic_displacement_m * MM_PER_M
     rows, hl = [], set()
     for p, name in enumerate(result.point_names):
         for t, f in enumerate(h.frequencies_hz):
             a = h.acceleration_g[t, p]
-            d = h.displacement_m[t, p] * MM
+            d = h.displacement_m[t, p] * MM_PER_M
             hl |= {(len(rows), c) for _, c in _beyond(a[None, :], lim_g, 3)}
             hl |= {(len(rows), c) for _, c in _beyond(d[None, :], lim_mm, 6)}
             rows.append((name, float(f), float(h.input_acceleration_g[t]), *_floats(a), *_floats(d)))
     cols = _cols("point", ("frequency", "Hz", ".5g"), ("input", "g", ".4g")) + _axis_cols("a", "g", ".4g") \
         + _axis_cols("d", "mm", ".4g")
-    sum_rows = [(name, *_floats(h.acceleration_sum_g[p]), *_floats(h.displacement_sum_m[p], MM))
+    sum_rows = [(name, *_floats(h.acceleration_sum_g[p]), *_floats(h.displacement_sum_m[p], MM_PER_M))
                 for p, name in enumerate(result.point_names)]
     iso_rows = []
     for i, iso in enumerate(result.system.isolators):
         for t, f in enumerate(h.frequencies_hz):
-            iso_rows.append((iso.name, float(f), *_floats(h.isolator_deflection_m[t, i], MM),
-                             *_floats(h.isolator_deflection_local_m[t, i], MM), *_floats(h.isolator_force_n[t, i])))
+            iso_rows.append((iso.name, float(f), *_floats(h.isolator_deflection_m[t, i], MM_PER_M),
+                             *_floats(h.isolator_deflection_local_m[t, i], MM_PER_M), *_floats(h.isolator_force_n[t, i])))
     note = "Amplitudes per tone at each point and axis."
     if lim_g is not None or lim_mm is not None:
         note += " The harmonic limits apply to every single tone; cells beyond them are marked."
@@ -352,14 +325,14 @@ def random_tables(project, result: AnalysisResult) -> list[Table]:
         return []
     limits = project.limits()
     lim_g = limits.random_acceleration_grms
-    lim_mm = None if limits.random_displacement_m_rms is None else limits.random_displacement_m_rms * MM
+    lim_mm = None if limits.random_displacement_m_rms is None else limits.random_displacement_m_rms * MM_PER_M
     perf = r.isolation_performance_pct
     acc = r.acceleration_grms
-    disp = r.displacement_rms_m * MM
+    disp = r.displacement_rms_m * MM_PER_M
     n_axes = int(np.sum(r.excited_axes))
     rows = [(name, *_floats(acc[p]), *_floats(disp[p]), float(perf[p])) for p, name in enumerate(result.point_names)]
     hl = _beyond(acc, lim_g, 1) | _beyond(disp, lim_mm, 4)
-    iso_rows = [(iso.name, *_floats(r.isolator_deflection_rms_m[i], MM), *_floats(r.isolator_deflection_rms_m[i], 3 * MM),
+    iso_rows = [(iso.name, *_floats(r.isolator_deflection_rms_m[i], MM_PER_M), *_floats(r.isolator_deflection_rms_m[i], 3 * MM_PER_M),
                  *_floats(r.isolator_force_rms_n[i])) for i, iso in enumerate(result.system.isolators)]
     return [
         Table("random_points", "Random response RMS and isolation performance",
