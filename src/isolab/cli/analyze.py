@@ -6,7 +6,7 @@ import sys
 
 import numpy as np
 
-from ..core.analysis import AnalysisResult, analyze
+from ..core.analysis import AnalysisResult
 from ..io.project import Project, load_project
 from ..io.results_json import analysis_to_dict, to_json_text
 from ._output import write_text
@@ -29,7 +29,8 @@ def register(sub) -> None:
 
 
 def run_analysis(project: Project) -> AnalysisResult:
-    return analyze(project.system(), project.harmonic(), project.random())
+    """The project's analysis with its limit checks (:meth:`isolab.io.Project.analyze`)."""
+    return project.analyze()
 
 
 def _cmd_validate(args) -> int:

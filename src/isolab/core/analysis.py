@@ -7,7 +7,7 @@ the optimizer use, so that their nominal results are identical.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -16,6 +16,7 @@ from .excitation import HarmonicExcitation, RandomExcitation
 from .frequency_response import ModalReceptance
 from .grid import resolving_grid
 from .harmonic import HarmonicResult, harmonic_response
+from .limits import LimitCheck, Limits, evaluate_limits
 from .modal import ModalResult, modal_analysis
 from .model import MountArrays, MountSystem
 from .random_response import RandomResult, random_response
@@ -115,6 +116,8 @@ class AnalysisResult:
     harmonic : HarmonicResult or None
     random : RandomResult or None
     model : MountModel — for further transmissibility evaluations
+    checks : list of LimitCheck — every limit given to :func:`analyze` that these
+        results can check (empty without limits)
     """
 
     system: MountSystem
@@ -125,6 +128,16 @@ class AnalysisResult:
     harmonic: HarmonicResult | None
     random: RandomResult | None
     model: MountModel
+    checks: list[LimitCheck] = field(default_factory=list)
+
+    @property
+    def isolator_names(self) -> list[str]:
+        return [iso.name for iso in self.system.isolators]
+
+    def check(self, limits: Limits) -> list[LimitCheck]:
+        """Every limit of ``limits`` that these results can check (named worst entries)."""
+        return evaluate_limits(limits, self.modal, self.static, self.harmonic, self.random, self.point_names,
+                               self.isolator_names)
 
     def transmissibility(self, frequencies_hz=None, range_hz=(1.0, 2000.0)):
         """(F,) grid and (F, P, 3, 3) complex transmissibility at the reported points.
@@ -140,8 +153,11 @@ class AnalysisResult:
 
 
 def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
-            random: RandomExcitation | None = None) -> AnalysisResult:
-    """Modal, static, harmonic and random analysis of one mount system.
+            random: RandomExcitation | None = None, limits: Limits | None = None) -> AnalysisResult:
+    """Modal, static, harmonic and random analysis of one mount system, and its limit checks.
+
+    This is the one analysis entry point: the command line, the GUI, the reports, the
+    optimizer's final check and Monte Carlo's nominal design all call it.
 
     Raises
     ------
@@ -151,13 +167,19 @@ def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
     model = MountModel.build(system.arrays())
     model.modal.require_stable()
     names, positions = response_points(system)
-    return AnalysisResult(
+    static = model.static()
+    harmonic_result = model.harmonic(positions, harmonic) if harmonic is not None else None
+    random_result = model.random(positions, random) if random is not None else None
+    result = AnalysisResult(
         system=system,
         point_names=names,
         point_positions_m=positions,
         modal=model.modal,
-        static=model.static(),
-        harmonic=model.harmonic(positions, harmonic) if harmonic is not None else None,
-        random=model.random(positions, random) if random is not None else None,
+        static=static,
+        harmonic=harmonic_result,
+        random=random_result,
         model=model,
     )
+    if limits is None or limits.is_empty():
+        return result
+    return replace(result, checks=result.check(limits))

@@ -16,6 +16,7 @@ import numpy as np
 import yaml
 from pydantic import ValidationError
 
+from ..core.analysis import analyze
 from ..core.errors import IsolabError, ModelError
 from ..core.limits import Limits
 from ..core.excitation import HarmonicExcitation, RandomExcitation, Tone
@@ -296,6 +297,10 @@ class Project:
         if opt is None:
             return Limits()
         return Limits.from_file(opt.limits.model_dump())
+
+    def analyze(self):
+        """:func:`isolab.core.analyze` of the project with its excitation and limits."""
+        return analyze(self.system(), self.harmonic(), self.random(), self.limits())
 
     def montecarlo_settings(self, samples=None, seed=None):
         """The ``montecarlo`` section as core settings in SI (mm -> m, deg -> rad).

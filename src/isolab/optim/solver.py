@@ -34,7 +34,6 @@ from scipy.stats import qmc
 from ..core.analysis import analyze
 from ..core.cancel import report_progress
 from ..core.errors import ModelError
-from ..core.limits import evaluate_limits
 from ..core.model import Isolator
 from .objective import Evaluator
 from .problem import OptimizationProblem
@@ -674,7 +673,7 @@ def _finish(problem, tracker, evaluator, x, settings, t0) -> OptimizationResult:
     design = problem.isolator_dicts(x)
     system = _system_from_design(problem, design)
     try:
-        analysis = analyze(system, problem.harmonic, problem.random)
+        analysis = analyze(system, problem.harmonic, problem.random, problem.limits)
     except ModelError:
         analysis = None
     if analysis is None:
@@ -682,9 +681,7 @@ def _finish(problem, tracker, evaluator, x, settings, t0) -> OptimizationResult:
         feasible = False
     else:
         objective = objective_of(problem, analysis)
-        checks = evaluate_limits(problem.limits, analysis.modal, analysis.static, analysis.harmonic,
-                                 analysis.random, analysis.point_names, [iso.name for iso in system.isolators])
-        limits = [limit_status(c) for c in checks]
+        limits = [limit_status(c) for c in analysis.checks]
         feasible = all(not s["violated"] for s in limits)
     violations = [s for s in limits if s["violated"]]
     active = [s["name"] for s in limits if s["active"]]

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.analysis import AnalysisResult
-from ..core.limits import LIMITS, LimitCheck, evaluate_limits
+from ..core.limits import LIMITS, LimitCheck
 from ..core.modal import DOF_NAMES
 from ..core.psd import loglog_segment_integral
 from ..core.units import MM_PER_M
@@ -100,11 +100,10 @@ def _set_limits(project) -> dict:
 
 
 def limit_checks(project, result: AnalysisResult) -> list[LimitCheck]:
-    """Every limit of the project evaluated on ``result`` (core.limits.evaluate_limits)."""
-    return evaluate_limits(
-        project.limits(), result.modal, result.static, result.harmonic, result.random,
-        point_names=result.point_names, isolator_names=[i.name for i in result.system.isolators],
-    )
+    """The limit checks of ``result``; a result analysed without limits is checked against the project's."""
+    if result.checks:
+        return list(result.checks)
+    return result.check(project.limits())
 
 
 def limits_table(project, checks) -> Table:
