@@ -20,9 +20,10 @@ from ..core.analysis import analyze
 from ..core.errors import IsolabError, ModelError
 from ..core.limits import Limits
 from ..core.excitation import HarmonicExcitation, RandomExcitation, Tone
-from ..core.model import Isolator, MountSystem, PointOfInterest, RigidBody
+from ..core.model import MountSystem, PointOfInterest, RigidBody
 from ..core.psd import AccelerationPsd
 from .atomic import write_text_atomically
+from .records import isolator_from_record
 from .schema import FORMAT, ProjectModel
 from ..core.units import M_PER_MM
 
@@ -255,17 +256,7 @@ class Project:
         m = self.model
         inertia = m.body.inertia_kgm2
         body = RigidBody(m.body.mass_kg, inertia.xx, inertia.yy, inertia.zz, inertia.xy, inertia.xz, inertia.yz)
-        isolators = tuple(
-            Isolator(
-                name=iso.name,
-                position_m=np.array(iso.position_mm) * M_PER_MM,
-                stiffness_n_per_m=np.array(iso.stiffness_n_per_m),
-                loss_factor=iso.loss_factor,
-                orientation_rad=np.radians(iso.orientation_deg),
-                where=f"isolators[{i}]",
-            )
-            for i, iso in enumerate(m.isolators)
-        )
+        isolators = tuple(isolator_from_record(iso, f"isolators[{i}]") for i, iso in enumerate(m.isolators))
         points = tuple(
             PointOfInterest(p.name, np.array(p.position_mm) * M_PER_MM, where=f"points[{i}]")
             for i, p in enumerate(m.points)

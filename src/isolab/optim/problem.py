@@ -18,16 +18,16 @@ location               ``location.kind``: ``continuous`` (anywhere in the boxes 
 =====================  ==============================================================
 
 The number of isolators and their loss factors are the project's. A design is one
-vector ``x``; :meth:`OptimizationProblem.decode` turns a population ``(S, D)`` into
-batched :class:`~isolab.core.model.MountArrays`. Location variables per isolator:
-a region index (when there are several regions) and, per axis along which the
-regions extend, a normalised coordinate in [0, 1] (continuous) or an integer grid
-index (discrete); candidate points are one integer index per isolator.
+vector ``x``; each kind of variable (:mod:`isolab.optim.variables`) owns some of its
+columns, and :meth:`OptimizationProblem.decode` turns a population ``(S, D)`` into
+batched :class:`~isolab.core.model.MountArrays` by letting every kind write its part.
+The mount system of a design, its project-file isolators and the description of the
+scenario all derive from that one decode.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
@@ -35,13 +35,15 @@ from ..core.analysis import response_points
 from ..core.errors import ModelError
 from ..core.excitation import HarmonicExcitation, RandomExcitation
 from ..core.limits import Limits
-from ..core.model import STANDARD_GRAVITY, MountArrays, MountSystem
-from ..core.units import M_PER_MM
+from ..core.model import Isolator, MountArrays, MountSystem
+from ..core.units import M_PER_MM, STANDARD_GRAVITY
+from .location import LocationSpace, location_space
+from .variables import (
+    AXIS_INDEX, AxialStiffness, AxialToRadial, DesignArrays, Location, Orientation, Variable, VariableKind, _Columns,
+)
 
-__all__ = ["Variable", "LocationSpace", "OptimizationProblem", "SCENARIOS"]
+__all__ = ["Variable", "LocationSpace", "OptimizationProblem", "SCENARIOS", "AXIS_INDEX"]
 
-AXIS_INDEX = {"p": 0, "q": 1, "r": 2}
-_AXES = ("x", "y", "z")
 _WHERE = "optimization.variables"
 
 #: the rows of thesis Table 2.1 and the keys that select them
@@ -59,154 +61,11 @@ SCENARIOS = (
 )
 
 
-@dataclass(frozen=True)
-class Variable:
-    """One design variable.
+class _NoLocation:
+    """The location columns of a problem without location variables (none)."""
 
-    Attributes
-    ----------
-    name : str — e.g. ``k_axial[I2]`` [N/m], ``angle_x[I1]`` [deg], ``grid_x[I3]``
-    lower, upper : float — bounds (inclusive; integers for integer variables)
-    integer : bool — an index (region, grid step, candidate)
-    unit : str
-    """
-
-    name: str
-    lower: float
-    upper: float
-    integer: bool = False
-    unit: str = ""
-
-
-def _axis_points(lo, hi, step):
-    """Grid coordinates from lo to hi with the given step, both ends included [m]."""
-    if hi - lo <= 1e-12:
-        return np.array([lo])
-    n = int(np.floor((hi - lo) / step + 1e-9))
-    pts = lo + step * np.arange(n + 1)
-    if hi - pts[-1] > 1e-9 * max(step, 1e-12) + 1e-12:
-        pts = np.append(pts, hi)
-    return pts
-
-
-class LocationSpace:
-    """Where the isolators may go: boxes (continuous or gridded) or candidate points.
-
-    All coordinates are relative to the CG [m].
-    """
-
-    def __init__(self, kind, boxes_m=(), grid_step_m=None, candidates_m=()):
-        self.kind = kind
-        self.boxes = [(np.asarray(lo, float), np.asarray(hi, float)) for lo, hi in boxes_m]
-        self.candidates = np.asarray(candidates_m, dtype=float).reshape(-1, 3)
-        self.grid_step = grid_step_m
-        if kind in ("continuous", "discrete"):
-            widths = np.array([hi - lo for lo, hi in self.boxes])
-            if kind == "continuous":
-                #: axes along which some region extends
-                self.free_axes = [a for a in range(3) if np.any(widths[:, a] > 1e-12)]
-            else:
-                self.axis_points = [[_axis_points(lo[a], hi[a], grid_step_m) for a in range(3)] for lo, hi in self.boxes]
-                self.counts = np.array([[len(p) for p in pts] for pts in self.axis_points])  # (R, 3)
-                self.count_max = self.counts.max(axis=0)
-                self.free_axes = [a for a in range(3) if self.count_max[a] > 1]
-                self.n_points = int(np.prod(self.counts, axis=1).sum())
-                # flat numbering of every grid point, region-major then x, y, z
-                self._offsets = np.concatenate(([0], np.cumsum(np.prod(self.counts, axis=1))))[:-1]
-                self.points = np.concatenate(
-                    [np.stack(np.meshgrid(*pts, indexing="ij"), axis=-1).reshape(-1, 3) for pts in self.axis_points]
-                )
-        else:
-            self.free_axes = []
-            self.n_points = len(self.candidates)
-            self.points = self.candidates
-
-    @property
-    def n_regions(self) -> int:
-        return len(self.boxes)
-
-    # --- decoding ---------------------------------------------------------------------------------
-
-    def grid_indices(self, region, values):
-        """Per-axis grid index of each region from the (shared) integer variables, (..., 3)."""
-        counts = self.counts[region]  # (..., 3)
-        idx = np.zeros(region.shape + (3,), dtype=int)
-        for j, a in enumerate(self.free_axes):
-            i = np.clip(np.rint(values[..., j]), 0, self.count_max[a] - 1)
-            if np.all(self.counts[:, a] == self.count_max[a]):
-                idx[..., a] = i.astype(int)
-            else:
-                # regions with fewer grid points along this axis: scale the index
-                scaled = np.rint(i * (counts[..., a] - 1) / (self.count_max[a] - 1))
-                idx[..., a] = scaled.astype(int)
-        return idx
-
-    def flat_index(self, region, values):
-        """Number of the grid point / candidate chosen, (...,)."""
-        if self.kind == "candidates":
-            return np.clip(np.rint(values[..., 0]), 0, self.n_points - 1).astype(int)
-        idx = self.grid_indices(region, values)
-        counts = self.counts[region]
-        flat = (idx[..., 0] * counts[..., 1] + idx[..., 1]) * counts[..., 2] + idx[..., 2]
-        return self._offsets[region] + flat
-
-    def positions(self, region, values):
-        """Positions (..., 3) [m] from region indices (...) and location variables (..., A)."""
-        if self.kind == "continuous":
-            lo = np.array([b[0] for b in self.boxes])[region]
-            hi = np.array([b[1] for b in self.boxes])[region]
-            t = np.full(region.shape + (3,), 0.5)
-            for j, a in enumerate(self.free_axes):
-                # not clipped: the polish's finite differences step just past a region's edge
-                t[..., a] = values[..., j]
-            return lo + t * (hi - lo)
-        return self.points[self.flat_index(region, values)]
-
-    # --- encoding ---------------------------------------------------------------------------------
-
-    def encode(self, position_m):
-        """(region, location values) nearest to a position [m]."""
-        p = np.asarray(position_m, dtype=float)
-        if self.kind == "candidates":
-            return 0, [float(np.argmin(np.linalg.norm(self.candidates - p, axis=1)))]
-        if self.kind == "continuous":
-            dist = [np.linalg.norm(np.clip(p, lo, hi) - p) for lo, hi in self.boxes]
-            r = int(np.argmin(dist))
-            lo, hi = self.boxes[r]
-            vals = []
-            for a in self.free_axes:
-                w = hi[a] - lo[a]
-                vals.append(float(np.clip((p[a] - lo[a]) / w, 0, 1)) if w > 1e-12 else 0.5)
-            return r, vals
-        k = int(np.argmin(np.linalg.norm(self.points - p, axis=1)))
-        return self.encode_flat(k)
-
-    def encode_flat(self, k):
-        """(region, location values) of grid point / candidate number k."""
-        if self.kind == "candidates":
-            return 0, [float(k)]
-        r = int(np.searchsorted(self._offsets, k, side="right") - 1)
-        local = k - self._offsets[r]
-        c = self.counts[r]
-        idx = [local // (c[1] * c[2]), (local // c[2]) % c[1], local % c[2]]
-        vals = []
-        for a in self.free_axes:
-            if c[a] == self.count_max[a] or c[a] == 1:
-                vals.append(float(idx[a]))
-            else:
-                vals.append(float(np.rint(idx[a] * (self.count_max[a] - 1) / (c[a] - 1))))
-        return r, vals
-
-
-@dataclass(frozen=True)
-class _Layout:
-    """Column numbers of each kind of variable in the design vector (-1 = not a variable)."""
-
-    k_cols: np.ndarray  # (n,) column of each isolator's axial stiffness
-    ratio_cols: np.ndarray  # (n,)
-    angle_cols: np.ndarray  # (n, 3)
-    region_cols: np.ndarray  # (n,)
-    loc_cols: np.ndarray  # (n, A)
+    def __init__(self, region_cols, loc_cols):
+        self.region_cols, self.loc_cols = region_cols, loc_cols
 
 
 class OptimizationProblem:
@@ -248,79 +107,60 @@ class OptimizationProblem:
         self.location = location
         self._check_excitation()
         self.weights = self._weights(weights)
-
-        def as_range(v):
-            if v is None:
-                return None
-            if isinstance(v, (list, tuple)):
-                return (float(v[0]), float(v[1]))
-            return (float(v), float(v))
-
-        self.k_range = as_range(axial_stiffness)
-        self.ratio_range = as_range(axial_to_radial)
-        self.angle_range = as_range(orientation_deg)
-        free_k = self.k_range is not None and self.k_range[1] > self.k_range[0]
-        free_ratio = self.ratio_range[1] > self.ratio_range[0]
-        free_angles = self.angle_range is not None and self.angle_range[1] > self.angle_range[0]
-        if free_ratio and self.k_range is None:
-            raise ModelError(
-                f"{_WHERE}.axial_to_radial: an optimised ratio [min, max] needs "
-                f"{_WHERE}.axial_stiffness_n_per_m (a number or [min, max]); the radial "
-                "stiffness is the axial one divided by the ratio"
-            )
-        if self.angle_range is not None and (self.angle_range[0] < -180 or self.angle_range[1] > 180):
-            raise ModelError(f"{_WHERE}.orientation_deg: expected bounds within [-180, 180] deg, got "
-                             f"{list(self.angle_range)}")
-        variables = []
-        shared = isolator_type == "single"
-        names = self.isolator_names
-        k_cols = np.full(n, -1)
-        ratio_cols = np.full(n, -1)
-        angle_cols = np.full((n, 3), -1)
-        region_cols = np.full(n, -1)
-        n_loc = 0 if location is None else (1 if location.kind == "candidates" else len(location.free_axes))
-        loc_cols = np.full((n, n_loc), -1)
-
-        def add(name, lo, hi, integer=False, unit=""):
-            variables.append(Variable(name, float(lo), float(hi), integer, unit))
-            return len(variables) - 1
-
-        if shared:
-            if free_k:
-                k_cols[:] = add("k_axial", *self.k_range, unit="N/m")
-            if free_ratio:
-                ratio_cols[:] = add("axial_to_radial", *self.ratio_range)
-        for i, name in enumerate(names):
-            if not shared and free_k:
-                k_cols[i] = add(f"k_axial[{name}]", *self.k_range, unit="N/m")
-            if not shared and free_ratio:
-                ratio_cols[i] = add(f"axial_to_radial[{name}]", *self.ratio_range)
-            if free_angles:
-                for a in range(3):
-                    angle_cols[i, a] = add(f"angle_{_AXES[a]}[{name}]", *self.angle_range, unit="deg")
-            if location is not None:
-                if location.kind != "candidates" and location.n_regions > 1:
-                    region_cols[i] = add(f"region[{name}]", 0, location.n_regions - 1, integer=True)
-                if location.kind == "continuous":
-                    for j, a in enumerate(location.free_axes):
-                        loc_cols[i, j] = add(f"{_AXES[a]}[{name}]", 0.0, 1.0, unit="fraction of region")
-                elif location.kind == "discrete":
-                    for j, a in enumerate(location.free_axes):
-                        loc_cols[i, j] = add(f"grid_{_AXES[a]}[{name}]", 0, location.count_max[a] - 1, integer=True)
-                else:
-                    loc_cols[i, 0] = add(f"candidate[{name}]", 0, location.n_points - 1, integer=True)
-        if not variables:
+        self.kinds = self._kinds(n, isolator_type == "single", axial_axis, axial_stiffness, axial_to_radial,
+                                 orientation_deg, location)
+        columns = _Columns()
+        for kind in self.kinds:
+            kind.allocate_shared(columns)
+        for i, name in enumerate(self.isolator_names):
+            for kind in self.kinds:
+                kind.allocate_isolator(columns, i, name)
+        if not columns.variables:
             raise ModelError(
                 f"{_WHERE}: nothing to optimise; give a stiffness or ratio range "
                 "(axial_stiffness_n_per_m / axial_to_radial: [min, max]), orientation_deg "
                 "or a location"
             )
-        self.variables = tuple(variables)
-        self.layout = _Layout(k_cols, ratio_cols, angle_cols, region_cols, loc_cols)
-        self.lower = np.array([v.lower for v in variables])
-        self.upper = np.array([v.upper for v in variables])
-        self.integrality = np.array([v.integer for v in variables])
-        self.scenario = self._scenario(free_k or free_ratio, free_angles)
+        self.variables = tuple(columns.variables)
+        self.lower = np.array([v.lower for v in self.variables])
+        self.upper = np.array([v.upper for v in self.variables])
+        self.integrality = np.array([v.integer for v in self.variables])
+        self.scenario = self._scenario()
+
+    @staticmethod
+    def _kinds(n, shared, axial_axis, axial_stiffness, axial_to_radial, orientation_deg, location) -> list:
+        """The variable kinds of a scenario, in decoding order (the ratio follows the stiffness)."""
+        kinds: list[VariableKind] = []
+        ratio = AxialToRadial(axial_to_radial, n, shared, axial_axis)
+        if axial_stiffness is not None:
+            kinds += [AxialStiffness(axial_stiffness, n, shared, axial_axis), ratio]
+        elif ratio.free:
+            raise ModelError(
+                f"{_WHERE}.axial_to_radial: an optimised ratio [min, max] needs "
+                f"{_WHERE}.axial_stiffness_n_per_m (a number or [min, max]); the radial "
+                "stiffness is the axial one divided by the ratio"
+            )
+        if orientation_deg is not None:
+            angles = Orientation(orientation_deg, n)
+            if angles.range[0] < -180 or angles.range[1] > 180:
+                raise ModelError(f"{_WHERE}.orientation_deg: expected bounds within [-180, 180] deg, got "
+                                 f"{list(angles.range)}")
+            kinds.append(angles)
+        if location is not None:
+            kinds.append(Location(location, n))
+        return kinds
+
+    def kind(self, cls):
+        """The variable kind of this class in the problem, or None."""
+        return next((k for k in self.kinds if isinstance(k, cls)), None)
+
+    @property
+    def layout(self):
+        """Columns of the location variables: ``region_cols`` (n,), ``loc_cols`` (n, A); -1 = none."""
+        loc = self.kind(Location)
+        if loc is None:
+            return _NoLocation(np.full(self.n_isolators, -1), np.zeros((self.n_isolators, 0), dtype=int))
+        return loc
 
     # --- construction -----------------------------------------------------------------------------
 
@@ -339,7 +179,7 @@ class OptimizationProblem:
         var = opt.variables
         location = None
         if var.location is not None:
-            location = _location_space(var.location, len(project.model.isolators))
+            location = location_space(var.location, len(project.model.isolators))
         return cls(
             project.system(),
             harmonic=project.harmonic(),
@@ -386,7 +226,9 @@ class OptimizationProblem:
             raise ModelError("optimization.objective.weights: at least one point needs a positive weight")
         return w / w.sum()
 
-    def _scenario(self, free_params, free_angles):
+    def _scenario(self):
+        free = {kind.category for kind in self.kinds if kind.free}
+        free_params, free_angles = "parameters" in free, "orientation" in free
         if self.location is None:
             kind = "single isolator type" if self.isolator_type == "single" else "individual isolator types"
             return f"parameters, {kind}, {'free' if free_angles else 'fixed'} orientation"
@@ -423,15 +265,6 @@ class OptimizationProblem:
 
     # --- decoding ---------------------------------------------------------------------------------
 
-    def _column(self, X, cols, default):
-        """Values of columns ``cols`` (-1 = use ``default``), broadcast over the batch."""
-        cols = np.asarray(cols)
-        out = np.broadcast_to(np.asarray(default, dtype=float), X.shape[:-1] + cols.shape).copy()
-        mask = cols >= 0
-        if np.any(mask):
-            out[..., mask] = X[..., cols[mask]]
-        return out
-
     def round_integers(self, X):
         """Integer variables rounded and clipped into their bounds."""
         X = np.array(X, dtype=float)
@@ -443,35 +276,19 @@ class OptimizationProblem:
     def decode(self, X) -> MountArrays:
         """Batched mount arrays for designs X (..., D); duplicates are repaired first."""
         X = self.repair(X)
-        lay = self.layout
-        n = self.n_isolators
-        base = self.base
         batch = X.shape[:-1]
-        if self.k_range is None:
-            stiffness = np.broadcast_to(base.stiffness_n_per_m, batch + (n, 3)).copy()
-        else:
-            k = self._column(X, lay.k_cols, np.full(n, self.k_range[0]))
-            ratio = self._column(X, lay.ratio_cols, np.full(n, self.ratio_range[0]))
-            stiffness = np.repeat((k / ratio)[..., None], 3, axis=-1)
-            stiffness[..., self.axial_index] = k
-        if self.angle_range is None:
-            orientation = np.broadcast_to(base.orientation_rad, batch + (n, 3)).copy()
-        else:
-            orientation = np.radians(self._column(X, lay.angle_cols, np.full((n, 3), self.angle_range[0])))
-        if self.location is None:
-            positions = np.broadcast_to(base.positions_m, batch + (n, 3)).copy()
-        else:
-            region = self._column(X, lay.region_cols, np.zeros(n))
-            region = np.clip(np.rint(region), 0, max(self.location.n_regions - 1, 0)).astype(int)
-            values = self._column(X, lay.loc_cols, np.zeros(lay.loc_cols.shape))
-            positions = self.location.positions(region, values)
-        return replace(
-            base,
-            positions_m=positions,
-            stiffness_n_per_m=stiffness,
-            loss_factor=np.broadcast_to(base.loss_factor, batch + (n,)).copy(),
-            orientation_rad=orientation,
-        )
+        base = self.base
+
+        def broadcast(a, tail):
+            return np.broadcast_to(a, batch + tail).copy()
+
+        n = self.n_isolators
+        design = DesignArrays(broadcast(base.stiffness_n_per_m, (n, 3)), broadcast(base.loss_factor, (n,)),
+                              broadcast(base.orientation_rad, (n, 3)), broadcast(base.positions_m, (n, 3)))
+        for kind in self.kinds:
+            kind.decode(X, design)
+        return replace(base, positions_m=design.positions_m, stiffness_n_per_m=design.stiffness_n_per_m,
+                       loss_factor=design.loss_factor, orientation_rad=design.orientation_rad)
 
     def repair(self, X):
         """Designs with integers rounded and every discrete location used at most once.
@@ -486,9 +303,7 @@ class OptimizationProblem:
         loc = self.location
         lay = self.layout
         flat2d = X.reshape(-1, X.shape[-1])
-        region = self._column(flat2d, lay.region_cols, np.zeros(self.n_isolators)).astype(int)
-        values = self._column(flat2d, lay.loc_cols, np.zeros(lay.loc_cols.shape))
-        chosen = loc.flat_index(region, values)  # (S, n)
+        chosen = loc.flat_index(*lay.choice(flat2d))  # (S, n)
         dup = np.zeros(chosen.shape, dtype=bool)
         for j in range(1, self.n_isolators):
             dup[:, j] = np.any(chosen[:, :j] == chosen[:, j : j + 1], axis=1)
@@ -526,72 +341,45 @@ class OptimizationProblem:
         ----------
         isolators : sequence of :class:`~isolab.core.model.Isolator`, of
             :class:`~isolab.io.schema.IsolatorModel`, or of mappings with the
-            project-file keys ``position_mm``, ``stiffness_n_per_m``,
-            ``orientation_deg`` — one per isolator of the project, in order.
+            project-file keys — one per isolator of the project, in order.
         """
+        from ..io.records import isolator_from_record
+
         isolators = list(isolators)
         if len(isolators) != self.n_isolators:
             raise ModelError(f"design: expected {self.n_isolators} isolators, got {len(isolators)}")
-        pos, stiff, ang = [], [], []
-        for iso in isolators:
-            if hasattr(iso, "position_m"):
-                pos.append(np.asarray(iso.position_m, float))
-                stiff.append(np.asarray(iso.stiffness_n_per_m, float))
-                ang.append(np.degrees(np.asarray(iso.orientation_rad, float)))
-            else:
-                get = iso.get if isinstance(iso, dict) else (lambda k, d=None, _i=iso: getattr(_i, k, d))
-                pos.append(np.asarray(get("position_mm"), float) * M_PER_MM)
-                stiff.append(np.asarray(get("stiffness_n_per_m"), float))
-                ang.append(np.asarray(get("orientation_deg", [0.0, 0.0, 0.0]) or [0.0, 0.0, 0.0], float))
-        pos, stiff, ang = np.array(pos), np.array(stiff), np.array(ang)
+        isolators = [iso if isinstance(iso, Isolator) else isolator_from_record(iso, f"design[{i}]")
+                     for i, iso in enumerate(isolators)]
+        layout = DesignArrays(
+            stiffness_n_per_m=np.array([iso.stiffness_n_per_m for iso in isolators]),
+            loss_factor=np.array([iso.loss_factor for iso in isolators]),
+            orientation_rad=np.array([iso.orientation_rad for iso in isolators]),
+            positions_m=np.array([iso.position_m for iso in isolators]),
+        )
         x = np.zeros(self.size)
-        lay = self.layout
-        axial = stiff[:, self.axial_index]
-        radial = np.delete(stiff, self.axial_index, axis=1).mean(axis=1)
-        ratio = axial / radial
-        for cols, vals in ((lay.k_cols, axial), (lay.ratio_cols, ratio)):
-            for c in np.unique(cols[cols >= 0]):
-                x[c] = float(np.mean(vals[cols == c]))
-        for i in range(self.n_isolators):
-            for a in range(3):
-                if lay.angle_cols[i, a] >= 0:
-                    x[lay.angle_cols[i, a]] = ang[i, a]
-            if self.location is not None:
-                r, vals = self.location.encode(pos[i])
-                if lay.region_cols[i] >= 0:
-                    x[lay.region_cols[i]] = r
-                for j, v in enumerate(vals):
-                    x[lay.loc_cols[i, j]] = v
+        for kind in self.kinds:
+            kind.encode(x, layout)
         x = np.clip(x, self.lower, self.upper)
         return self.repair(x)
 
     # --- designs as project isolators ---------------------------------------------------------------
 
-    def isolator_dicts(self, x) -> list[dict]:
-        """The design as project-file isolators (mm, N/m, deg), names and loss factors kept."""
-        arrays = self.decode(np.asarray(x, dtype=float))
-        out = []
-        for i, iso in enumerate(self.system.isolators):
-            out.append({
-                "name": iso.name,
-                "position_mm": [_clean(v) for v in arrays.positions_m[i] / M_PER_MM],
-                "stiffness_n_per_m": [_clean(v) for v in arrays.stiffness_n_per_m[i]],
-                "loss_factor": float(iso.loss_factor),
-                "orientation_deg": [_clean(v) for v in np.degrees(arrays.orientation_rad[i])],
-            })
-        return out
-
     def system_for(self, x) -> MountSystem:
-        """The mount system of one design (for :func:`isolab.core.analyze`)."""
-        from ..core.model import Isolator
-
+        """The mount system of one design (for :func:`isolab.core.analyze`): the decode, as isolators."""
         arrays = self.decode(np.asarray(x, dtype=float))
         isolators = [
-            Isolator(iso.name, arrays.positions_m[i], arrays.stiffness_n_per_m[i], iso.loss_factor,
-                     arrays.orientation_rad[i])
+            Isolator(name=iso.name, position_m=arrays.positions_m[i], stiffness_n_per_m=arrays.stiffness_n_per_m[i],
+                     loss_factor=arrays.loss_factor[i], orientation_rad=arrays.orientation_rad[i],
+                     where=f"design[{i}]")
             for i, iso in enumerate(self.system.isolators)
         ]
         return self.system.with_isolators(isolators)
+
+    def isolator_dicts(self, x) -> list[dict]:
+        """The design as project-file isolators (mm, N/m, deg): :meth:`system_for`'s, as records."""
+        from ..io.records import isolator_record
+
+        return [isolator_record(iso) for iso in self.system_for(x).isolators]
 
     def unisolated_objective(self) -> float:
         """The objective of a rigidly mounted body (every point moves with the base).
@@ -623,46 +411,3 @@ class OptimizationProblem:
             kind = "integer" if v.integer else "continuous"
             lines.append(f"  {v.name}: [{v.lower:g}, {v.upper:g}] {v.unit} ({kind})")
         return "\n".join(lines)
-
-
-def _clean(v) -> float:
-    """A float without binary noise (file values: mm, N/m, deg to 1e-9)."""
-    return float(np.round(float(v), 9)) + 0.0
-
-
-def _location_space(loc, n_isolators) -> LocationSpace:
-    w = f"{_WHERE}.location"
-    if loc.kind == "candidates":
-        if loc.regions:
-            raise ModelError(f"{w}.regions: not used with kind candidates (give candidates_mm only)")
-        if loc.grid_mm is not None:
-            raise ModelError(f"{w}.grid_mm: not used with kind candidates")
-        cands = np.array(loc.candidates_mm, dtype=float) * M_PER_MM
-        if len(cands) < n_isolators:
-            raise ModelError(
-                f"{w}.candidates_mm: {len(cands)} candidate points for {n_isolators} isolators; "
-                "each point takes at most one isolator"
-            )
-        _, first = np.unique(np.round(cands, 12), axis=0, return_index=True)
-        if len(first) < len(cands):
-            dup = sorted(set(range(len(cands))) - set(first.tolist()))
-            raise ModelError(f"{w}.candidates_mm[{dup[0]}]: the same point is listed twice")
-        return LocationSpace("candidates", candidates_m=cands)
-    if loc.candidates_mm:
-        raise ModelError(f"{w}.candidates_mm: only used with kind candidates, not {loc.kind}")
-    boxes = []
-    for i, r in enumerate(loc.regions):
-        lo = np.array([r.x_mm[0], r.y_mm[0], r.z_mm[0]]) * M_PER_MM
-        hi = np.array([r.x_mm[1], r.y_mm[1], r.z_mm[1]]) * M_PER_MM
-        boxes.append((lo, hi))
-    if loc.kind == "continuous":
-        if loc.grid_mm is not None:
-            raise ModelError(f"{w}.grid_mm: only used with kind discrete (continuous regions have no grid)")
-        return LocationSpace("continuous", boxes)
-    space = LocationSpace("discrete", boxes, grid_step_m=loc.grid_mm * M_PER_MM)
-    if space.n_points < n_isolators:
-        raise ModelError(
-            f"{w}.grid_mm: the grid has {space.n_points} points for {n_isolators} isolators; "
-            "use a finer grid or larger regions"
-        )
-    return space

@@ -34,7 +34,6 @@ from scipy.stats import qmc
 from ..core.analysis import analyze
 from ..core.cancel import report_progress
 from ..core.errors import ModelError
-from ..core.model import Isolator
 from .objective import Evaluator
 from .problem import OptimizationProblem
 from .result import BestSoFar, OptimizationResult, limit_status
@@ -591,12 +590,9 @@ def objective_of(problem: OptimizationProblem, result) -> float:
 
 
 def _system_from_design(problem, design):
-    isolators = [
-        Isolator(d["name"], np.array(d["position_mm"]) * M_PER_MM, np.array(d["stiffness_n_per_m"]), d["loss_factor"],
-                 np.radians(d["orientation_deg"]))
-        for d in design
-    ]
-    return problem.system.with_isolators(isolators)
+    from ..io.records import isolator_from_record
+
+    return problem.system.with_isolators([isolator_from_record(d, f"design[{i}]") for i, d in enumerate(design)])
 
 
 def _seed_designs(problem, initial):
