@@ -11,7 +11,7 @@ from ..io.project import Project, load_project
 from ..io.results_json import analysis_to_dict, to_json_text
 from ._output import write_text
 
-__all__ = ["register", "run_analysis", "summary_text"]
+__all__ = ["register", "run_analysis", "summary_text", "SUMMARY_TABLES"]
 
 
 def register(sub) -> None:
@@ -64,74 +64,27 @@ def _cmd_analyze(args) -> int:
     return 0
 
 
-def _row(cells, widths):
-    return "  ".join(str(c).rjust(w) for c, w in zip(cells, widths)).rstrip()
+#: the report tables the terminal summary shows, in order (all of them go to --csv and --report)
+SUMMARY_TABLES = ("energy_distribution", "static_body", "static_isolators", "static_isolator_forces",
+                  "harmonic_points", "harmonic_sum", "random_points", "random_isolators", "limits")
 
 
 def summary_text(project: Project, result: AnalysisResult) -> str:
-    """A readable terminal summary of an analysis."""
-    out = []
+    """A readable terminal summary of an analysis: the report's own tables as text."""
+    from ..report.tables import analysis_tables
+    from ..report.terminal import table_text
+
     system = result.system
-    out.append(f"{project.name}")
-    out.append(f"  {len(system.isolators)} isolators, mass {system.body.mass_kg:g} kg, "
-               f"gravity {np.round(system.gravity_ms2, 5).tolist()} m/s²")
-    out.append("")
-    out.append("Natural frequencies and kinetic energy distribution [%]")
-    w = (4, 10, 6, 6, 6, 6, 6, 6)
-    out.append(_row(("mode", "f [Hz]", "x", "y", "z", "rx", "ry", "rz"), w))
-    for i, f in enumerate(result.modal.frequencies_hz):
-        ke = result.modal.kinetic_energy_fraction[i] * 100
-        out.append(_row((i + 1, _num(f, ".4f"), *(_num(e, ".1f") for e in ke)), w))
-    out.append("")
-    st = result.static
-    out.append("Static deflection under gravity")
-    out.append(f"  CG translation [mm]: {_fmt3(st.cg_translation_m * 1e3)}")
-    out.append(f"  rotation [deg]:      {_fmt3(np.degrees(st.rotation_rad))}")
-    w = (10, 10, 10, 10, 10, 10, 10)
-    out.append(_row(("isolator", "dx [mm]", "dy [mm]", "dz [mm]", "Fx [N]", "Fy [N]", "Fz [N]"), w))
-    for i, iso in enumerate(system.isolators):
-        d = st.isolator_deflection_m[i] * 1e3
-        f = st.isolator_force_n[i]
-        out.append(_row((iso.name, *(_num(v) for v in d), *(_num(v) for v in f)), w))
-    h = result.harmonic
-    if h is not None:
-        out.append("")
-        out.append("Harmonic response amplitudes (all excited axes in phase)")
-        w = (10, 10, 10, 9, 9, 9, 10, 10, 10)
-        out.append(_row(("point", "f [Hz]", "in [g]", "ax [g]", "ay [g]", "az [g]", "dx [mm]", "dy [mm]", "dz [mm]"), w))
-        for p, name in enumerate(result.point_names):
-            for t, f in enumerate(h.frequencies_hz):
-                a = h.acceleration_g[t, p]
-                d = h.displacement_m[t, p] * 1e3
-                out.append(_row((name, f"{f:g}", f"{h.input_acceleration_g[t]:g}", *(_num(v) for v in a),
-                                 *(_num(v) for v in d)), w))
-            a = h.acceleration_sum_g[p]
-            d = h.displacement_sum_m[p] * 1e3
-            out.append(_row((name, "sum", "", *(_num(v) for v in a), *(_num(v) for v in d)), w))
-    r = result.random
-    if r is not None:
-        out.append("")
-        out.append(f"Random response (input {r.input_grms:.4f} g-rms per excited axis, "
-                   f"{r.frequencies_hz.size} frequencies)")
-        w = (10, 10, 10, 10, 11, 11, 11, 8)
-        out.append(_row(("point", "ax [grms]", "ay [grms]", "az [grms]", "dx [mm rms]", "dy [mm rms]",
-                         "dz [mm rms]", "perf [%]"), w))
-        perf = r.isolation_performance_pct
-        for p, name in enumerate(result.point_names):
-            a = r.acceleration_grms[p]
-            d = r.displacement_rms_m[p] * 1e3
-            out.append(_row((name, *(_num(v) for v in a), *(_num(v) for v in d), _num(perf[p], ".1f")), w))
-        out.append("  isolator dynamic deflection, 3 sigma [mm]: " + ", ".join(
-            f"{iso.name} {_fmt3(r.isolator_deflection_rms_m[i] * 3e3)}" for i, iso in enumerate(system.isolators)))
+    out = [project.name,
+           f"  {len(system.isolators)} isolators, mass {system.body.mass_kg:g} kg, "
+           f"gravity {np.round(system.gravity_ms2, 5).tolist()} m/s²"]
+    if result.random is not None:
+        out.append(f"  random response on {result.random.frequencies_hz.size} frequencies")
+    tables = analysis_tables(project, result)
+    for key in SUMMARY_TABLES:
+        table = tables.get(key)
+        if table is None or (key == "limits" and not result.checks and not table.rows):
+            continue
+        out += ["", table_text(table, note=key in ("random_points", "limits"))]
     out.append("")
     return "\n".join(out)
-
-
-def _num(x, spec=".4g"):
-    """A number for the terminal: significant digits, no '-0'."""
-    text = format(float(x), spec)
-    return text[1:] if text.startswith("-") and float(text) == 0 else text
-
-
-def _fmt3(v):
-    return "[" + ", ".join(_num(x) for x in v) + "]"

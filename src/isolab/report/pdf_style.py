@@ -21,7 +21,7 @@ from reportlab.platypus import Table as RLTable
 from reportlab.platypus import TableStyle
 from xml.sax.saxutils import escape
 
-from ._text import ZERO_BELOW, format_number, pretty
+from ._text import pretty
 from .tables import Table
 
 __all__ = ["FONT", "FONT_BOLD", "register_fonts", "styles", "table_flowables", "para", "RED", "GREEN"]
@@ -82,13 +82,8 @@ def _is_number(v) -> bool:
 
 
 def _cell_text(value, column) -> str:
-    if column.fmt == "s" or not _is_number(value):
-        text = "" if value is None else str(value)
-        return pretty(text) if column.name == "unit" else text
-    if column.fmt == "d" and isinstance(value, int):
-        return str(value)
-    zero = column.zero if column.zero is not None else ZERO_BELOW.get(column.unit, 0.0)
-    return format_number(value, column.fmt, zero)
+    text = column.text(value)
+    return pretty(text) if column.name == "unit" and (column.fmt == "s" or not _is_number(value)) else text
 
 
 def _header_lines(column) -> list:

@@ -16,6 +16,7 @@ from ..core.limits import LIMITS, LimitCheck
 from ..core.modal import DOF_NAMES
 from ..core.psd import loglog_segment_integral
 from ..core.units import MM_PER_M
+from ._text import ZERO_BELOW, format_number
 
 __all__ = [
     "Column", "Table", "limit_checks", "design_tables", "modal_tables", "static_tables",
@@ -43,6 +44,15 @@ class Column:
     def header(self) -> str:
         return f"{self.name} [{self.unit}]" if self.unit else self.name
 
+    def text(self, value) -> str:
+        """A cell as printed (PDF, GUI, terminal): the column's format, numerical noise as 0."""
+        if self.fmt == "s" or not isinstance(value, (int, float)) or isinstance(value, bool):
+            return "" if value is None else str(value)
+        if self.fmt == "d" and isinstance(value, int):
+            return str(value)
+        zero = self.zero if self.zero is not None else ZERO_BELOW.get(self.unit, 0.0)
+        return format_number(value, self.fmt, zero)
+
 
 @dataclass(frozen=True)
 class Table:
@@ -68,6 +78,10 @@ class Table:
     @property
     def headers(self) -> list:
         return [c.header for c in self.columns]
+
+    def text_rows(self) -> list[list[str]]:
+        """Every row as printed (see :meth:`Column.text`)."""
+        return [[c.text(v) for c, v in zip(self.columns, row)] for row in self.rows]
 
     def column(self, name) -> list:
         """The values of the column with this header (or name)."""
