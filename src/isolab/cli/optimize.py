@@ -61,25 +61,15 @@ def _cmd_optimize(args) -> int:
 
 
 def summary_text(project, result) -> str:
-    """A readable terminal summary of an optimization."""
-    out = [project.name, f"  {result.problem.scenario}; {len(result.problem.variables)} design variables"]
-    out.append(f"  {result.message}")
-    out.append(f"  objective {result.objective:.6g} {result.objective_unit}; {result.evaluations} designs "
-               f"evaluated in {result.elapsed_s:.1f} s ({result.nit} generations)")
-    out.append("")
-    out.append("Limits")
-    for s in result.limits:
-        state = "VIOLATED" if s["violated"] else ("active" if s["active"] else "ok")
-        rel = "<=" if s["sense"] == "max" else ">="
-        out.append(f"  {s['label']:<38} {s['value']:>10.5g} {rel} {s['limit']:<8.5g} {s['unit']:<7} "
-                   f"{state:<8} {s['where']}".rstrip())
-    out.append("")
-    out.append("Design")
-    out.append(f"  {'isolator':<10} {'x [mm]':>9} {'y [mm]':>9} {'z [mm]':>9} {'kp [N/m]':>10} {'kq [N/m]':>10} "
-               f"{'kr [N/m]':>10} {'rx':>7} {'ry':>7} {'rz':>7}")
-    for d in result.design:
-        p, k, a = d["position_mm"], d["stiffness_n_per_m"], d["orientation_deg"]
-        out.append(f"  {d['name']:<10} {p[0]:>9.2f} {p[1]:>9.2f} {p[2]:>9.2f} {k[0]:>10.1f} {k[1]:>10.1f} "
-                   f"{k[2]:>10.1f} {a[0]:>7.2f} {a[1]:>7.2f} {a[2]:>7.2f}")
+    """A readable terminal summary of an optimization: the report's optimization tables as text."""
+    from ..report.optimization_tables import optimization_tables
+    from ..report.terminal import table_text
+
+    out = [project.name, f"  {result.problem.scenario}; {len(result.problem.variables)} design variables",
+           f"  {result.message}"]
+    tables = {t.key: t for t in optimization_tables(project, project.analyze(), result)}
+    for key in ("optimization_summary", "optimization_limits", "optimization_design"):
+        if key in tables:
+            out += ["", table_text(tables[key])]
     out.append("")
     return "\n".join(out)

@@ -14,14 +14,14 @@ __all__ = ["optimization_figures"]
 
 
 def _convergence(opt, width_in):
-    history = list(getattr(opt, "history", None) or [])
+    history = list(opt.history)
     if not history:
         return None
-    unit = getattr(opt, "objective_unit", "")
-    ev = np.array([h.get("evaluations", i) for i, h in enumerate(history)], dtype=float)
-    obj = np.array([h.get("best_objective", np.nan) for h in history], dtype=float)
-    violated = np.array([h.get("violated", 0) or 0 for h in history], dtype=float)
-    phases = [h.get("phase", "") for h in history]
+    unit = opt.objective_unit
+    ev = np.array([h["evaluations"] for h in history], dtype=float)
+    obj = np.array([h["best_objective"] for h in history], dtype=float)
+    violated = np.array([h["violated"] for h in history], dtype=float)
+    phases = [h["phase"] for h in history]
     fig = new_figure(width_in, 2.5)
     ax = fig.subplots()
     # the objective of the best design so far (the penalised score that ranks designs in the
@@ -52,8 +52,8 @@ def _convergence(opt, width_in):
 
 
 def _before_after(project, result, opt, width_in):
-    after = getattr(opt, "analysis", None)
-    problem = getattr(opt, "problem", None)
+    after = opt.analysis
+    problem = opt.problem
     if after is None:
         return None
     fig = new_figure(width_in, 2.6)
@@ -66,8 +66,8 @@ def _before_after(project, result, opt, width_in):
     a1.set_ylabel("natural frequency [Hz]")
     a1.set_title("natural frequencies", loc="left")
     a1.legend(loc="upper left")
-    excitation = getattr(problem, "excitation", "random" if result.random is not None else "harmonic")
-    quantity = getattr(problem, "quantity", "acceleration")
+    excitation = problem.excitation
+    quantity = problem.quantity
     pick = None
     if excitation == "random" and result.random is not None and after.random is not None:
         if quantity == "acceleration":
@@ -102,11 +102,10 @@ def _before_after(project, result, opt, width_in):
         top = max(float(np.max(before_v)), float(np.max(after_v)))
         a2.set_ylim(0, top * 1.45)
     b = objective_before(opt, result)
-    a = getattr(opt, "objective", None)
-    unit = getattr(opt, "objective_unit", "")
+    a = opt.objective
+    unit = opt.objective_unit
     text = "Design before (pale) and after (solid) the optimization"
-    if b is not None and a is not None:
-        text += f"; objective {b:.4g} -> {a:.4g} {unit}"
+    text += f"; objective {b:.4g} -> {a:.4g} {unit}"
     return fig, text + "."
 
 

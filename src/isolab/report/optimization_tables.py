@@ -1,8 +1,9 @@
 """Optimization results (isolab.optim.OptimizationResult) as report tables and curves.
 
 Before = the project's design (the analysis the report is about); after = the
-optimum (``optimization.analysis``). Attributes are read defensively, so a
-cancelled run or a run that found no feasible design still reports what it has.
+optimum (``optimization.analysis``, None when the best design found has a rigid-body
+mode). A cancelled run or a run that found no feasible design still has every field
+of :class:`~isolab.optim.result.OptimizationResult`, so the tables rely on them.
 """
 
 from __future__ import annotations
@@ -19,62 +20,49 @@ XYZ = ("x", "y", "z")
 PQR = ("p", "q", "r")
 
 
-def objective_before(opt, result: AnalysisResult):
-    """Eq. 70/71 of the project's own design, or None when it cannot be computed."""
-    problem = getattr(opt, "problem", None)
-    if problem is None:
-        return None
-    try:
-        from ..optim.solver import objective_of
+def objective_before(opt, result: AnalysisResult) -> float:
+    """Eq. 70/71 of the project's own design."""
+    from ..optim.solver import objective_of
 
-        return float(objective_of(problem, result))
-    except Exception:  # noqa: BLE001 - the before value is informative only
-        return None
+    return float(objective_of(opt.problem, result))
 
 
 def optimized_project(project, opt):
-    """The project with the optimum's isolators (a validated Project), or None."""
+    """The project with the optimum's isolators (a validated Project), or None when they do not validate."""
+    from ..io.project import ProjectError
+
     try:
         return project.with_model(opt.apply_to(project.model))
-    except Exception:  # noqa: BLE001 - e.g. no design in a failed run
+    except (ProjectError, ValueError):
         return None
 
 
 def _summary(project, result, opt) -> Table:
-    unit = getattr(opt, "objective_unit", "")
-    after = getattr(opt, "objective", getattr(opt, "fun", None))
+    unit = opt.objective_unit
+    after = float(opt.objective)
     before = objective_before(opt, result)
-    problem = getattr(opt, "problem", None)
-    rows = [("scenario", getattr(problem, "scenario", ""), "thesis Table 2.1"),
-            ("result", getattr(opt, "message", ""), "")]
-    rows.append(("feasible (every limit met)", "yes" if getattr(opt, "feasible", False) else "no", ""))
-    if getattr(opt, "cancelled", False):
+    problem = opt.problem
+    rows = [("scenario", problem.scenario, "thesis Table 2.1"), ("result", opt.message, "")]
+    rows.append(("feasible (every limit met)", "yes" if opt.feasible else "no", ""))
+    if opt.cancelled:
         rows.append(("run", "cancelled: best design so far", ""))
-    if problem is not None:
-        rows.append(("objective", f"{getattr(problem, 'quantity', '')}, {getattr(problem, 'excitation', '')}",
-                     "thesis Eq. 70/71: weighted mean over points of (x + y + z)"))
+    rows.append(("objective", f"{problem.quantity}, {problem.excitation}",
+                 "thesis Eq. 70/71: weighted mean over points of (x + y + z)"))
     n_before = sum(1 for c in limit_checks(project, result) if not bool(np.all(c.ok)))
     rows.append(("objective before", before, unit))
     rows.append(("limits violated before", n_before, "by the project's design"))
-    rows.append(("objective after", None if after is None else float(after), unit))
-    if before and after is not None and np.isfinite(after):
-        rows.append(("change", (float(after) - before) / before * 100.0, "%"))
-    for key, label, u in (("evaluations", "designs evaluated", ""), ("nit", "generations", ""),
-                          ("elapsed_s", "elapsed", "s"), ("seed", "seed", "")):
-        v = getattr(opt, key, None)
-        if v is not None:
-            rows.append((label, round(float(v), 3) if key == "elapsed_s" else int(v), u))
+    rows.append(("objective after", after, unit))
+    if before and np.isfinite(after):
+        rows.append(("change", (after - before) / before * 100.0, "%"))
+    rows += [("designs evaluated", int(opt.evaluations), ""), ("generations", int(opt.nit), ""),
+             ("elapsed", round(float(opt.elapsed_s), 3), "s"), ("seed", int(opt.seed), "")]
     return Table("optimization_summary", "Optimization: summary",
                  (Column("quantity", "", "s"), Column("value", "", ".6g"), Column("unit / note", "", "s")), rows)
 
 
 def _variables(opt) -> Table | None:
-    problem = getattr(opt, "problem", None)
-    variables = list(getattr(problem, "variables", None) or [])
-    x = getattr(opt, "x", None)
-    if not variables or x is None:
-        return None
-    x = np.asarray(x, dtype=float).reshape(-1)
+    variables = list(opt.problem.variables)
+    x = np.asarray(opt.x, dtype=float).reshape(-1)
     rows = []
     for v, value in zip(variables, x):
         at_bound = ""
@@ -90,11 +78,8 @@ def _variables(opt) -> Table | None:
 
 
 def _design(opt) -> Table | None:
-    design = getattr(opt, "design", None)
-    if not design:
-        return None
     rows = [(d["name"], *map(float, d["position_mm"]), *map(float, d["stiffness_n_per_m"]), float(d["loss_factor"]),
-             *map(float, d.get("orientation_deg", (0.0, 0.0, 0.0)))) for d in design]
+             *map(float, d["orientation_deg"])) for d in opt.design]
     return Table(
         "optimization_design", "Optimization: optimized isolators",
         (Column("isolator", "", "s"),) + tuple(Column(a, "mm", ".6g") for a in XYZ)
@@ -105,7 +90,7 @@ def _design(opt) -> Table | None:
 
 
 def _comparison(project, result, opt) -> Table | None:
-    after = getattr(opt, "analysis", None)
+    after = opt.analysis
     if after is None:
         return None
     rows = []
@@ -132,27 +117,26 @@ def _comparison(project, result, opt) -> Table | None:
 
 
 def _limits(project, result, opt) -> Table | None:
-    statuses = list(getattr(opt, "limits", None) or [])
+    statuses = list(opt.limits)
     if not statuses:
         return None
     before = {c.name: c for c in limit_checks(project, result)}
     rows, hl = [], set()
     for s in statuses:
-        b = before.get(s.get("name"))
-        if s.get("violated"):
+        b = before.get(s["name"])
+        if s["violated"]:
             state = "VIOLATED"
             hl.add((len(rows), 7))
-        elif s.get("active"):
+        elif s["active"]:
             state = "active"
         else:
             state = "met"
-        rows.append((s.get("label", s.get("name")), s.get("sense", ""), s.get("limit"),
-                     None if b is None else float(b.display_value), s.get("value"), s.get("unit", ""),
-                     None if s.get("margin") is None else float(s["margin"]) * 100.0, state))
+        rows.append((s["label"], s["sense"], s["limit"], None if b is None else float(b.display_value), s["value"],
+                     s["unit"], float(s["margin"]) * 100.0, state))
     return Table("optimization_limits", "Optimization: limits before and after",
                  (Column("limit", "", "s"), Column("sense", "", "s"), Column("limit value", "", ".4g"),
                   Column("before", "", ".4g"), Column("after", "", ".4g"), Column("unit", "", "s"),
-                  Column("margin after", "%", "+.1f"), Column("state after", "", "s")),
+                  Column("margin after", "%", "margin"), Column("state after", "", "s")),
                  rows, "Active: the optimum sits on the limit (margin below 0.1 %).", frozenset(hl))
 
 
@@ -168,12 +152,12 @@ def optimization_tables(project, result: AnalysisResult, opt) -> list[Table]:
 
 def optimization_curves(opt) -> dict:
     """The convergence history, for the CSV files."""
-    history = list(getattr(opt, "history", None) or []) if opt is not None else []
+    history = list(opt.history) if opt is not None else []
     if not history:
         return {}
-    unit = getattr(opt, "objective_unit", "")
-    rows = [(h.get("phase", ""), h.get("generation"), h.get("evaluations"), h.get("elapsed_s"), h.get("best_score"),
-             h.get("best_objective"), h.get("violated")) for h in history]
+    unit = opt.objective_unit
+    rows = [(h["phase"], h["generation"], h["evaluations"], h["elapsed_s"], h["best_score"], h["best_objective"],
+             h["violated"]) for h in history]
     return {"optimization_history": Table(
         "optimization_history", "Optimization convergence",
         (Column("phase", "", "s"), Column("generation", "", "d"), Column("evaluations", "", "d"),

@@ -31,8 +31,10 @@ PQR = ("p", "q", "r")
 class Column:
     """A table column: name, ASCII unit ('' for none), display format ('s' = text).
 
-    ``zero``: in the PDF, |values| below it print as 0 (numerical noise); by default
-    a threshold that suits the unit.
+    ``fmt`` is a format spec, ``"s"`` (text), ``"d"`` (whole numbers) or ``"margin"``
+    (a signed percentage: one decimal below 1000 %, three significant digits above).
+    ``zero``: |values| below it print as 0 (numerical noise); by default a threshold
+    that suits the unit.
     """
 
     name: str
@@ -51,7 +53,14 @@ class Column:
         if self.fmt == "d" and isinstance(value, int):
             return str(value)
         zero = self.zero if self.zero is not None else ZERO_BELOW.get(self.unit, 0.0)
-        return format_number(value, self.fmt, zero)
+        fmt = self.fmt
+        if fmt == "margin":
+            fmt = "+.1f" if abs(float(value)) < 1000 else "+.3g"
+        return format_number(value, fmt, zero)
+
+    @property
+    def numeric(self) -> bool:
+        return self.fmt != "s"
 
 
 @dataclass(frozen=True)
@@ -148,7 +157,7 @@ def limits_table(project, checks) -> Table:
     return Table(
         "limits", "Limits: pass/fail summary",
         _cols("limit", ("sense", "", "s"), ("limit value", "", ".4g"), ("worst value", "", ".4g"),
-              ("unit", "", "s"), "where", ("margin", "%", "+.1f"), "status"),
+              ("unit", "", "s"), "where", ("margin", "%", "margin"), "status"),
         rows, note, frozenset(highlight),
     )
 

@@ -15,13 +15,19 @@ __all__ = ["table_text", "MAX_TERMINAL_ROWS"]
 MAX_TERMINAL_ROWS = 60
 
 
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
 def table_text(table: Table, *, title: bool = True, note: bool = False, max_rows: int = MAX_TERMINAL_ROWS,
                indent: str = "") -> str:
     """The table as lines of text: title, a header line, right-aligned numbers, left-aligned text."""
     headers = [pretty(c.header) for c in table.columns]
     rows = table.text_rows()
     shown = rows[:max_rows]
-    numeric = [c.fmt != "s" for c in table.columns]
+    # a column is right-aligned when every cell is a number (or empty)
+    numeric = [c.numeric and all(_is_number(r[j]) or r[j] is None for r in table.rows[:max_rows])
+               for j, c in enumerate(table.columns)]
     widths = [max([len(h)] + [len(r[j]) for r in shown]) for j, h in enumerate(headers)]
 
     def line(cells):
