@@ -2,7 +2,7 @@
 
 from .analysis import AnalysisResult, MountModel, analyze, random_grid, response_points
 from .assembly import SystemMatrices, assemble, isolator_global_stiffness, point_transfer, rotation_matrix
-from .errors import Cancelled, IsolabError, ModelError, UnstableLayoutError
+from .errors import Cancelled, IsolabError, IsolabWarning, ModelError, UnstableLayoutError
 from .excitation import AXES, HarmonicExcitation, RandomExcitation, Tone, axes_mask
 from .frequency_response import ModalReceptance, direct_transmissibility
 from .cancel import CancelToken, check_cancel, report_progress
@@ -19,7 +19,7 @@ __all__ = [
     "CancelToken", "check_cancel", "report_progress", "LIMIT_NAMES", "LIMIT_SPECS", "LIMITS", "LimitCheck", "LimitSpec", "Limits",
     "evaluate_limits", "psd_envelope_excess",
     "AXES", "AccelerationPsd", "AnalysisResult", "Cancelled", "DOF_NAMES", "HarmonicExcitation",
-    "HarmonicResult", "IsolabError", "Isolator", "ModalReceptance", "ModalResult", "ModelError",
+    "HarmonicResult", "IsolabError", "IsolabWarning", "Isolator", "ModalReceptance", "ModalResult", "ModelError",
     "MountArrays", "MountModel", "MountSystem", "PointOfInterest", "RandomExcitation", "RandomResult",
     "RigidBody", "STANDARD_GRAVITY", "StaticResult", "SystemMatrices", "Tone", "UnstableLayoutError",
     "analyze", "assemble", "axes_mask", "direct_transmissibility", "harmonic_response",

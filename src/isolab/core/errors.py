@@ -1,6 +1,6 @@
 """Exceptions shared by every isolab package."""
 
-__all__ = ["IsolabError", "ModelError", "UnstableLayoutError", "Cancelled"]
+__all__ = ["IsolabError", "ModelError", "UnstableLayoutError", "Cancelled", "IsolabWarning"]
 
 
 class IsolabError(Exception):
@@ -28,3 +28,11 @@ class Cancelled(IsolabError):
     def __init__(self, message="cancelled", partial=None):
         super().__init__(message)
         self.partial = partial
+
+
+class IsolabWarning(UserWarning):
+    """A value is valid but implausible, or a result is less certain than usual.
+
+    The test suite turns these into errors (pyproject.toml), so that no test passes
+    while isolab is warning about its input.
+    """
