@@ -37,10 +37,8 @@ from ..core.excitation import HarmonicExcitation, RandomExcitation
 from ..core.limits import Limits
 from ..core.model import Isolator, MountArrays, MountSystem
 from ..core.units import M_PER_MM, STANDARD_GRAVITY
-from .location import LocationSpace, location_space
-from .variables import (
-    AXIS_INDEX, AxialStiffness, AxialToRadial, DesignArrays, Location, Orientation, Variable, VariableKind, _Columns,
-)
+from .location import LocationSpace
+from .variables import AXIS_INDEX, AxialStiffness, DesignArrays, Location, Variable, VariableKind, _Columns, variable_kinds
 
 __all__ = ["Variable", "LocationSpace", "OptimizationProblem", "SCENARIOS", "AXIS_INDEX"]
 
@@ -87,10 +85,8 @@ class OptimizationProblem:
     scenario : str — the row of thesis Table 2.1
     """
 
-    def __init__(self, system: MountSystem, *, harmonic=None, random=None, limits=None,
-                 quantity="acceleration", excitation="random", weights=None,
-                 isolator_type="single", axial_axis="q", axial_stiffness=None, axial_to_radial=1.0,
-                 orientation_deg=None, location: LocationSpace | None = None):
+    def __init__(self, system: MountSystem, kinds, *, harmonic=None, random=None, limits=None,
+                 quantity="acceleration", excitation="random", weights=None):
         self.system = system
         self.harmonic: HarmonicExcitation | None = harmonic
         self.random: RandomExcitation | None = random
@@ -100,15 +96,13 @@ class OptimizationProblem:
         self.point_names, self.point_positions_m = response_points(system)
         self.isolator_names = [iso.name for iso in system.isolators]
         self.base = system.arrays()
-        self.n_isolators = n = len(system.isolators)
-        self.isolator_type = isolator_type
-        self.axial_axis = axial_axis
-        self.axial_index = AXIS_INDEX[axial_axis]
-        self.location = location
+        self.n_isolators = len(system.isolators)
         self._check_excitation()
         self.weights = self._weights(weights)
-        self.kinds = self._kinds(n, isolator_type == "single", axial_axis, axial_stiffness, axial_to_radial,
-                                 orientation_deg, location)
+        #: the variable kinds, in decoding order (see isolab.optim.variables)
+        self.kinds: list[VariableKind] = list(kinds)
+        location = self.kind(Location)
+        self.location: LocationSpace | None = None if location is None else location.space
         columns = _Columns()
         for kind in self.kinds:
             kind.allocate_shared(columns)
@@ -126,29 +120,6 @@ class OptimizationProblem:
         self.upper = np.array([v.upper for v in self.variables])
         self.integrality = np.array([v.integer for v in self.variables])
         self.scenario = self._scenario()
-
-    @staticmethod
-    def _kinds(n, shared, axial_axis, axial_stiffness, axial_to_radial, orientation_deg, location) -> list:
-        """The variable kinds of a scenario, in decoding order (the ratio follows the stiffness)."""
-        kinds: list[VariableKind] = []
-        ratio = AxialToRadial(axial_to_radial, n, shared, axial_axis)
-        if axial_stiffness is not None:
-            kinds += [AxialStiffness(axial_stiffness, n, shared, axial_axis), ratio]
-        elif ratio.free:
-            raise ModelError(
-                f"{_WHERE}.axial_to_radial: an optimised ratio [min, max] needs "
-                f"{_WHERE}.axial_stiffness_n_per_m (a number or [min, max]); the radial "
-                "stiffness is the axial one divided by the ratio"
-            )
-        if orientation_deg is not None:
-            angles = Orientation(orientation_deg, n)
-            if angles.range[0] < -180 or angles.range[1] > 180:
-                raise ModelError(f"{_WHERE}.orientation_deg: expected bounds within [-180, 180] deg, got "
-                                 f"{list(angles.range)}")
-            kinds.append(angles)
-        if location is not None:
-            kinds.append(Location(location, n))
-        return kinds
 
     def kind(self, cls):
         """The variable kind of this class in the problem, or None."""
@@ -176,24 +147,15 @@ class OptimizationProblem:
         opt = project.model.optimization
         if opt is None:
             raise ModelError("optimization: the project has no optimization section; add one (SPEC §6.1)")
-        var = opt.variables
-        location = None
-        if var.location is not None:
-            location = location_space(var.location, len(project.model.isolators))
         return cls(
             project.system(),
+            variable_kinds(opt.variables, len(project.model.isolators)),
             harmonic=project.harmonic(),
             random=project.random(),
             limits=project.limits(),
             quantity=opt.objective.quantity,
             excitation=opt.objective.excitation,
             weights=dict(opt.objective.weights),
-            isolator_type=var.isolator_type,
-            axial_axis=var.axial_axis,
-            axial_stiffness=var.axial_stiffness_n_per_m,
-            axial_to_radial=var.axial_to_radial,
-            orientation_deg=var.orientation_deg,
-            location=location,
         )
 
     def _check_excitation(self):
@@ -230,7 +192,9 @@ class OptimizationProblem:
         free = {kind.category for kind in self.kinds if kind.free}
         free_params, free_angles = "parameters" in free, "orientation" in free
         if self.location is None:
-            kind = "single isolator type" if self.isolator_type == "single" else "individual isolator types"
+            stiffness = self.kind(AxialStiffness)
+            shared = stiffness is None or stiffness.shared
+            kind = "single isolator type" if shared else "individual isolator types"
             return f"parameters, {kind}, {'free' if free_angles else 'fixed'} orientation"
         kind = {"continuous": "continuous location", "discrete": "discrete location",
                 "candidates": "candidate points"}[self.location.kind]

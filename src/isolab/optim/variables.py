@@ -20,15 +20,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.units import DEG_PER_RAD
-from .location import LocationSpace
+from ..core.errors import ModelError
+from .location import LocationSpace, location_space
 
 __all__ = [
     "Variable", "DesignArrays", "VariableKind", "AxialStiffness", "AxialToRadial", "Orientation", "Location",
-    "AXIS_INDEX", "column_values",
+    "AXIS_INDEX", "column_values", "VARIABLE_KINDS", "variable_kinds",
 ]
 
 AXIS_INDEX = {"p": 0, "q": 1, "r": 2}
 _AXES = ("x", "y", "z")
+_WHERE = "optimization.variables"
 
 
 @dataclass(frozen=True)
@@ -94,6 +96,15 @@ class VariableKind(ABC):
     """
 
     category = "parameters"
+
+    @classmethod
+    @abstractmethod
+    def from_settings(cls, settings, n_isolators: int) -> "VariableKind | None":
+        """The kind a project's ``optimization.variables`` asks for, or None when it does not use it.
+
+        ``settings`` is the :class:`~isolab.io.schema.VariablesModel`; raises ModelError
+        naming the key of an inconsistent setting.
+        """
 
     def allocate_shared(self, columns: _Columns) -> None:
         """Claim the columns shared by every isolator (default: none)."""
@@ -167,6 +178,13 @@ class AxialStiffness(_PerIsolatorScalar):
         super().__init__(value_range, n_isolators, shared)
         self.axial_index = AXIS_INDEX[axial_axis]
 
+    @classmethod
+    def from_settings(cls, settings, n_isolators):
+        if settings.axial_stiffness_n_per_m is None:
+            return None
+        return cls(settings.axial_stiffness_n_per_m, n_isolators, settings.isolator_type == "single",
+                   settings.axial_axis)
+
     def decode(self, X, design):
         design.stiffness_n_per_m = np.repeat(self.values(X)[..., None], 3, axis=-1)
 
@@ -183,6 +201,19 @@ class AxialToRadial(_PerIsolatorScalar):
         super().__init__(value_range, n_isolators, shared)
         self.axial_index = AXIS_INDEX[axial_axis]
         self.radial = [a for a in range(3) if a != self.axial_index]
+
+    @classmethod
+    def from_settings(cls, settings, n_isolators):
+        ratio = cls(settings.axial_to_radial, n_isolators, settings.isolator_type == "single", settings.axial_axis)
+        if settings.axial_stiffness_n_per_m is not None:
+            return ratio
+        if ratio.free:
+            raise ModelError(
+                f"{_WHERE}.axial_to_radial: an optimised ratio [min, max] needs "
+                f"{_WHERE}.axial_stiffness_n_per_m (a number or [min, max]); the radial "
+                "stiffness is the axial one divided by the ratio"
+            )
+        return None  # without an axial stiffness the project's own springs are kept
 
     def decode(self, X, design):
         k = design.stiffness_n_per_m
@@ -204,6 +235,15 @@ class Orientation(VariableKind):
     def __init__(self, angle_range_deg, n_isolators):
         self.range = _as_range(angle_range_deg)
         self.cols = np.full((n_isolators, 3), -1)
+        if self.range[0] < -180 or self.range[1] > 180:
+            raise ModelError(f"{_WHERE}.orientation_deg: expected bounds within [-180, 180] deg, got "
+                             f"{list(self.range)}")
+
+    @classmethod
+    def from_settings(cls, settings, n_isolators):
+        if settings.orientation_deg is None:
+            return None
+        return cls(settings.orientation_deg, n_isolators)
 
     @property
     def free(self) -> bool:
@@ -240,6 +280,12 @@ class Location(VariableKind):
         n_loc = 1 if space.kind == "candidates" else len(space.free_axes)
         self.loc_cols = np.full((n_isolators, n_loc), -1)
 
+    @classmethod
+    def from_settings(cls, settings, n_isolators):
+        if settings.location is None:
+            return None
+        return cls(location_space(settings.location, n_isolators), n_isolators)
+
     @property
     def free(self) -> bool:
         return True
@@ -274,3 +320,13 @@ class Location(VariableKind):
                 x[self.region_cols[i]] = r
             for j, v in enumerate(vals):
                 x[self.loc_cols[i, j]] = v
+
+
+#: every kind of design variable, in decoding order (the ratio follows the stiffness)
+VARIABLE_KINDS: tuple[type[VariableKind], ...] = (AxialStiffness, AxialToRadial, Orientation, Location)
+
+
+def variable_kinds(settings, n_isolators: int) -> list[VariableKind]:
+    """The kinds a project's ``optimization.variables`` section asks for, in decoding order."""
+    kinds = (cls.from_settings(settings, n_isolators) for cls in VARIABLE_KINDS)
+    return [kind for kind in kinds if kind is not None]
