@@ -24,10 +24,10 @@ from isolab.core import MountModel, response_points
 from isolab.core.pulses import preset_pulse, shock_cases
 from isolab.core.shock import analyze_shock, box_corners, shock_response
 from isolab.core.srs import srs_frequencies_hz
+from isolab.core.units import M_PER_MM as MM
 from isolab.io import EXAMPLES_DIR, load_project
 from isolab.optim import OptimizationProblem
 
-MM = 1e-3
 
 
 def timeit(fn, repeat=7):

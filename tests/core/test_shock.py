@@ -23,7 +23,7 @@ from isolab.core import (
     rotation_matrix,
 )
 from isolab.core.analysis import response_points
-from isolab.core.model import STANDARD_GRAVITY as G0
+from isolab.core.units import STANDARD_GRAVITY as G0
 from isolab.core.pulse_response import PulseResponse
 from isolab.core.pulses import SHOCK_PRESETS, ShockCase, ShockPulse, preset_pulse, shock_cases
 from isolab.core.shock import ShockModes, analyze_shock, box_corners, shock_response

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from isolab.core.model import STANDARD_GRAVITY
+from isolab.core.units import STANDARD_GRAVITY
 from isolab.core.pulses import ShockPulse
 from isolab.io.profile_csv import CsvError
 from isolab.io.shock_csv import (

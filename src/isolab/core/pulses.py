@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ModelError
-from .model import STANDARD_GRAVITY
+from .units import MS_PER_S, STANDARD_GRAVITY
 
 __all__ = [
     "PULSE_KINDS",
@@ -51,11 +51,10 @@ __all__ = [
 PULSE_KINDS = ("half_sine", "terminal_peak_sawtooth", "initial_peak_sawtooth", "trapezoid", "table")
 POLARITIES = ("both", "positive", "negative")
 _AXES = ("x", "y", "z")
-_MS_PER_S = 1e3
 
 
 def _ms(value_s: float) -> str:
-    return f"{value_s * _MS_PER_S:g} ms"
+    return f"{value_s * MS_PER_S:g} ms"
 
 
 def _finite(value, where: str, what: str = "a number") -> float:
@@ -124,8 +123,9 @@ class ShockPulse:
 
     name: str
     kind: str
-    peak_g: float | None = None
-    duration_s: float | None = None
+    # None only as input: __post_init__ derives them for a table and requires them otherwise
+    peak_g: float = None  # type: ignore[assignment]
+    duration_s: float = None  # type: ignore[assignment]
     rise_s: float | None = None
     fall_s: float | None = None
     time_history: np.ndarray | None = None
@@ -223,10 +223,10 @@ class ShockPulse:
     @property
     def label(self) -> str:
         """Short description, e.g. ``"20 g 11 ms terminal-peak sawtooth"``."""
-        if self.kind == "table":
+        if self.time_history is not None:
             return f"table, {len(self.time_history)} rows, peak {self.peak_g:g} g, {_ms(self.duration_s)}"
         text = f"{self.peak_g:g} g {_ms(self.duration_s)} {self.kind.replace('_', ' ').replace('peak ', 'peak-')}"
-        if self.kind == "trapezoid":
+        if self.rise_s is not None and self.fall_s is not None:
             text += f" (rise {_ms(self.rise_s)}, fall {_ms(self.fall_s)})"
         return text
 

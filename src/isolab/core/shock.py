@@ -62,14 +62,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from .assembly import point_transfer, rotation_matrix
 from .errors import ModelError
-from .model import STANDARD_GRAVITY, MountSystem
+from .model import MountSystem
 from .pulse_response import LinearSignals, PulseResponse, refine_extrema
 from .pulses import ShockCase, ShockPulse
+from .units import STANDARD_GRAVITY
 
 __all__ = [
     "ShockModes",
@@ -628,7 +630,7 @@ def shock_response(
     window = np.empty((s_count, c_count))
     complete = np.empty((s_count, c_count), dtype=bool)
     step = np.empty(c_count)
-    hist = None
+    hist: dict[str, Any] | None = None
     if history_samples:
         hist = {"t": [None] * c_count, "in": [None] * c_count,
                 "acc": np.empty((s_count, c_count, 3 * n_p, int(history_samples))),
@@ -671,8 +673,9 @@ def shock_response(
 
     unstable = ~stable
     if np.any(unstable):
-        for key, value in (("max", np.inf), ("min", -np.inf), ("tmax", 0.0), ("tmin", 0.0)):
-            res[key][unstable] = value
+        fill: tuple[tuple[str, float], ...] = (("max", np.inf), ("min", -np.inf), ("tmax", 0.0), ("tmin", 0.0))
+        for key, fill_value in fill:
+            res[key][unstable] = fill_value
         complete[unstable] = False
 
     def extremes(lo, hi, count):

@@ -78,9 +78,11 @@ def pulse_spectrum(pulse: ShockPulse, frequencies_hz, q: float = 10.0) -> np.nda
     """(F,) maximax SRS of a pulse [g] at ``frequencies_hz`` with quality factor ``q``."""
     f = check_srs_settings(frequencies_hz, q)
     response = PulseResponse(pulse.segments(pulse.duration_s / 200))
-    empty = np.zeros((1, 0), dtype=complex)
-    out = response_spectrum(response, empty, np.zeros((1, 1, 0), dtype=complex), np.zeros((1, 0, 0), dtype=complex),
-                            np.ones((1, 1)), f, q, window_s=0.0, tail_step_s=math.inf)
+    nodes = len(response.nodes_s)
+    # one signal, the pulse itself: no modal poles (R = 0), feed-through δ = 1
+    out = response_spectrum(response, np.zeros((1, 0), dtype=complex), np.zeros((1, nodes, 0), dtype=complex),
+                            np.zeros((1, 1, 0), dtype=complex), np.ones((1, 1)), f, q, window_s=0.0,
+                            tail_step_s=math.inf)
     return out[0, 0]
 
 
@@ -216,7 +218,7 @@ def _maximax(response, poles, states, gamma, delta, p, c, states_p, period_d, t_
     s_count, j_count = poles.shape[0], p.size
     poles7 = np.concatenate([np.broadcast_to(p[None, :, None], (s_count, j_count, 1)),
                              np.broadcast_to(poles[:, None, :], (s_count, j_count, n_r))], axis=-1)
-    k1 = states.shape[-2] if n_r else states_p.shape[0]
+    k1 = states_p.shape[0]
     states7 = np.concatenate([np.broadcast_to(states_p.T[None, :, :, None], (s_count, j_count, k1, 1)),
                               np.broadcast_to(states[:, None, :, :], (s_count, j_count, k1, n_r))], axis=-1)
     gamma7 = np.concatenate([mu[..., None], lam], axis=-1)

@@ -26,8 +26,8 @@ import re
 import numpy as np
 
 from ..core.errors import ModelError
-from ..core.model import STANDARD_GRAVITY
 from ..core.pulses import ShockPulse
+from ..core.units import S_PER_MS, STANDARD_GRAVITY
 from .profile_csv import CsvError, _cells, _fmt, _looks_numeric, _number, _read, _rows, _write, _write_rows
 
 __all__ = [
@@ -49,7 +49,7 @@ _NAMES = {"time": TIME, "t": TIME, "time_s": TIME, "t_s": TIME, "time_ms": TIME,
           "a_g": ACCELERATION}
 _KEY_UNITS = {"time_s": "s", "t_s": "s", "time_ms": "ms", "acceleration_g": "g", "a_g": "g"}
 #: unit -> factor to the core unit (s, g)
-_FACTORS = {TIME: {"s": 1.0, "ms": 1e-3},
+_FACTORS = {TIME: {"s": 1.0, "ms": S_PER_MS},
             ACCELERATION: {"g": 1.0, "m/s^2": 1 / STANDARD_GRAVITY, "m/s2": 1 / STANDARD_GRAVITY}}
 
 
@@ -112,7 +112,7 @@ def pulse_from_csv(text: str, name: str, source: str = "time history", peak_g=No
     """A table :class:`~isolab.core.pulses.ShockPulse` from CSV text (``peak_g`` scales it)."""
     rows = time_history_from_csv(text, source)
     try:
-        return ShockPulse(name, "table", peak_g=peak_g, time_history=rows, where=where)
+        return ShockPulse(name, "table", peak_g=peak_g, time_history=np.array(rows), where=where)
     except ModelError as exc:
         raise CsvError(f"{source}: {exc}") from None
 
@@ -123,7 +123,7 @@ def read_time_history_csv(path) -> list:
 
 
 def _pulse_rows(pulse: ShockPulse, samples: int) -> np.ndarray:
-    if pulse.kind == "table":
+    if pulse.time_history is not None:
         return pulse.time_history
     if pulse.kind == "half_sine":  # not piecewise linear: sampled
         t = np.linspace(0.0, pulse.duration_s, samples)
