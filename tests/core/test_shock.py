@@ -573,3 +573,20 @@ def test_bad_analysis_settings():
         shock_response(model, cases, np.zeros((1, 3)), srs_frequencies_hz=[10.0], q=0.2)
     with pytest.raises(ModelError, match=r"SRS frequencies: expected positive finite"):
         shock_response(model, cases, np.zeros((1, 3)), srs_frequencies_hz=[10.0, -1.0])
+
+
+def test_batched_points_on_one_design_and_the_loss_factor_hook():
+    system = optomechanical_system()
+    model = MountModel.build(system.arrays())
+    points = np.array([[[0.0, 0.0, 0.0]], [[0.05, -0.02, 0.1]]])  # (2, 1, 3): Monte Carlo point deviations only
+    cases = shock_cases(preset_pulse("half_sine_15g_11ms"), ["z"], "positive")
+    both = shock_response(model, cases, points)
+    assert both.acceleration_g.shape == (2, 1, 1, 3)
+    for i in range(2):
+        assert both.acceleration_g[i] == pytest.approx(shock_response(model, cases, points[i]).acceleration_g, rel=1e-12)
+    modes = ShockModes.from_model(model)
+    eta = np.einsum("ir,ij,jr->r", modes.shapes, model.matrices.damping_stiffness, modes.shapes) / \
+        model.modal.eigenvalues
+    hook = ShockModes.from_loss_factors(modes.frequencies_hz, eta, modes.shapes, modes.mass)
+    assert shock_response(model, cases, points[1], modes=hook).acceleration_g == \
+        pytest.approx(both.acceleration_g[1], rel=1e-12)

@@ -139,6 +139,25 @@ class ShockModes:
             stable=np.asarray(modal.stable),
         )
 
+    @classmethod
+    def from_loss_factors(cls, frequencies_hz, modal_loss_factor, shapes, mass, stable=None) -> "ShockModes":
+        """Modes from per-mode data, ζ_r = η_r / 2 (the hook for frequency-dependent isolators).
+
+        Parameters
+        ----------
+        frequencies_hz : (..., 6) — each mode's (self-consistent) natural frequency [Hz]
+        modal_loss_factor : (..., 6) — η_r = φ_r^T K_η(f_r) φ_r / λ_r at that frequency [-]
+        shapes : (..., 6, 6) — mass-normalised shapes, one per column
+        mass : (6, 6) [kg, kg·m²]
+        stable : (...) bool, default: every frequency positive
+        """
+        f = np.asarray(frequencies_hz, dtype=float)
+        eta = np.asarray(modal_loss_factor, dtype=float)
+        if stable is None:
+            stable = np.all(f > 0, axis=-1)
+        return cls(frequencies_hz=f, damping_ratio=0.5 * eta, shapes=np.asarray(shapes, dtype=float),
+                   mass=np.asarray(mass, dtype=float), stable=np.asarray(stable, dtype=bool))
+
     @property
     def batch_shape(self) -> tuple:
         return self.frequencies_hz.shape[:-1]
@@ -589,9 +608,10 @@ def shock_response(
         check_srs_settings(srs_frequencies_hz, q)
     if modes is None:
         modes = ShockModes.from_model(model)
-    batch = modes.batch_shape
-    s_count = int(np.prod(batch, dtype=int))
     arrays = model.arrays
+    batch = np.broadcast_shapes(modes.batch_shape, np.shape(points_m)[:-2], arrays.batch_shape,
+                                () if corners_m is None else np.shape(corners_m)[:-2])
+    s_count = int(np.prod(batch, dtype=int))
 
     def flat(x, tail_ndim):
         x = np.asarray(x, dtype=float)
