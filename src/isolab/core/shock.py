@@ -50,12 +50,15 @@ each group one set of batched array operations.
 Frequency-dependent isolators (hook): the modal data come from a
 :class:`ShockModes`; :meth:`ShockModes.from_model` uses the constant stiffness
 and loss factors of a :class:`~isolab.core.analysis.MountModel`. For
-frequency-dependent types build one with, for each mode r, the frequency, shape
-and loss factor of the self-consistent eigenproblem ``K'(f_r) φ_r = ω_r² M φ_r``
-(``η_r = φ_r^T K_η(f_r) φ_r / λ_r``), and pass it as ``modes=``: each mode then
-sees the stiffness at its own frequency (the modes are then not exactly
-orthogonal; the input feed-through ``δ`` below keeps the absolute acceleration
-right to first order).
+frequency-dependent types build one with :meth:`ShockModes.from_loss_factors` from,
+for each mode r, the frequency, shape and loss factor of the self-consistent
+eigenproblem ``K'(f_r) φ_r = ω_r² M φ_r`` (``η_r = φ_r^T K_η(f_r) φ_r / λ_r``), and
+pass it as ``modes=``: each mode then has the stiffness and damping of its own
+frequency (the approximation: the stiffness of a mode does not change with the
+pulse's frequency content). Shapes taken from different K'(f_r) are not exactly
+M-orthogonal; the analysis keeps the input feed-through
+``T(P)(Φ Φ^T M S - S)`` that completeness would cancel, so the absolute acceleration
+stays consistent.
 """
 
 from __future__ import annotations
