@@ -57,7 +57,7 @@ pass it as ``modes=``: each mode then has the stiffness and damping of its own
 frequency (the approximation: the stiffness of a mode does not change with the
 pulse's frequency content). Shapes taken from different K'(f_r) are not exactly
 M-orthogonal; the analysis keeps the input feed-through
-``T(P)(Φ Φ^T M S - S)`` that completeness would cancel, so the absolute acceleration
+``T(P)(S - Φ Φ^T M S)`` that completeness would cancel, so the absolute acceleration
 stays consistent.
 """
 
@@ -331,7 +331,7 @@ def _output_coefficients(freq, zeta, phi, mass, axes, l_acc, l_disp):
         b = 2 * c * part[:, :, j]  # y_r = Re(b_r G_r) [m]
         g_acc = l_acc * (b * sigma**2)[:, None, :] / STANDARD_GRAVITY  # -(2ζω y' + ω² y) = Re(b σ² G)
         g_disp = l_disp * b[:, None, :]
-        # input feed-through T(P)(Φ Φ^T M S + S) e_j: zero by completeness for consistent modes
+        # input feed-through T(P)(S - Φ Φ^T M S) e_j: zero by completeness for consistent modes
         d_acc = np.einsum("sor,sr->so", l_acc, part[:, :, j]) / STANDARD_GRAVITY
         d_acc += np.tile(np.eye(3)[j], l_acc.shape[1] // 3)
         gammas.append(np.concatenate([g_acc, g_disp], axis=1))
