@@ -378,8 +378,8 @@ def test_display_units_show_and_take_values_the_file_keeps_si(window, qtbot, ope
     path = opened("oh6a_instrument_panel")
     panel = window.show_panel("isolators")
     model = panel.table.model
-    window.set_units("us")
-    assert window.unit_actions["us"].isChecked()
+    window.set_units("US")
+    assert window.unit_actions["US"].isChecked()
     assert model.headerData(4, Qt.Orientation.Horizontal) == "kp [lbf/in]"
     assert model.headerData(1, Qt.Orientation.Horizontal) == "x [in]"
     assert float(model.data(model.index(0, 4))) == pytest.approx(10000 / 175.12683524647636, rel=1e-9)
@@ -397,7 +397,7 @@ def test_display_units_show_and_take_values_the_file_keeps_si(window, qtbot, ope
     assert static.table.headers()[1] == "dx [in]"
     dy = window.document.results.analysis.static.isolator_deflection_m[0, 1] / 0.0254
     assert float(static.table.cell_text(0, 2)) == pytest.approx(dy, rel=1e-4)
-    window.set_units("si_n_per_mm")
+    window.set_units("SI (N/mm)")
     assert model.headerData(4, Qt.Orientation.Horizontal) == "kp [N/mm]"
     assert float(model.data(model.index(1, 4))) == 10.0
     assert window.save_to(tmp_path / "u.isoproj")
@@ -408,9 +408,10 @@ def test_display_units_show_and_take_values_the_file_keeps_si(window, qtbot, ope
     # the choice is remembered
     again = MainWindow(settings=window.settings)
     qtbot.addWidget(again)
-    assert again.document.units.key == "si_n_per_mm"
-    window.set_units("si")
-    assert UNIT_SYSTEMS["si"].stiffness.symbol == "N/m"
+    assert again.document.units.key == "SI (N/mm)"
+    window.set_units("SI")
+    assert UNIT_SYSTEMS["SI"]["stiffness"].symbol == "N/m" and model.headerData(4, Qt.Orientation.Horizontal) == \
+        "kp [N/m]"
 
 
 def test_the_3d_view_axes_are_the_reports_and_offscreen_falls_back(window, monkeypatch):

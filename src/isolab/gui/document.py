@@ -5,7 +5,9 @@ new project mapping; it is validated with the same code that loads files
 (:func:`isolab.io.project.parse_project`), so an invalid value never reaches the
 project: :meth:`ProjectDocument.apply` returns the problems instead, and the panel
 shows them next to the field. Valid edits go on a ``QUndoStack`` (whole models, so
-undo is exact) and schedule a debounced re-analysis.
+undo is exact) and schedule a re-analysis at the next pass of the event loop (edits of
+one pass are analysed once). The document also keeps the studies' results with the
+design each ran on, the typed values that were rejected, and the display units.
 """
 
 from __future__ import annotations
@@ -19,9 +21,8 @@ import numpy as np
 from PySide6.QtCore import QObject, QTimer, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
-from ..core.analysis import AnalysisResult, analyze
+from ..core.analysis import AnalysisResult
 from ..core.errors import IsolabError
-from ..core.limits import LimitCheck, evaluate_limits
 from ..io.project import Project, ProjectError, load_project, parse_project, save_project
 from ..io.schema import ProjectModel
 from .plausibility import model_warnings, result_warnings
@@ -127,21 +128,16 @@ class Results:
 
 
 def compute_results(project: Project) -> Results:
-    """Run :func:`isolab.core.analyze` and the limit checks for ``project``."""
+    """The analysis of ``project`` with its limit checks (:meth:`Project.analyze`) and its warnings."""
     t0 = time.perf_counter()
     model = project.model
     warnings = model_warnings(model)
     try:
-        system = project.system()
-        result = analyze(system, project.harmonic(), project.random())
-        checks: list[LimitCheck] = evaluate_limits(
-            project.limits(), result.modal, result.static, result.harmonic, result.random,
-            result.point_names, [iso.name for iso in system.isolators],
-        )
+        result = project.analyze()
     except (IsolabError, np.linalg.LinAlgError) as exc:
         return Results(model, None, str(exc), warnings=warnings, elapsed_s=time.perf_counter() - t0)
     warnings += result_warnings(model, result)
-    return Results(model, result, None, checks, warnings, time.perf_counter() - t0)
+    return Results(model, result, None, list(result.checks), warnings, time.perf_counter() - t0)
 
 
 class _ModelCommand(QUndoCommand):

@@ -13,13 +13,17 @@ from __future__ import annotations
 
 import math
 
+from ..core.units import M_PER_INCH, M_PER_MM, N_PER_LBF
+from ..report._text import ZERO_BELOW as _REPORT_ZERO
+
 __all__ = ["fmt", "fmt_num", "fmt_margin", "noise_floor", "ZERO_BELOW"]
 
-#: |x| below this (in the display unit) is numerical noise and shows as 0
+#: |x| below this (in the display unit) is numerical noise and shows as 0: the report's
+#: thresholds, and the same ones for the US display units
 ZERO_BELOW = {
-    "mm": 1e-9, "mm-rms": 1e-9, "in": 4e-11, "in-rms": 4e-11, "deg": 1e-9, "N": 1e-9, "N-rms": 1e-9,
-    "lbf": 2e-10, "lbf-rms": 2e-10, "g": 1e-12, "g-rms": 1e-12, "%": 1e-9, "-": 1e-12,
-    "mm²/Hz": 1e-18, "g²/Hz": 1e-18,
+    **{k.replace("^2", "²"): v for k, v in _REPORT_ZERO.items()},
+    "in": _REPORT_ZERO["mm"] * M_PER_MM / M_PER_INCH, "in-rms": _REPORT_ZERO["mm"] * M_PER_MM / M_PER_INCH,
+    "lbf": _REPORT_ZERO["N"] / N_PER_LBF, "lbf-rms": _REPORT_ZERO["N"] / N_PER_LBF,
 }
 
 

@@ -23,7 +23,7 @@ from PySide6.QtWidgets import QCheckBox, QComboBox, QGridLayout, QHBoxLayout, QL
 
 from ..core.assembly import rotation_matrix
 from ..core.modal import DOF_NAMES
-from ..core.units import MM_PER_M
+from ..core.units import MM_PER_M, RAD_PER_DEG
 from ..report.layout import VIEWS, design_space_mm
 from .document import ProjectDocument
 from .plots import AXIS_COLORS
@@ -87,7 +87,7 @@ class Geometry:
         self.corners = box_corners(centre, half)
         self.from_dimensions = model.body.dimensions_mm is not None
         self.isolators = np.array([i.position_mm for i in model.isolators], dtype=float).reshape(-1, 3)
-        orient = np.radians(np.array([i.orientation_deg for i in model.isolators], dtype=float).reshape(-1, 3))
+        orient = RAD_PER_DEG * np.array([i.orientation_deg for i in model.isolators], dtype=float).reshape(-1, 3)
         self.axes = rotation_matrix(orient) if len(orient) else np.zeros((0, 3, 3))
         self.points = np.array([p.position_mm for p in model.points], dtype=float).reshape(-1, 3)
         self.isolator_names = [i.name for i in model.isolators]

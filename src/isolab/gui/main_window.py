@@ -33,10 +33,11 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from ..core.units import UNIT_SYSTEMS
+from ..core.units import DEFAULT_UNIT_SYSTEM, MS_PER_S, UNIT_SYSTEMS
 from ..io.project import EXAMPLES_DIR, ProjectError, example_paths
 from .about import about_html
 from .document import ProjectDocument
+from .units import DisplayUnits
 from .layout_view import LayoutPanel
 from .panel_montecarlo import MonteCarloPanel
 from .panel_optimization import OptimizationPanel
@@ -122,7 +123,7 @@ class MainWindow(QMainWindow):
         configure_pyqtgraph()
         self.settings = settings if settings is not None else QSettings("isolab", "isolab")
         self.document = ProjectDocument(self)
-        self.document.set_units(str(self.settings.value("display_units", "si")))
+        self.document.set_units(str(self.settings.value("display_units", DEFAULT_UNIT_SYSTEM)))
         self.report_runner = TaskRunner(self)
         self.report_runner.finished.connect(lambda p: self._report_done(str(p)))
         self.report_runner.failed.connect(self._report_error)
@@ -262,8 +263,8 @@ class MainWindow(QMainWindow):
         units = v.addMenu("Display &units")
         self.unit_actions = {}
         group = QActionGroup(self)
-        for key, system in UNIT_SYSTEMS.items():
-            act = QAction(system.label, self, checkable=True)
+        for key in UNIT_SYSTEMS:
+            act = QAction(DisplayUnits.label_of(key), self, checkable=True)
             act.setChecked(key == self.document.units.key)
             act.triggered.connect(lambda _=False, k=key: self.set_units(k))
             group.addAction(act)
@@ -379,7 +380,7 @@ class MainWindow(QMainWindow):
         rejected = self.document.rejected
         warn = bad or rejected or res.warnings
         self.status_label.setStyleSheet("color: #c62828;" if bad or rejected else ("color: #a15c00;" if warn else ""))
-        text = f"Analysed in {res.elapsed_s * 1e3:.0f} ms — natural frequencies {f[0]:.2f} … {f[-1]:.2f} Hz"
+        text = f"Analysed in {res.elapsed_s * MS_PER_S:.0f} ms — natural frequencies {f[0]:.2f} … {f[-1]:.2f} Hz"
         if res.limits:
             text += f" — limits: {len(res.limits) - len(bad)} of {len(res.limits)} met"
             if bad:

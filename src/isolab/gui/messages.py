@@ -18,6 +18,8 @@ import math
 import re
 from dataclasses import dataclass
 
+from ..core.limits import LIMIT_SPECS
+
 __all__ = ["Check", "ANY", "POSITIVE", "NONNEGATIVE", "LOSS_FACTOR", "WHOLE_POSITIVE", "plain_problem",
            "key_label", "unit_of_key", "parse_number"]
 
@@ -140,14 +142,8 @@ def key_label(path, model=None) -> str:
             return "Profile " + " ".join(str(p) for p in parts[parts.index("profile") + 1:])
     if head == "optimization" and len(parts) >= 3:
         section, key = parts[1], parts[2]
-        if section == "limits":
-            label = key.replace("_", " ")
-            for suffix, _ in _SUFFIX_UNITS:
-                if label.endswith(suffix.replace("_", " ")):
-                    label = label[: -len(suffix)]
-                    break
-            label = label.strip()
-            return f"{label[:1].upper()}{label[1:]} limit"
+        if section == "limits" and key in LIMIT_SPECS:
+            return f"{LIMIT_SPECS[key].form_label} limit"
         return _KEY_LABELS.get(key, key.replace("_", " "))
     if head == "montecarlo" and len(parts) >= 2:
         return f"Monte Carlo {_KEY_LABELS.get(parts[1], parts[1]).lower()}"

@@ -30,6 +30,7 @@ from PySide6.QtWidgets import (
 )
 
 from ..core.errors import Cancelled, IsolabError
+from ..core.units import MM_PER_M
 from ..core.montecarlo import QUANTITY_DISPLAY, MonteCarloResult, MonteCarloSettings, run_montecarlo
 from ..io.schema import MonteCarloModel
 from ..report.montecarlo_tables import entry_labels, limits_probability_table, montecarlo_tables
@@ -491,7 +492,7 @@ class MonteCarloPanel(StudyPanel):
             curves = (("max", e.displacement_max_m2_per_hz, "#d62728"), ("median", e.displacement_median_m2_per_hz,
                       "#ff7f0e"), ("min", e.displacement_min_m2_per_hz, "#2ca02c"),
                       ("nominal", e.nominal_displacement_m2_per_hz, "#000"))
-            scale = (1e3 * lf) ** 2
+            scale = (MM_PER_M * lf) ** 2
         for name, arr, color in curves:
             self.envelope.add_curve(name, f, arr[:, p, a] * scale, color=color,
                                     width=1.5 if name != "nominal" else 2,

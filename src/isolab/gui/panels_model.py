@@ -27,11 +27,13 @@ from PySide6.QtWidgets import (
 )
 
 from ..core.errors import IsolabError
+from ..core.limits import LIMITS
 from ..core.excitation import acceleration_g_from_displacement, displacement_m_from_acceleration
 from ..core.psd import AccelerationPsd
 from ..core.units import M_PER_MM, STANDARD_GRAVITY
 from ..io.project import Project
 from ..io.profile_csv import read_psd_csv, read_tones_csv, write_psd_csv, write_tones_csv
+from ..report._text import pretty
 from ..report.tables import limits_table
 from .document import DELETE, ProjectDocument
 from .formatting import fmt
@@ -194,7 +196,7 @@ class BodyPanel(Panel):
 class GravityPanel(Panel):
     title = "Gravity"
     intro = ("Gravitational acceleration vector in global axes; it loads the isolators statically "
-             "(static deflection). Standard gravity is 9.80665 m/s².")
+             f"(static deflection). Standard gravity is {STANDARD_GRAVITY:g} m/s².")
 
     PRESETS = (("−Y standard", (0.0, -1.0, 0.0)), ("−Z standard", (0.0, 0.0, -1.0)), ("−X standard", (-1.0, 0.0, 0.0)),
                ("none", (0.0, 0.0, 0.0)))
@@ -617,17 +619,8 @@ class VibrationPanel(Panel):
 
 
 # ---------------------------------------------------------------------------------------
-#: (file key, label, file unit, kind for display units, what it applies to)
-LIMIT_FIELDS = (
-    ("random_acceleration_grms", "Random acceleration", "g-rms", None, "each point and axis"),
-    ("random_displacement_mm_rms", "Random displacement", "mm-rms", "length", "each point and axis"),
-    ("harmonic_acceleration_g", "Harmonic acceleration", "g", None, "each point, axis and tone"),
-    ("harmonic_displacement_mm", "Harmonic displacement", "mm", "length", "each point, axis and tone"),
-    ("static_deflection_mm", "Static deflection", "mm", "length", "each isolator and global axis"),
-    ("static_rotation_deg", "Static rotation", "deg", None, "body rotation about each axis"),
-    ("alignment_min_hz", "Alignment: f₁ at least", "Hz", None, "first natural frequency"),
-    ("stability_min_hz", "Stability: f₁ at least", "Hz", None, "first natural frequency"),
-)
+#: file units shown in the window's length unit
+_LENGTH_UNITS = {"mm": "length", "mm-rms": "length"}
 
 
 class WeightsTable(QWidget):
@@ -720,12 +713,16 @@ class LimitsPanel(Panel):
         box = QGroupBox("Limits")
         f = form(box)
         self.fields = {}
-        for key, label, unit, kind, tip in LIMIT_FIELDS:
-            field = NumberField(self.document, ("optimization", "limits", key), unit, kind=kind, optional=True,
-                                tooltip=tip, label=f"{label} limit", check=NONNEGATIVE if key.endswith("_hz")
-                                else POSITIVE, text=f"Edit limit {label.lower()}")
-            self.fields[key] = field
-            f.addRow(label, field)
+        for spec in LIMITS:  # the limit registry: a new limit appears here by itself
+            if spec.value_kind != "number":
+                continue  # the PSD envelope has its own table
+            kind = _LENGTH_UNITS.get(spec.unit)
+            field = NumberField(self.document, ("optimization", "limits", spec.key), pretty(spec.unit), kind=kind,
+                                optional=True, tooltip=spec.applies_to, label=f"{spec.form_label} limit",
+                                check=NONNEGATIVE if spec.allow_zero else POSITIVE,
+                                text=f"Edit limit {spec.label}")
+            self.fields[spec.key] = field
+            f.addRow(spec.form_label, field)
         return box
 
     def _build_objective(self) -> QGroupBox:

@@ -26,7 +26,7 @@ from PySide6.QtWidgets import (
 )
 
 from ..core.modal import DOF_NAMES
-from ..core.units import DEG_PER_RAD, MM_PER_M, STANDARD_GRAVITY
+from ..core.units import DEG_PER_RAD, MM_PER_M, MS_PER_S, STANDARD_GRAVITY
 from ..io.project import Project
 from ..report.tables import harmonic_tables, modal_tables, random_tables, static_tables
 from .formatting import fmt_num, noise_floor
@@ -199,7 +199,7 @@ class SummaryPanel(ResultsPanel):
         self.text.setText(
             f"{len(system.isolators)} isolators, mass {fmt_num(system.body.mass_kg * mass_f)} {mass_unit}, "
             f"{len(a.point_names)} reported points ({', '.join(a.point_names)}); analysed in "
-            f"{res.elapsed_s * 1e3:.0f} ms.")
+            f"{res.elapsed_s * MS_PER_S:.0f} ms.")
         bad = any(not bool(np.all(c.ok)) for c in res.limits)
         color = "#c62828" if bad else ("#2e7d32" if res.limits else "#444")
         self.verdict.setStyleSheet(f"font-weight: bold; color: {color};")

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.units import STANDARD_GRAVITY
+from ..core.units import M_PER_MM, MM_PER_M, STANDARD_GRAVITY
 
 __all__ = ["InputWarning", "model_warnings", "result_warnings", "STIFFNESS_RANGE_N_PER_M"]
 
@@ -49,7 +49,7 @@ def model_warnings(model) -> list[InputWarning]:
                                 "(elastomers: about 0.05 to 1)"))
         if max(abs(c) for c in iso.position_mm) > POSITION_MAX_MM:
             out.append(InputWarning(f"isolators[{n}].position_mm",
-                                f"{iso.name} is more than {POSITION_MAX_MM / 1e3:g} m from the CG: "
+                                f"{iso.name} is more than {POSITION_MAX_MM * M_PER_MM:g} m from the CG: "
                                 "positions are in mm"))
     m = model.body.mass_kg
     if not MASS_RANGE_KG[0] <= m <= MASS_RANGE_KG[1]:
@@ -72,7 +72,7 @@ def result_warnings(model, analysis) -> list[InputWarning]:
     out = []
     if analysis is None:
         return out
-    sag = np.abs(analysis.static.isolator_deflection_m) * 1e3
+    sag = np.abs(analysis.static.isolator_deflection_m) * MM_PER_M
     if sag.size and float(sag.max()) > SAG_MAX_MM:
         i = int(np.argmax(sag.max(axis=1)))
         out.append(InputWarning("isolators", f"{model.isolators[i].name} sags {float(sag.max()):.3g} mm under gravity: "

@@ -8,9 +8,15 @@ their unit text (``mm``, ``mm-rms``, ``N``, ``mm^2/Hz``...) with :meth:`DisplayU
 
 from __future__ import annotations
 
-from ..core.units import DEFAULT_UNIT_SYSTEM, FILE_UNITS, UNIT_SYSTEMS, UnitSystem
+from ..core.units import DEFAULT_UNIT_SYSTEM, UNIT_SYSTEMS, DisplayUnit
 
-__all__ = ["DisplayUnits"]
+__all__ = ["DisplayUnits", "CONVERTED_KINDS", "FILE_SYSTEM"]
+
+#: the kinds of quantity the window converts (angles, frequencies and accelerations keep
+#: the file's deg, Hz and g in every system)
+CONVERTED_KINDS = ("length", "stiffness", "force", "mass", "inertia")
+#: the system whose units are those of the project file keys
+FILE_SYSTEM = DEFAULT_UNIT_SYSTEM
 
 #: result unit text -> (kind of quantity, power, suffix)
 _RESULT_UNITS = {
@@ -27,22 +33,28 @@ class DisplayUnits:
         if key not in UNIT_SYSTEMS:
             key = DEFAULT_UNIT_SYSTEM
         self.key = key
-        self.system: UnitSystem = UNIT_SYSTEMS[key]
+        self.system: dict[str, DisplayUnit] = UNIT_SYSTEMS[key]
+
+    @staticmethod
+    def label_of(key: str) -> str:
+        """``"US: in, lbf/in, lb"``: the menu text of a system."""
+        s = UNIT_SYSTEMS[key]
+        return f"{key}: {s['length'].symbol}, {s['stiffness'].symbol}, {s['mass'].symbol}"
 
     @property
     def label(self) -> str:
-        return self.system.label
+        return self.label_of(self.key)
 
     @property
     def is_file_units(self) -> bool:
-        return self.system == FILE_UNITS
+        return all(self.factor(kind) == 1.0 for kind in CONVERTED_KINDS)
 
     def symbol(self, kind: str) -> str:
-        return self.system.unit(kind).symbol
+        return self.system[kind].symbol
 
     def factor(self, kind: str) -> float:
         """Display value per file value of this kind (1 for the file's own units)."""
-        return self.system.unit(kind).per_si / FILE_UNITS.unit(kind).per_si
+        return self.system[kind].per_si / UNIT_SYSTEMS[FILE_SYSTEM][kind].per_si
 
     def show(self, kind: str | None, value: float) -> float:
         return value if kind is None else value * self.factor(kind)

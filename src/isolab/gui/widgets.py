@@ -36,7 +36,7 @@ from PySide6.QtWidgets import (
 
 from ..report._text import pretty
 from .document import DELETE, ProjectDocument, get_in
-from .formatting import fmt, fmt_num, noise_floor
+from .formatting import fmt, fmt_num
 from .messages import ANY, Check, key_label, parse_number, plain_problem
 from .plots import AXIS_COLORS, LogAxis, PlotView
 
@@ -527,15 +527,13 @@ def _looks_numeric(text: str) -> bool:
 
 
 def table_cell_text(value, column, factor=1.0) -> str:
-    """A report-table cell as text (the column's format, noise as 0, display factor applied)."""
+    """A report-table cell as text (:meth:`Column.text`: the column's format, noise as 0), in display units."""
     if column.fmt == "s" or not isinstance(value, (int, float)) or isinstance(value, bool):
         text = "" if value is None else str(value)
         return pretty(text) if column.name == "unit" else text
     if column.fmt == "d" and isinstance(value, int):
         return str(value)
-    unit = column.unit
-    zero = column.zero if column.zero is not None else noise_floor(unit)
-    return fmt_num(value * factor, column.fmt, zero * factor)
+    return column.text(value * factor)
 
 
 class CopyTable(QTableWidget):
