@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 EXAMPLE ?= examples/oh6a_instrument_panel.isoproj
 
-.PHONY: run test venv bench clean
+.PHONY: run test venv bench screenshots clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -25,6 +25,13 @@ test: venv
 
 bench: venv
 	$(PY) bench/bench_analysis.py
+
+# refresh the README's screenshots (docs/screenshots/): the GUI tests that take them write
+# there instead of a temporary folder
+screenshots: venv
+	ISOLAB_SCREENSHOTS=docs/screenshots QT_QPA_PLATFORM=offscreen $(PY) -m pytest -q -p no:cacheprovider \
+		tests/gui/test_app.py::test_screenshots_of_every_panel \
+		tests/gui/test_optimization_live.py::test_best_design_tab_is_filled_while_running
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache

@@ -1,5 +1,6 @@
 """The application as a whole: reports, screenshots of every panel, the Qt boundary."""
 
+import os
 import subprocess
 import sys
 
@@ -49,9 +50,10 @@ def grab_all(window, qtbot, folder, first, skip=()):
     return saved
 
 
-def test_screenshots_of_every_panel(window, qtbot, opened, screenshots):
-    """Screenshots of every panel at 1500x940 (the README's, ``make screenshots``), 1280x720 and 1920x1080
-    (into a temporary folder unless ISOLAB_SCREENSHOTS names one: look at them after a GUI change)."""
+def test_screenshots_of_every_panel(window, qtbot, opened, screenshots, tmp_path):
+    """Screenshots of every panel at 1500x940 (the README's: ``make screenshots``), 1280x720 and 1920x1080
+    (into a temporary folder unless ISOLAB_SCREENSHOTS names one, the two sizes there too with
+    ISOLAB_SCREENSHOT_SIZES=1: look at them after a GUI change)."""
     opened("oh6a_helicopter_sine_on_random")  # harmonic and random excitation, limits
     mc = window.show_panel("montecarlo")
     type_into(qtbot, mc.samples.line, "150")
@@ -62,9 +64,16 @@ def test_screenshots_of_every_panel(window, qtbot, opened, screenshots):
     window.layout_view.animate_box.setChecked(False)
     window.layout_view.set_phase(1.2)
     saved = []
-    for w, h, sub in SIZES:
-        folder = screenshots / sub if sub else screenshots
+    # the two checked sizes go next to the README's set only when asked for
+    sizes_root = screenshots if os.environ.get("ISOLAB_SCREENSHOT_SIZES") else tmp_path
+
+    def folder_of(sub):
+        folder = sizes_root / sub if sub else screenshots
         folder.mkdir(parents=True, exist_ok=True)
+        return folder
+
+    for w, h, sub in SIZES:
+        folder = folder_of(sub)
         window.resize(w, h)
         QApplication.processEvents()
         saved += grab_all(window, qtbot, folder, 1, skip=("optimization",))
@@ -77,7 +86,7 @@ def test_screenshots_of_every_panel(window, qtbot, opened, screenshots):
         qtbot.mouseClick(opt.run_button, Qt.MouseButton.LeftButton)
     n = list(window.panels).index("optimization") + 1
     for w, h, sub in SIZES:
-        folder = screenshots / sub if sub else screenshots
+        folder = folder_of(sub)
         window.resize(w, h)
         QApplication.processEvents()
         for tab in range(opt.tabs.count()):
