@@ -266,4 +266,5 @@ def test_optimization_problem_errors_are_shown(window, qtbot, opened):
     opt.location._kind_picked()
     loc = window.document.model.optimization.variables.location
     assert loc.kind == "discrete" and loc.grid_mm == 10.0 and loc.regions[0].x_mm == [-78.0, 120.0]
+    opt.setup_tabs.setCurrentWidget(opt.location)
     assert opt.location.regions.isVisibleTo(opt) and "discrete location" in opt.scenario.text()

@@ -169,6 +169,8 @@ class OptimizationPanel(StudyPanel):
         self.setup_tabs = QTabWidget()
         self.setup_tabs.tabBar().setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.setup_tabs.addTab(self._build_variables(), "Design variables (thesis Table 2.1)")
+        self.location = LocationEditor(document)
+        self.setup_tabs.addTab(self.location, "Isolator locations")
         self.setup_tabs.addTab(self._build_solver(), "Solver (differential evolution + SLSQP)")
         self.add(self.setup_tabs)
         self.scenario = QLabel()
@@ -213,9 +215,7 @@ class OptimizationPanel(StudyPanel):
         f.addRow("Axial stiffness", self.k_axial)
         f.addRow("Axial / radial", self.ratio)
         f.addRow("Orientation angles", self.orientation)
-        lay.addLayout(f, 4)
-        self.location = LocationEditor(d)
-        lay.addWidget(self.location, 7)
+        lay.addLayout(f, 1)
         return box
 
     def _build_solver(self):

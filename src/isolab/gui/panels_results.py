@@ -288,6 +288,7 @@ class ModalPanel(ResultsPanel):
         self.table.blockSignals(True)
         self.table.show_table(table)
         self.table.blockSignals(False)
+        self.table.show_rows(len(table.rows))  # all six modes in view
         self.mode_combo.blockSignals(True)
         self.mode_combo.clear()
         self.mode_combo.addItem("none", -1)

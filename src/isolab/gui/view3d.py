@@ -25,6 +25,8 @@ __all__ = ["View3D", "opengl_available", "to_gl", "CAMERAS"]
 
 #: camera (elevation, azimuth) [deg] of the named views (see the module docstring)
 CAMERAS = {"Iso": (22.0, -58.0), "Front": (0.0, -90.0), "Top": (90.0, -90.0), "Side": (0.0, 0.0)}
+#: field of view [deg]: a perspective for Iso, nearly orthographic for the report's three views
+FIELD_OF_VIEW = {"Iso": 40.0, "Front": 1.0, "Top": 1.0, "Side": 1.0}
 _ROTATE = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])  # model -> GL (det +1)
 
 
@@ -103,12 +105,25 @@ class View3D(QWidget):
             self.view.addItem(item)
         self.labels: list = []
         self.size = 100.0
+        self.camera = "Iso"
         self.set_camera("Iso")
+
+    def grab_image(self):
+        """The rendered scene with its labels (``QWidget.grab`` leaves out what the labels paint)."""
+        return self.view.grabFramebuffer()
+
+    def _distance(self, name: str) -> float:
+        """The camera distance that frames the layout in the (horizontal) field of view: 1.3 × its
+        size seen along an axis, 2.2 × in the oblique view (the box's diagonal and the perspective)."""
+        fov = FIELD_OF_VIEW[name]
+        span = (2.2 if name == "Iso" else 1.3) * self.size
+        return span / (2.0 * np.tan(np.radians(fov) / 2.0))
 
     def set_camera(self, name: str):
         elevation, azimuth = CAMERAS[name]
         self.camera = name
-        self.view.setCameraPosition(distance=2.6 * self.size, elevation=elevation, azimuth=azimuth)
+        self.view.opts["fov"] = FIELD_OF_VIEW[name]
+        self.view.setCameraPosition(distance=self._distance(name), elevation=elevation, azimuth=azimuth)
 
     def _set_labels(self, texts):
         """``[(text, position (3,) model mm, colour)]``, reusing the text items."""
@@ -142,13 +157,15 @@ class View3D(QWidget):
         self.iso.setData(pos=to_gl(g.isolators))
         self.points.setData(pos=to_gl(g.points) if len(g.points) else np.zeros((0, 3)))
         self.candidates.setData(pos=to_gl(g.candidates) if len(g.candidates) else np.zeros((0, 3)))
-        texts = [(n, p, "#222") for n, p in zip(g.isolator_names, g.isolators)]
-        texts += [(n, p, "#5b3f8c") for n, p in zip(g.point_names, g.points)]
+        lift = np.array([0.0, 0.025 * g.size, 0.0])  # labels just above their markers
+        texts = [(n, p + lift, "#222") for n, p in zip(g.isolator_names, g.isolators)]
+        texts += [(n, p + lift, "#5b3f8c") for n, p in zip(g.point_names, g.points)]
         texts += [(a, frame[2 * k + 1] * 1.08, AXIS_COLORS[k]) for k, a in enumerate("xyz")]
         self._set_labels(texts)
         self.view.opts["center"] = QVector3D(*(float(c) for c in to_gl(g.corners.mean(axis=0))))
-        if abs(self.view.opts["distance"] - 2.6 * self.size) > 0.5 * self.size:
-            self.view.setCameraPosition(distance=2.6 * self.size)
+        wanted = self._distance(self.camera)
+        if abs(self.view.opts["distance"] - wanted) > 0.3 * wanted:  # a new project, not a small edit
+            self.view.setCameraPosition(distance=wanted)
 
     def draw_mode(self, g, moved_corners, moved_isolators):
         from .layout_view import _EDGES

@@ -152,7 +152,7 @@ class BoundField(QWidget):
         self.unit_label = None
         if unit or kind:
             self.unit_label = QLabel(self.unit)
-            self.unit_label.setMinimumWidth(48)
+            self.unit_label.setMinimumWidth(40)
             self.row.addWidget(self.unit_label)
         if tooltip:
             self.setToolTip(tooltip)
@@ -605,6 +605,12 @@ class CopyTable(QTableWidget):
         self._text_cols = text_cols
         self._fit_columns()
         self.setUpdatesEnabled(True)
+
+    def show_rows(self, rows: int) -> None:
+        """Keep at least ``rows`` rows in view (a short table needs no scroll bar)."""
+        header = self.horizontalHeader().sizeHint().height()
+        row = self.verticalHeader().defaultSectionSize()
+        self.setMinimumHeight(header + rows * row + 2 * self.frameWidth() + 4)
 
     def _fit_columns(self) -> None:
         natural = getattr(self, "_natural", [])
