@@ -7,6 +7,7 @@ commands and the report's document control."""
 import math
 
 import numpy as np
+import pyqtgraph as pg
 import pytest
 from PySide6.QtCore import QPointF, Qt
 from PySide6.QtGui import QKeySequence
@@ -124,7 +125,7 @@ def test_a_large_cloud_is_drawn_decimated_with_the_density_of_every_sample(windo
     for k, m in enumerate(view.modes):  # the outline covers every sample of the mode
         assert m.grid_hz[0] == pytest.approx(valid[:, k].min()) and m.grid_hz[-1] == pytest.approx(valid[:, k].max())
         assert 0 < m.half_width.max() <= 0.4
-    assert "dots: the first 250" in mc.scatter.plot.titleLabel.text
+    assert "dots: first 250" in mc.scatter.plot.titleLabel.text
 
 
 # -- 3. an example opens as an untitled copy ------------------------------------------------
@@ -264,9 +265,22 @@ def test_implausible_values_are_accepted_with_a_warning(window, qtbot, opened):
 
 # -- 7. a layout that fits ----------------------------------------------------------------------------
 
+def clipped_by(widget, top):
+    """The ancestor (below ``top``) that cuts ``widget`` off on the right or at the bottom, else None."""
+    rect = widget.rect()
+    parent = widget.parentWidget()
+    while parent is not None and parent is not top:
+        corner = widget.mapTo(parent, rect.bottomRight())
+        if corner.x() > parent.width() + 1 or corner.y() > parent.height() + 1:
+            return parent
+        parent = parent.parentWidget()
+    return None
+
+
 @pytest.mark.parametrize("size", [(1280, 720), (1920, 1080)], ids=["1280x720", "1920x1080"])
 def test_every_page_fits_the_window(window, qtbot, opened, size):
     opened("oh6a_helicopter_sine_on_random")  # harmonic, random and limits: the fullest pages
+    small_montecarlo(qtbot, window.panels["montecarlo"], "60")  # its plots have their titles
     window.resize(*size)
     QApplication.processEvents()
     for key in window.panels:
@@ -275,12 +289,16 @@ def test_every_page_fits_the_window(window, qtbot, opened, size):
         scroll = window._pages[key]
         assert scroll.horizontalScrollBar().maximum() == 0, f"{key}: page wider than the window"
         assert scroll.verticalScrollBar().maximum() == 0, f"{key}: page taller than the window"
-        for table in scroll.widget().findChildren(QTableView):
+        page = scroll.widget()
+        for table in page.findChildren(QTableView):
             if table.isVisible() and table.model() is not None and table.model().columnCount():
                 last = table.model().columnCount() - 1
                 header = table.horizontalHeader()
                 right = header.sectionViewportPosition(last) + header.sectionSize(last)
                 assert right <= table.viewport().width() + 1, f"{key}: the last column of a table is cut"
+        for child in page.findChildren(pg.PlotWidget) + page.findChildren(QTableView):
+            if child.isVisible():  # no plot or table wider or taller than the tab or box it sits in
+                assert clipped_by(child, scroll.viewport()) is None, f"{key}: a {type(child).__name__} is cut off"
     # the cursor read-out never widens the page
     t = window.show_panel("transmissibility")
     t.plot.readout.setText("x = 15   y = 1   " + "Tyy: 1.234   " * 40)

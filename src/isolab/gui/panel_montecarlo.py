@@ -428,8 +428,9 @@ class MonteCarloPanel(StudyPanel):
         self.scatter.add_curve("nominal", np.arange(1, 7), nominal, color="k", width=0, symbol="d", size=9)
         self.scatter.curves["nominal"].setPen(None)
         valid = int(r.valid[: r.samples].sum())
-        shown = "all shown" if v.dots >= 6 * valid else f"dots: the first {v.dots // 6}"
-        title = f"Natural frequencies of {valid} valid samples ({shown})"
+        shown = "all shown" if v.dots >= 6 * valid else f"dots: first {v.dots // 6}"
+        title = f"Natural frequencies, {valid} valid samples ({shown})"
+        below = []
         model = self._run_model
         lo = min([m.minimum for m in v.modes] + [float(np.min(nominal))])
         hi = max([m.maximum for m in v.modes] + [float(np.max(nominal))])
@@ -441,8 +442,9 @@ class MonteCarloPanel(StudyPanel):
                     near = value >= lo - 0.5 * (hi - lo)
                     self.scatter.add_hline(value, f"{name} limit {value:g} Hz", ignore_bounds=not near)
                     if not near:
-                        title += f"; {name} limit {value:g} Hz (below)"
-        self.scatter.set_labels(title=title)
+                        below.append(f"{name} limit {value:g} Hz")
+        self.scatter.set_labels(title=title, x_label="mode" + (f" ({', '.join(below)}: below the view)"
+                                                               if below else ""))
         self.scatter.plot.setXRange(0.5, 6.5)
         self.scatter.plot.enableAutoRange(axis="y")
 

@@ -295,11 +295,14 @@ class OptimizationPanel(StudyPanel):
         self.tabs.addTab(page, "Best design")
         self.limits_table = CopyTable()
         self.tabs.addTab(self.limits_table, "Limits")
-        self.tabs.addTab(self._build_compare_page(), "Before / after")
+        self.compare_table = CopyTable()
+        self.tabs.addTab(self.compare_table, "Before / after")
+        self.tabs.addTab(self._build_compare_page(), "Before / after plot")
         self.tabs.setMinimumHeight(250)
         self.add(self.tabs, 1)
 
     def _build_compare_page(self) -> QWidget:
+        """The before / after overlay (the numbers are on the next tab)."""
         page = QWidget()
         lay = QVBoxLayout(page)
         lay.setContentsMargins(4, 4, 4, 4)
@@ -314,13 +317,9 @@ class OptimizationPanel(StudyPanel):
         top.addWidget(self.compare_axis)
         top.addStretch(1)
         lay.addLayout(top)
-        split = QSplitter(Qt.Orientation.Vertical)
         self.compare_plot = PlotView("Before / after", "frequency [Hz]", "", log_x=True, log_y=True)
-        split.addWidget(self.compare_plot)
-        self.compare_table = CopyTable()
-        split.addWidget(self.compare_table)
-        split.setSizes([260, 200])
-        lay.addWidget(split, 1)
+        self.compare_plot.plot_widget.setMinimumHeight(150)
+        lay.addWidget(self.compare_plot, 1)
         for c in (self.compare_point, self.compare_axis):
             c.currentIndexChanged.connect(lambda *_: self.draw_compare())
         return page

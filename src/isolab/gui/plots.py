@@ -120,6 +120,8 @@ class PlotView(QWidget):
         for side in ("bottom", "left"):
             self.plot.getAxis(side).enableAutoSIPrefix(False)
         self.plot.setTitle(title)
+        self._title = title
+        self._free_title()
         self.plot.setLabel("bottom", x_label)
         self.plot.setLabel("left", y_label)
         self.plot.showGrid(x=True, y=True, alpha=0.25)
@@ -235,11 +237,18 @@ class PlotView(QWidget):
             self._legend_names = [n for n, _ in entries]
         self._drawing = None
 
+    def _free_title(self):
+        # a long title must not widen the plot beyond its page (pyqtgraph makes the title's
+        # width the plot's minimum width): it is clipped instead, and shown in full as tool tip
+        self.plot.titleLabel.setMinimumWidth(0)
+        self.plot.titleLabel.item.setToolTip(self._title or "")
+
     def set_labels(self, title=None, x_label=None, y_label=None):
         """Title and axis labels (set only when they change: a label costs milliseconds)."""
         if title is not None and title != self._title:
             self._title = title
             self.plot.setTitle(title)
+            self._free_title()
         if x_label is not None and x_label != self._labels.get("bottom"):
             self.x_label = self._labels["bottom"] = x_label
             self.plot.setLabel("bottom", x_label)

@@ -114,9 +114,9 @@ class View3D(QWidget):
 
     def _distance(self, name: str) -> float:
         """The camera distance that frames the layout in the (horizontal) field of view: 1.3 × its
-        size seen along an axis, 2.2 × in the oblique view (the box's diagonal and the perspective)."""
+        size seen along an axis, 2.5 × in the oblique view (the box's diagonal and the perspective)."""
         fov = FIELD_OF_VIEW[name]
-        span = (2.2 if name == "Iso" else 1.3) * self.size
+        span = (2.5 if name == "Iso" else 1.3) * self.size
         return span / (2.0 * np.tan(np.radians(fov) / 2.0))
 
     def set_camera(self, name: str):
