@@ -32,7 +32,7 @@ def test_montecarlo_runs_to_completion(window, qtbot, opened):
     p = load_project(path)
     settings = p.montecarlo_settings(samples=60, seed=7)
     ref = run_montecarlo(p.system(), settings, p.harmonic(), p.random(), p.limits(), keep_samples=True)
-    x, y = mc.scatter.curves["samples"].getData()
+    x, y = mc.dots_xy
     np.testing.assert_allclose(np.sort(y), np.sort(ref.per_sample["frequencies_hz"][ref.valid].ravel()))
     assert np.all(np.abs(x - np.round(x)) <= 0.4)  # jittered inside the density outline
     _, nominal = mc.scatter.curves["nominal"].getData()
@@ -90,7 +90,7 @@ def test_montecarlo_stop_midway_keeps_partial_result(window, qtbot, opened):
     assert mc.message.text().startswith(f"Stopped: {r.samples} of 200000 samples")
     assert mc.run_button.isEnabled() and not mc.stop_button.isEnabled()
     valid = int(r.valid[: r.samples].sum())
-    assert len(mc.scatter.curves["samples"].getData()[1]) == 6 * min(valid, DOTS_PER_MODE)
+    assert len(mc.dots_xy[1]) == 6 * min(valid, DOTS_PER_MODE)
 
 
 def test_montecarlo_computes_every_sample_once(window, qtbot, opened, monkeypatch):
@@ -110,7 +110,7 @@ def test_montecarlo_computes_every_sample_once(window, qtbot, opened, monkeypatc
         mc.run()
     assert calls == [400]
     assert mc.result.samples == 400 and mc.result.complete
-    x, y = mc.scatter.curves["samples"].getData()
+    x, y = mc.dots_xy
     assert len(y) == 6 * 400
 
 

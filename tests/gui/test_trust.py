@@ -45,7 +45,7 @@ def small_montecarlo(qtbot, mc, samples="40"):
 
 def assert_cleared(window):
     mc, opt = window.panels["montecarlo"], window.panels["optimization"]
-    assert mc.result is None and mc.message.text() == "Not run yet." and "samples" not in mc.scatter.curves
+    assert mc.result is None and mc.message.text() == "Not run yet." and len(mc.dots_xy[1]) == 0
     assert opt.result is None and not opt.apply_button.isEnabled() and opt.design_table.rowCount() == 0
     assert window.document.study("montecarlo") is None and window.document.study("optimization") is None
     assert opt.apply_design() == ["no optimization result to apply"]
@@ -119,7 +119,7 @@ def test_a_large_cloud_is_drawn_decimated_with_the_density_of_every_sample(windo
     assert isinstance(view, panel_montecarlo.MonteCarloView)  # prepared on the worker thread
     r = mc.result
     valid = r.per_sample["frequencies_hz"][: r.samples][r.valid[: r.samples]]
-    x, y = mc.scatter.curves["samples"].getData()
+    x, y = mc.dots_xy
     assert len(y) == 6 * 250  # not 6 x 3000 symbols
     np.testing.assert_allclose(y[:250], valid[:250, 0])
     for k, m in enumerate(view.modes):  # the outline covers every sample of the mode

@@ -16,9 +16,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QPointF, Qt
+from PySide6.QtGui import QPainterPath, QPolygonF
 from PySide6.QtWidgets import (
     QComboBox,
+    QGraphicsPathItem,
     QGroupBox,
     QHBoxLayout,
     QLabel,
@@ -151,6 +153,8 @@ class MonteCarloPanel(StudyPanel):
         self._build_results()
         self.result: MonteCarloResult | None = None
         self.view: MonteCarloView | None = None
+        #: (x, y) of the dots of the frequency scatter (x jittered around the mode number)
+        self.dots_xy = (np.zeros(0), np.zeros(0))
         self._run_model = None
         self._requested = 0
         self.connect_runner()
@@ -337,6 +341,7 @@ class MonteCarloPanel(StudyPanel):
         self.error.show_problems([])
         self.scatter.clear()
         self._clear_scatter_items()
+        self.dots_xy = (np.zeros(0), np.zeros(0))
         self.histogram.clear()
         self.envelope.clear()
         self.hist_quantity.clear()
@@ -393,6 +398,10 @@ class MonteCarloPanel(StudyPanel):
         self._scatter_items = []
 
     def draw_scatter(self):
+        """Density outlines, 5–95 % bars and min–max whiskers of every mode, a few dots, the nominal.
+
+        Five plot items whatever the number of samples (one path for the six outlines, one
+        scatter for the dots): a 100 000-sample run draws as fast as a small one."""
         v = self.view
         self.scatter.clear()
         self._clear_scatter_items()
@@ -400,30 +409,44 @@ class MonteCarloPanel(StudyPanel):
             return
         r = v.result
         plot = self.scatter.plot
+        path = QPainterPath()
+        bars_x, bars_y, whisk_x, whisk_y = [], [], [], []
         for k, m in enumerate(v.modes):
             x0 = k + 1
             if m.grid_hz is not None:
-                left = pg.PlotDataItem(x0 - m.half_width, m.grid_hz, pen=pg.mkPen("#1f77b4", width=1))
-                right = pg.PlotDataItem(x0 + m.half_width, m.grid_hz, pen=pg.mkPen("#1f77b4", width=1))
-                fill = pg.FillBetweenItem(left, right, brush=pg.mkBrush(31, 119, 180, 60))
-                for item in (left, right, fill):
-                    plot.addItem(item)
-                    self._scatter_items.append(item)
-            bar = pg.PlotDataItem([x0, x0, x0 - 0.06, x0 + 0.06], [m.p5, m.p95, m.median, m.median],
-                                  pen=pg.mkPen("#0d3c66", width=2.5), connect="pairs")
-            whisker = pg.PlotDataItem([x0, x0], [m.minimum, m.maximum], pen=pg.mkPen("#0d3c66", width=1))
-            for item in (whisker, bar):
-                plot.addItem(item)
-                self._scatter_items.append(item)
-            if k == 0:
-                if m.grid_hz is not None:
-                    self.scatter.legend.addItem(left, "density of all samples")
-                self.scatter.legend.addItem(bar, "5–95 % and median")
-                self.scatter.legend.addItem(whisker, "min – max")
+                outline = [QPointF(x0 - w, f) for w, f in zip(m.half_width, m.grid_hz)]
+                outline += [QPointF(x0 + w, f) for w, f in zip(m.half_width[::-1], m.grid_hz[::-1])]
+                path.addPolygon(QPolygonF(outline))
+                path.closeSubpath()
+            bars_x += [x0, x0, x0 - 0.06, x0 + 0.06]
+            bars_y += [m.p5, m.p95, m.median, m.median]
+            whisk_x += [x0, x0]
+            whisk_y += [m.minimum, m.maximum]
+        density = QGraphicsPathItem(path)
+        pen = pg.mkPen("#1f77b4", width=1)
+        pen.setCosmetic(True)
+        density.setPen(pen)
+        density.setBrush(pg.mkBrush(31, 119, 180, 60))
+        whiskers = pg.PlotDataItem(whisk_x, whisk_y, pen=pg.mkPen("#0d3c66", width=1), connect="pairs")
+        bars = pg.PlotDataItem(bars_x, bars_y, pen=pg.mkPen("#0d3c66", width=2.5), connect="pairs")
         x = np.concatenate([m.dots_x for m in v.modes])
         y = np.concatenate([m.dots_hz for m in v.modes])
-        self.scatter.add_curve("samples", x, y, color="#1f77b4", width=0, symbol="o", size=3)
-        self.scatter.curves["samples"].setPen(None)
+        self.dots_xy = (x, y)
+        # each dot a zero-length segment with a round cap: one path, drawn in a few ms (a
+        # scatter item styles every symbol one by one)
+        dot_pen = pg.mkPen("#1f77b4", width=3.5)
+        dot_pen.setCapStyle(Qt.PenCapStyle.RoundCap)
+        dots = pg.PlotCurveItem(np.repeat(x, 2), np.repeat(y, 2), pen=dot_pen, connect="pairs")
+        for item in (density, whiskers, bars, dots):
+            plot.addItem(item)
+            self._scatter_items.append(item)
+        sample = pg.PlotDataItem(pen=pen, fillLevel=0, brush=pg.mkBrush(31, 119, 180, 60))  # legend sample only
+        if path.elementCount():
+            self.scatter.legend.addItem(sample, "density of all samples")
+            self._legend_sample = sample
+        self.scatter.legend.addItem(bars, "5–95 % and median")
+        self.scatter.legend.addItem(whiskers, "min – max")
+        self.scatter.legend.addItem(dots, "samples")
         nominal = r.nominal.modal.frequencies_hz
         self.scatter.add_curve("nominal", np.arange(1, 7), nominal, color="k", width=0, symbol="d", size=9)
         self.scatter.curves["nominal"].setPen(None)
