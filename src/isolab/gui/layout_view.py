@@ -201,6 +201,7 @@ class LayoutView(QWidget):
         self.info.setStyleSheet("padding: 6px;")
         self.info.setTextFormat(Qt.TextFormat.RichText)
         grid.addWidget(self.info, 0, 1)
+        self._showing_mode = False
 
     @property
     def deformed(self):
@@ -257,6 +258,9 @@ class LayoutView(QWidget):
                                padding=0)
 
     def draw_mode(self, g: Geometry, moved_corners, moved_isolators):
+        if moved_corners is None and not self._showing_mode:
+            return  # nothing drawn, nothing to clear (a redraw would repaint three plots)
+        self._showing_mode = moved_corners is not None
         for view in self.views.values():
             if moved_corners is None:
                 view.deformed.setData([], [])
@@ -368,15 +372,19 @@ class LayoutPanel(QWidget):
     # -- mode shapes -----------------------------------------------------------------------
     def _results_changed(self):
         res = self.document.results
-        self.mode_combo.blockSignals(True)
-        self.mode_combo.clear()
-        self.mode_combo.addItem("none", -1)
-        if res is not None and res.ok:
-            for i, f in enumerate(res.analysis.modal.frequencies_hz):
-                self.mode_combo.addItem(f"{i + 1}: {f:.3f} Hz", i)
+        items = ["none"] + ([f"{i + 1}: {f:.3f} Hz" for i, f in enumerate(res.analysis.modal.frequencies_hz)]
+                            if res is not None and res.ok else [])
+        if items != [self.mode_combo.itemText(i) for i in range(self.mode_combo.count())]:
+            self.mode_combo.blockSignals(True)
+            self.mode_combo.clear()
+            for i, text in enumerate(items):
+                self.mode_combo.addItem(text, i - 1)
+            self.mode_combo.blockSignals(False)
         idx = self.mode_combo.findData(self.document.display_mode)
-        self.mode_combo.setCurrentIndex(max(idx, 0))
-        self.mode_combo.blockSignals(False)
+        if self.mode_combo.currentIndex() != max(idx, 0):
+            self.mode_combo.blockSignals(True)
+            self.mode_combo.setCurrentIndex(max(idx, 0))
+            self.mode_combo.blockSignals(False)
         self._draw_mode()
         self._update_timer()
 
@@ -425,7 +433,9 @@ class LayoutPanel(QWidget):
             self.views2d.draw_mode(g, None, None)
             if self.view3d is not None:
                 self.view3d.draw_mode(g, None, None)
-            self.info.setText(self._legend_html())
+            legend = self._legend_html()
+            if self.info.text() != legend:
+                self.info.setText(legend)
             return
         mode, freq, shape, energy = current
         s = self.animation.scale(shape, g) * math.sin(self.animation.phase)

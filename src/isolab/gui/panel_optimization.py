@@ -585,7 +585,7 @@ class OptimizationPanel(StudyPanel):
                 else:
                     y = rr.displacement_psd_m2_per_hz[:, p, a] * (MM_PER_M * lf) ** 2
                     rms = f"{rr.displacement_rms_m[p, a] * MM_PER_M * lf:.4g} {length}-rms"
-                pv.add_curve(f"{name} ({rms})", rr.frequencies_hz, y, color=color, width=2, style=style)
+                pv.add_curve(name, rr.frequencies_hz, y, color=color, width=2, style=style, label=f"{name} ({rms})")
             unit = "g²/Hz" if accel else f"{length}²/Hz"
             pv.set_labels(title=f"Response {'acceleration' if accel else 'displacement'} PSD at "
                                 f"{self.compare_point.currentText()} {'xyz'[a]}: before (dashed) and after",

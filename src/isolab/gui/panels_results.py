@@ -559,7 +559,7 @@ class RandomPanel(ResultsPanel):
                 rms = f"{r.displacement_rms_m[p, k] * MM_PER_M * lf:.3g} {length}-rms"
             y = pv.y_values(y)
             shown.append(y)
-            pv.add_curve(f"{AXES[k]} ({rms})", f, y, color=AXIS_COLORS[k])
+            pv.add_curve(AXES[k], f, y, color=AXIS_COLORS[k], label=f"{AXES[k]} ({rms})")
             if len(axes) == 1:
                 pv.mark_peak(AXES[k], f, y, AXIS_COLORS[k], pv.y_unit(unit))
         opt = res.model.optimization

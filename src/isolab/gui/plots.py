@@ -229,12 +229,17 @@ class PlotView(QWidget):
         for item in self._spare_lines + self._spare_texts:
             item.hide()
         entries = self._drawing["legend"]
-        if [n for n, _ in entries] != self._legend_names or any(
-                self.curves.get(n) is not item for n, item in entries):
+        keys = [k for k, _, _ in entries]
+        if keys != self._legend_names or len(self.legend.items) != len(entries) or any(
+                sample.item is not item for (sample, _), (_, item, _) in zip(self.legend.items, entries)):
             self.legend.clear()
-            for name, item in entries:
-                self.legend.addItem(item, name)
-            self._legend_names = [n for n, _ in entries]
+            for _, item, text in entries:
+                self.legend.addItem(item, text)
+            self._legend_names = keys
+        else:  # the same curves: only their texts may have changed (an RMS value in the name)
+            for (_, label), (_, _, text) in zip(self.legend.items, entries):
+                if label.text != text:
+                    label.setText(text)
         self._drawing = None
 
     def _free_title(self):
@@ -256,8 +261,12 @@ class PlotView(QWidget):
             self.y_label = self._labels["left"] = y_label
             self.plot.setLabel("left", y_label)
 
-    def add_curve(self, name, x, y, *, color=None, width=2, style=None, symbol=None, legend=True, size=7):
-        """A curve (or with ``symbol`` and ``width=0`` markers only); y is plotted as given."""
+    def add_curve(self, name, x, y, *, color=None, width=2, style=None, symbol=None, legend=True, size=7,
+                  label=None):
+        """A curve (or with ``symbol`` and ``width=0`` markers only); y is plotted as given.
+
+        ``name`` identifies the curve (:attr:`curves`, reuse between drawings); ``label`` is its
+        legend text when it differs (``"x (0.38 g-rms)"``)."""
         color = color or CURVE_COLORS[len(self.curves) % len(CURVE_COLORS)]
         pen = pg.mkPen(color, width=width, style=style or Qt.PenStyle.SolidLine) if symbol is None or width else None
         x = np.asarray(x, dtype=float)
@@ -277,9 +286,9 @@ class PlotView(QWidget):
             curve = self.plot.plot(x, y, name=None, **kwargs)
         if legend:
             if self._drawing is not None:
-                self._drawing["legend"].append((name, curve))
+                self._drawing["legend"].append((name, curve, label or name))
             else:
-                self.legend.addItem(curve, name)
+                self.legend.addItem(curve, label or name)
                 self._legend_names.append(name)
         self.curves[name] = curve
         return curve

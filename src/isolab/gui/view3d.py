@@ -171,8 +171,9 @@ class View3D(QWidget):
         from .layout_view import _EDGES
 
         if moved_corners is None:
-            self.deformed.setVisible(False)
-            self.moved.setVisible(False)
+            if self.deformed.visible():
+                self.deformed.setVisible(False)
+                self.moved.setVisible(False)
             return
         self.deformed.setData(pos=to_gl(moved_corners[_EDGES]))
         self.moved.setData(pos=to_gl(moved_isolators))
