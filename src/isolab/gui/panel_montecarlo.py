@@ -409,26 +409,7 @@ class MonteCarloPanel(StudyPanel):
             return
         r = v.result
         plot = self.scatter.plot
-        path = QPainterPath()
-        bars_x, bars_y, whisk_x, whisk_y = [], [], [], []
-        for k, m in enumerate(v.modes):
-            x0 = k + 1
-            if m.grid_hz is not None:
-                outline = [QPointF(x0 - w, f) for w, f in zip(m.half_width, m.grid_hz)]
-                outline += [QPointF(x0 + w, f) for w, f in zip(m.half_width[::-1], m.grid_hz[::-1])]
-                path.addPolygon(QPolygonF(outline))
-                path.closeSubpath()
-            bars_x += [x0, x0, x0 - 0.06, x0 + 0.06]
-            bars_y += [m.p5, m.p95, m.median, m.median]
-            whisk_x += [x0, x0]
-            whisk_y += [m.minimum, m.maximum]
-        density = QGraphicsPathItem(path)
-        pen = pg.mkPen("#1f77b4", width=1)
-        pen.setCosmetic(True)
-        density.setPen(pen)
-        density.setBrush(pg.mkBrush(31, 119, 180, 60))
-        whiskers = pg.PlotDataItem(whisk_x, whisk_y, pen=pg.mkPen("#0d3c66", width=1), connect="pairs")
-        bars = pg.PlotDataItem(bars_x, bars_y, pen=pg.mkPen("#0d3c66", width=2.5), connect="pairs")
+        density, pen, whiskers, bars = self._mode_items(v.modes)
         x = np.concatenate([m.dots_x for m in v.modes])
         y = np.concatenate([m.dots_hz for m in v.modes])
         self.dots_xy = (x, y)
@@ -441,7 +422,7 @@ class MonteCarloPanel(StudyPanel):
             plot.addItem(item)
             self._scatter_items.append(item)
         sample = pg.PlotDataItem(pen=pen, fillLevel=0, brush=pg.mkBrush(31, 119, 180, 60))  # legend sample only
-        if path.elementCount():
+        if density.path().elementCount():
             self.scatter.legend.addItem(sample, "density of all samples")
             self._legend_sample = sample
         self.scatter.legend.addItem(bars, "5–95 % and median")
@@ -470,6 +451,31 @@ class MonteCarloPanel(StudyPanel):
                                                                if below else ""))
         self.scatter.plot.setXRange(0.5, 6.5)
         self.scatter.plot.enableAutoRange(axis="y")
+
+    @staticmethod
+    def _mode_items(modes):
+        """(density outlines, their pen, min–max whiskers, 5–95 % bars with the median) of all modes."""
+        path = QPainterPath()
+        bars_x, bars_y, whisk_x, whisk_y = [], [], [], []
+        for k, m in enumerate(modes):
+            x0 = k + 1
+            if m.grid_hz is not None:
+                outline = [QPointF(x0 - w, f) for w, f in zip(m.half_width, m.grid_hz)]
+                outline += [QPointF(x0 + w, f) for w, f in zip(m.half_width[::-1], m.grid_hz[::-1])]
+                path.addPolygon(QPolygonF(outline))
+                path.closeSubpath()
+            bars_x += [x0, x0, x0 - 0.06, x0 + 0.06]
+            bars_y += [m.p5, m.p95, m.median, m.median]
+            whisk_x += [x0, x0]
+            whisk_y += [m.minimum, m.maximum]
+        density = QGraphicsPathItem(path)
+        pen = pg.mkPen("#1f77b4", width=1)
+        pen.setCosmetic(True)
+        density.setPen(pen)
+        density.setBrush(pg.mkBrush(31, 119, 180, 60))
+        whiskers = pg.PlotDataItem(whisk_x, whisk_y, pen=pg.mkPen("#0d3c66", width=1), connect="pairs")
+        bars = pg.PlotDataItem(bars_x, bars_y, pen=pg.mkPen("#0d3c66", width=2.5), connect="pairs")
+        return density, pen, whiskers, bars
 
     def draw_histogram(self):
         r = self.result

@@ -34,8 +34,8 @@ from ..core.units import MM_PER_M
 from ..io.project import Project
 from ..io.schema import SettingsModel, VariablesModel
 from ..optim import BestSoFar, OptimizationProblem, OptimizationResult, objective_of, optimize_project
+from ..report.optimization_tables import optimization_tables
 from .document import DELETE, compute_results
-from .formatting import fmt_margin
 from .messages import NONNEGATIVE, POSITIVE, WHOLE_POSITIVE, Check
 from .study_panel import StudyPanel
 from .tables import RecordTable, pair_column, vector_column
@@ -527,18 +527,17 @@ class OptimizationPanel(StudyPanel):
         self.design_table.fill(self.design_headers(), rows, colors=colors)
 
     def fill_limits(self):
+        """The report's table: every limit before and after, the margin and state after."""
         r = self.result
-        headers = ["Limit", "Value", "Limit value", "Unit", "Margin", "State", "Where"]
-        if not r.limits:
-            self.limits_table.fill(headers, [["(no limits set)", "", "", "", "", "", ""]])
+        table = None
+        if self._run_results is not None and self._run_results.ok:
+            table = next((t for t in optimization_tables(Project(self._run_project.model, None),
+                                                          self._run_results.analysis, r)
+                          if t.key == "optimization_limits"), None)
+        if table is None:
+            self.limits_table.fill(["limit"], [["(no limits set)"]])
             return
-        rows, colors = [], {}
-        for i, s in enumerate(r.limits):
-            state = "VIOLATED" if s["violated"] else ("active" if s["active"] else "ok")
-            rows.append([s["label"], fmt_num(s["value"]), fmt_num(s["limit"]), s["unit"],
-                         fmt_margin(s["margin"]), state, s["where"]])
-            colors[(i, 5)] = {"VIOLATED": "#c62828", "active": "#ef6c00", "ok": "#2e7d32"}[state]
-        self.limits_table.fill(headers, rows, colors=colors)
+        self.limits_table.show_table(table, self.document.units)
 
     def fill_compare(self):
         r = self.result

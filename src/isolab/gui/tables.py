@@ -352,27 +352,7 @@ class RecordTable(QWidget):
         self.rename = rename
         self.min_rows = min_rows
         self.model = RecordTableModel(document, path, columns, edit_text, self)
-        self.view = QTableView()
-        self.view.setModel(self.model)
-        self.view.setItemDelegate(ChoiceDelegate(self.model.columns, self.view))
-        self.view.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
-        self.view.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
-        self.view.setEditTriggers(
-            QAbstractItemView.EditTrigger.DoubleClicked | QAbstractItemView.EditTrigger.EditKeyPressed
-            | QAbstractItemView.EditTrigger.AnyKeyPressed | QAbstractItemView.EditTrigger.SelectedClicked
-        )
-        self.view.setAlternatingRowColors(True)
-        header = self.view.horizontalHeader()
-        header.setMinimumSectionSize(44)
-        self.view.verticalHeader().setDefaultSectionSize(24)
-        if stretch_last:
-            header.setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
-            header.setStretchLastSection(stretch_last)
-            for i, col in enumerate(self.model.columns):
-                self.view.setColumnWidth(i, col.width or max(56, 7 * len(col.header_for(document.units)) + 12))
-        else:
-            # every column in view (no horizontal scrolling to reach the last one)
-            header.setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
+        self.view = self._build_view(stretch_last)
         self.error = ErrorLabel()
         self.note = NoteLabel()
         self.model.problems.connect(self.error.show_problems)
@@ -386,6 +366,44 @@ class RecordTable(QWidget):
             lay.addWidget(self.title_label)
             document.units_changed.connect(self._show_title)
             self._show_title()
+        self.buttons = self._build_buttons(compact)
+        lay.addWidget(self.view, 1)
+        lay.addLayout(self.buttons)
+        lay.addWidget(self.error)
+        lay.addWidget(self.note)
+        for text, key, slot in (("Delete row", QKeySequence.StandardKey.Delete, self.delete_row),
+                                ("Forget rejected values", QKeySequence(Qt.Key.Key_Escape), self.model.clear_rejected)):
+            action = QAction(text, self.view)
+            action.setShortcut(key)
+            action.setShortcutContext(Qt.ShortcutContext.WidgetShortcut)
+            action.triggered.connect(slot)
+            self.view.addAction(action)
+
+    def _build_view(self, stretch_last: bool) -> QTableView:
+        view = QTableView()
+        view.setModel(self.model)
+        view.setItemDelegate(ChoiceDelegate(self.model.columns, view))
+        view.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
+        view.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
+        view.setEditTriggers(
+            QAbstractItemView.EditTrigger.DoubleClicked | QAbstractItemView.EditTrigger.EditKeyPressed
+            | QAbstractItemView.EditTrigger.AnyKeyPressed | QAbstractItemView.EditTrigger.SelectedClicked
+        )
+        view.setAlternatingRowColors(True)
+        header = view.horizontalHeader()
+        header.setMinimumSectionSize(44)
+        view.verticalHeader().setDefaultSectionSize(24)
+        if stretch_last:
+            header.setSectionResizeMode(QHeaderView.ResizeMode.Interactive)
+            header.setStretchLastSection(True)
+            for i, col in enumerate(self.model.columns):
+                view.setColumnWidth(i, col.width or max(56, 7 * len(col.header_for(self.document.units)) + 12))
+        else:
+            # every column in view (no horizontal scrolling to reach the last one)
+            header.setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
+        return view
+
+    def _build_buttons(self, compact: bool) -> QHBoxLayout:
         buttons = QHBoxLayout()
         labels = ("Add", "Copy", "Delete", "↑", "↓") if compact else ("Add", "Duplicate", "Delete", "Move up",
                                                                      "Move down")
@@ -405,21 +423,7 @@ class RecordTable(QWidget):
                 b.setMaximumWidth(64)
             buttons.addWidget(b)
         buttons.addStretch(1)
-        self.buttons = buttons
-        lay.addWidget(self.view, 1)
-        lay.addLayout(buttons)
-        lay.addWidget(self.error)
-        lay.addWidget(self.note)
-        delete = QAction("Delete row", self.view)
-        delete.setShortcut(QKeySequence.StandardKey.Delete)
-        delete.setShortcutContext(Qt.ShortcutContext.WidgetShortcut)
-        delete.triggered.connect(self.delete_row)
-        self.view.addAction(delete)
-        forget = QAction("Forget rejected values", self.view)
-        forget.setShortcut(QKeySequence(Qt.Key.Key_Escape))
-        forget.setShortcutContext(Qt.ShortcutContext.WidgetShortcut)
-        forget.triggered.connect(self.model.clear_rejected)
-        self.view.addAction(forget)
+        return buttons
 
     def _show_title(self):
         """``title`` may hold ``{length}``, ``{stiffness}``... : the display units' symbols."""

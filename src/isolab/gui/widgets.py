@@ -46,6 +46,9 @@ __all__ = [
     "form", "table_cell_text",
 ]
 
+#: the colour of a limit's state wherever a table shows it
+_STATE_COLORS = {"PASS": "#2e7d32", "met": "#2e7d32", "ok": "#2e7d32", "FAIL": "#c62828", "VIOLATED": "#c62828",
+                 "active": "#ef6c00"}
 ERROR_STYLE = "QLineEdit { border: 1px solid #c62828; background: #fff3f3; }"
 WARN_STYLE = "QLineEdit { border: 1px solid #ef6c00; background: #fff8ec; }"
 
@@ -660,13 +663,13 @@ class CopyTable(QTableWidget):
             for c, (value, col, f) in enumerate(zip(row, cols, factors)):
                 if c == unit_col and row_unit is not None:
                     cells.append(pretty(row_unit))
-                elif col.name == "margin" and isinstance(value, (int, float)):
+                elif (col.fmt == "margin" or col.name.startswith("margin")) and isinstance(value, (int, float)):
                     cells.append(fmt_margin(value / 100.0 if col.unit == "%" else value))
                 else:
                     factor = row_factor if (not col.unit and col.fmt != "s" and unit_col is not None) else f
                     cells.append(table_cell_text(value, col, factor))
-                if cells[-1] in ("PASS", "FAIL"):
-                    colors[(r, c)] = "#2e7d32" if cells[-1] == "PASS" else "#c62828"
+                if cells[-1] in _STATE_COLORS:
+                    colors[(r, c)] = _STATE_COLORS[cells[-1]]
             rows.append(cells)
         for cell in table.highlight:
             colors[cell] = "#c62828"
