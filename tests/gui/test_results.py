@@ -191,8 +191,8 @@ def test_limits_panel_margins(window, qtbot, opened):
     opened("oh6a_instrument_panel")
     lim = window.show_panel("limits")
     headers = lim.checks.headers()
-    assert headers == ["limit", "sense", "limit value", "worst value", "unit", "where", "margin [%]", "status"]
-    worst, margin, status = (headers.index(h) for h in ("worst value", "margin [%]", "status"))
+    assert headers == ["limit", "sense", "limit value", "worst value", "unit", "where", "margin", "status"]
+    worst, margin, status = (headers.index(h) for h in ("worst value", "margin", "status"))
     rows = {lim.checks.cell_text(r, 0): r for r in range(lim.checks.rowCount())}
     r = rows["static isolator deflection"]
     assert lim.checks.cell_text(r, status) == "FAIL"   # OH-6A sags 1.947 mm > 1.5 mm

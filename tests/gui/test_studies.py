@@ -211,7 +211,7 @@ def test_optimization_runs_applies_and_undoes(window, qtbot, opened):
     assert float(opt.design_table.cell_text(0, 5)) == round(k)  # 5 digits: 12977, not 12976.6018...
     names = [opt.limits_table.cell_text(i, 0) for i in range(opt.limits_table.rowCount())]
     assert names == [s["label"] for s in r.limits]
-    assert opt.limits_table.headers()[-2:] == ["margin after [%]", "state after"]
+    assert opt.limits_table.headers()[-2:] == ["margin after", "state after"]
     assert all(opt.limits_table.cell_text(i, 7) in ("met", "active") for i in range(len(names)))
     # before / after comparison
     assert opt.compare_table.cell_text(0, 0) == "objective"

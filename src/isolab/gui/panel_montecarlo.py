@@ -413,11 +413,14 @@ class MonteCarloPanel(StudyPanel):
         x = np.concatenate([m.dots_x for m in v.modes])
         y = np.concatenate([m.dots_hz for m in v.modes])
         self.dots_xy = (x, y)
-        # each dot a zero-length segment with a round cap: one path, drawn in a few ms (a
-        # scatter item styles every symbol one by one)
-        dot_pen = pg.mkPen("#1f77b4", width=3.5)
+        # each dot a very short segment with a round cap: one path, drawn in a few ms (a
+        # scatter item styles every symbol one by one; zero-length segments are not drawn)
+        dot_pen = pg.mkPen("#1f77b4", width=2.5)
         dot_pen.setCapStyle(Qt.PenCapStyle.RoundCap)
-        dots = pg.PlotCurveItem(np.repeat(x, 2), np.repeat(y, 2), pen=dot_pen, connect="pairs")
+        dy = 1e-4 * (float(np.ptp(y)) if y.size else 1.0) or 1e-6
+        ys = np.repeat(y, 2)
+        ys[1::2] += dy
+        dots = pg.PlotCurveItem(np.repeat(x, 2), ys, pen=dot_pen, connect="pairs")
         for item in (density, whiskers, bars, dots):
             plot.addItem(item)
             self._scatter_items.append(item)
@@ -449,7 +452,7 @@ class MonteCarloPanel(StudyPanel):
                         below.append(f"{name} limit {value:g} Hz")
         self.scatter.set_labels(title=title, x_label="mode" + (f" ({', '.join(below)}: below the view)"
                                                                if below else ""))
-        self.scatter.plot.setXRange(0.5, 6.5)
+        self.scatter.plot.setXRange(0.5, 6.5, padding=0)
         self.scatter.plot.enableAutoRange(axis="y")
 
     @staticmethod

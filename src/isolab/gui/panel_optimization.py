@@ -602,7 +602,8 @@ class OptimizationPanel(StudyPanel):
         for k, f in enumerate(after_a.modal.frequencies_hz):
             pv.add_vline(float(f), "", color="#1f77b4")
         pv.end()
-        pv.autorange()
+        shown = [c.getOriginalDataset()[1] for c in pv.curves.values()]
+        pv.clip_range(shown)
 
     def apply_design(self) -> list[str]:
         """Replace the project's isolators by the result's (one undoable edit).

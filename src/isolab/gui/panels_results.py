@@ -141,7 +141,7 @@ class ResultsPanel(Panel):
             box.setCurrentText(current)
         box.blockSignals(False)
 
-    def _natural_frequency_lines(self, plot: PlotView, freqs, f_lo, f_hi, labelled=True):
+    def _natural_frequency_lines(self, plot: PlotView, freqs, f_lo, f_hi, labelled=True, position=0.97):
         """Dotted lines at the natural frequencies; close ones share one label (no overlap)."""
         shown = [(k, f) for k, f in enumerate(freqs) if f_lo <= f <= f_hi]
         if not shown:
@@ -152,7 +152,7 @@ class ResultsPanel(Panel):
         for group in group_close(values, ratio):
             names = ", ".join(f"f{shown[i][0] + 1}" for i in group)
             for n, i in enumerate(group):
-                plot.add_vline(values[i], names if labelled and n == 0 else "")
+                plot.add_vline(values[i], names if labelled and n == 0 else "", position=position)
 
 
 # ---------------------------------------------------------------------------------------
@@ -376,7 +376,7 @@ class StaticPanel(ResultsPanel):
         opt = res.model.optimization
         lim = opt.limits.static_deflection_mm if opt is not None else None
         if lim:
-            self.plot.add_hline(lim * lf, f"limit {fmt_num(lim * lf)} {length}")
+            self.plot.add_hline(lim * lf, f"limit {fmt_num(lim * lf)} {length}", label_at="left")
         self.plot.plot.setXRange(-0.7, n - 0.3)
         top = float(np.max(np.abs(st.isolator_deflection_m)) * MM_PER_M * lf)
         self.plot.plot.setYRange(0, max(top, (lim or 0) * lf) * 1.15 or 1.0)
@@ -651,7 +651,8 @@ class TransmissibilityPanel(ResultsPanel):
                 marked = pv.mark_peak(name, f, y, AXIS_COLORS[i], pv.y_unit("-") if pv.scale == "db" else "")
                 if marked:
                     self.peaks[name] = marked[1]
-        self._natural_frequency_lines(pv, res.analysis.modal.frequencies_hz, f[0], f[-1])
+        # labels at the bottom: at the natural frequencies the curves are high, the peak labels on top
+        self._natural_frequency_lines(pv, res.analysis.modal.frequencies_hz, f[0], f[-1], position=0.03)
         pv.end()
         kind = "direct (solid) and cross terms (dashed)" if len(outs) > 1 else (
             "direct term" if outs[0] == j else "cross term")

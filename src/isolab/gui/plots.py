@@ -301,9 +301,10 @@ class PlotView(QWidget):
                 line.setPen(pen)
                 line.setPos(pos)
                 if text_item is not None:
-                    line.label.setFormat(label)
-                    line.label.setColor(label_opts["color"])
-                    line.label.setPosition(label_opts["position"])
+                    text_item.setFormat(label)
+                    text_item.setColor(label_opts["color"])
+                    text_item.anchors = label_opts["anchors"]
+                    text_item.setPosition(label_opts["position"])
                 line.show()
                 return line
         line = pg.InfiniteLine(pos=pos, angle=angle, movable=False, pen=pen, label=label or None,
@@ -312,17 +313,22 @@ class PlotView(QWidget):
         return line
 
     def add_vline(self, x, label="", color="#999", position=0.97):
+        """A dotted vertical line (a natural frequency); its label reads along the line, near the
+        top (``position`` 0.97) or, below 0.5, near the bottom."""
         pen = pg.mkPen(color, width=1, style=Qt.PenStyle.DotLine)
-        opts = {"position": position, "color": color, "rotateAxis": (1, 0), "anchors": [(1, 0), (1, 0)]}
+        anchors = [(1, 0), (1, 0)] if position >= 0.5 else [(0, 0), (0, 0)]
+        opts = {"position": position, "color": color, "rotateAxis": (1, 0), "anchors": anchors}
         line = self._line(90, math.log10(x) if self.log_x and x > 0 else x, pen, label, opts, True)
         self.markers.append(line)
         return line
 
-    def add_hline(self, y, label="", color="#c62828", *, ignore_bounds=False):
-        """A dashed horizontal line (a limit) with its label at the right end, above the line."""
+    def add_hline(self, y, label="", color="#c62828", *, ignore_bounds=False, label_at="right"):
+        """A dashed horizontal line (a limit) with its label above the line, at its right or left end."""
         pen = pg.mkPen(color, width=1.5, style=Qt.PenStyle.DashLine)
         yy = float(self.y_values([y])[0]) if self.scale == "db" else y
-        opts = {"position": 0.98, "color": color, "anchors": [(1, 1), (1, 1)]}
+        right = label_at == "right"
+        opts = {"position": 0.98 if right else 0.02, "color": color,
+                "anchors": [(1, 1), (1, 1)] if right else [(0, 1), (0, 1)]}
         line = self._line(0, math.log10(yy) if self.log_y and yy > 0 else yy, pen, label, opts, ignore_bounds)
         self.markers.append(line)
         return line
@@ -340,7 +346,8 @@ class PlotView(QWidget):
             label.setText(text, color=color)
             label.show()
         else:
-            label = pg.TextItem(text, color=color, anchor=(-0.08, 1.05))
+            # right of the peak at its height: inside the plot even when the peak is at the top
+            label = pg.TextItem(text, color=color, anchor=(-0.06, 0.5))
             self.plot.addItem(label, ignoreBounds=True)
         px = math.log10(x[i]) if self.log_x and x[i] > 0 else x[i]
         py = math.log10(y[i]) if self.log_y and y[i] > 0 else y[i]

@@ -171,8 +171,11 @@ class BoundField(QWidget):
 
     @property
     def unit(self) -> str:
-        """The unit the field shows (display units for a ``kind``)."""
-        return self.document.units.symbol(self.kind) if self.kind else self.file_unit
+        """The unit the field shows (display units for a ``kind``; ``mm-rms`` keeps its ``-rms``)."""
+        if not self.kind:
+            return self.file_unit
+        suffix = self.file_unit.partition("-")[2] if "-" in self.file_unit else ""
+        return self.document.units.symbol(self.kind) + (f"-{suffix}" if suffix else "")
 
     def to_display(self, value):
         return self.document.units.show(self.kind, value) if self.kind else value
@@ -518,6 +521,10 @@ class VectorField(_LineField):
             self._set_text(line, fmt(self.to_display(value[i])) if ok else "")
 
 
+def _is_margin(column) -> bool:
+    return column.fmt == "margin" or column.name.startswith("margin")
+
+
 def _looks_numeric(text: str) -> bool:
     t = text.strip().replace("−", "-").removesuffix(" %").removesuffix("× limit")
     if t in ("", "—"):
@@ -650,6 +657,8 @@ class CopyTable(QTableWidget):
         headers, factors = [], []
         for c in cols:
             unit, f = units.for_unit(c.unit) if units is not None and c.unit else (c.unit, 1.0)
+            if _is_margin(c):
+                unit = ""  # margins carry their own "%" or "× limit"
             # two header lines, name and [unit], as in the PDF: narrow numeric columns
             headers.append(pretty(f"{c.name}\n[{unit}]" if unit else c.name))
             factors.append(f)
@@ -663,7 +672,7 @@ class CopyTable(QTableWidget):
             for c, (value, col, f) in enumerate(zip(row, cols, factors)):
                 if c == unit_col and row_unit is not None:
                     cells.append(pretty(row_unit))
-                elif (col.fmt == "margin" or col.name.startswith("margin")) and isinstance(value, (int, float)):
+                elif _is_margin(col) and isinstance(value, (int, float)):
                     cells.append(fmt_margin(value / 100.0 if col.unit == "%" else value))
                 else:
                     factor = row_factor if (not col.unit and col.fmt != "s" and unit_col is not None) else f
