@@ -46,6 +46,7 @@ def small_montecarlo(qtbot, mc, samples="40"):
 def assert_cleared(window):
     mc, opt = window.panels["montecarlo"], window.panels["optimization"]
     assert mc.result is None and mc.message.text() == "Not run yet." and len(mc.dots_xy[1]) == 0
+    assert mc.scatter.plot.titleLabel.text == "Natural frequencies of every sample"
     assert opt.result is None and not opt.apply_button.isEnabled() and opt.design_table.rowCount() == 0
     assert window.document.study("montecarlo") is None and window.document.study("optimization") is None
     assert opt.apply_design() == ["no optimization result to apply"]
