@@ -8,6 +8,7 @@ worker thread with a busy indicator. Display units (View ▸ Units) are remember
 
 from __future__ import annotations
 
+import gc
 import time
 from pathlib import Path
 
@@ -145,6 +146,10 @@ class MainWindow(QMainWindow):
         self.document.recompute_now()
         self.update_title()
         self.show_panel("isolators")
+        # ~200 000 long-lived objects (the modules of numpy, scipy, Qt, pyqtgraph, pydantic,
+        # the report writers) would make every full garbage collection a 100-250 ms pause of
+        # the event loop: they are moved out of the collector's way
+        gc.freeze()
 
     # -- construction -------------------------------------------------------------------
     def _build_panels(self):

@@ -423,7 +423,7 @@ class MonteCarloPanel(StudyPanel):
         dy = 1e-4 * (float(np.ptp(y)) if y.size else 1.0) or 1e-6
         ys = np.repeat(y, 2)
         ys[1::2] += dy
-        dots = pg.PlotCurveItem(np.repeat(x, 2), ys, pen=dot_pen, connect="pairs")
+        dots = pg.PlotCurveItem(np.repeat(x, 2), ys, pen=dot_pen, connect="pairs", antialias=False)
         for item in (density, whiskers, bars, dots):
             plot.addItem(item)
             self._scatter_items.append(item)
