@@ -17,14 +17,16 @@ FILE_VALUES = {
     "random_acceleration_grms": 0.5, "random_displacement_mm_rms": 0.2, "harmonic_acceleration_g": 0.4,
     "harmonic_displacement_mm": 1.5, "static_deflection_mm": 1.5, "static_rotation_deg": 0.1,
     "psd_envelope_g2_per_hz": [[20.0, 0.01], [2000.0, 0.01]], "alignment_min_hz": 5.0, "stability_min_hz": 11.0,
+    "shock_acceleration_g": 10.0, "shock_isolator_deflection_mm": 12.0, "shock_clearance_mm": 20.0,
 }
+SHOCK = EXAMPLES_DIR / "oh6a_shock.isoproj"
 
 
 def test_every_limit_has_a_file_key_a_unit_and_a_test_value():
     assert set(LimitsModel.model_fields) == set(LIMIT_SPECS) == set(FILE_VALUES)
     for spec in LIMITS:
         assert spec.unit in UNIT_FACTORS and (spec.check_unit or spec.unit) in UNIT_FACTORS
-        assert spec.sense in ("max", "min") and spec.needs in (None, "random", "harmonic")
+        assert spec.sense in ("max", "min") and spec.needs in (None, "random", "harmonic", "shock")
 
 
 @pytest.mark.parametrize("key", sorted(FILE_VALUES))
@@ -47,7 +49,8 @@ def test_the_schema_rejects_bad_values_by_key():
 def test_every_limit_is_checked_and_its_worst_value_is_the_largest_entry():
     project = load_project(HELI)
     limits = Limits.from_file(FILE_VALUES)
-    result = analyze(project.system(), project.harmonic(), project.random(), limits)
+    result = analyze(project.system(), project.harmonic(), project.random(), limits,
+                     load_project(SHOCK).shock().peaks_only())
     assert [c.name for c in result.checks] == [s.key for s in LIMITS]
     for c in result.checks:
         if c.sense == "max":
@@ -58,6 +61,10 @@ def test_every_limit_is_checked_and_its_worst_value_is_the_largest_entry():
     assert by["stability_min_hz"].value == pytest.approx(result.modal.frequencies_hz[0])
     assert by["random_displacement_mm_rms"].display_value == pytest.approx(
         1e3 * result.random.displacement_rms_m.max())
+    assert by["shock_acceleration_g"].value == pytest.approx(result.shock.acceleration_g.max())
+    assert by["shock_isolator_deflection_mm"].display_value == pytest.approx(
+        1e3 * result.shock.isolator_deflection_m.max())
+    assert by["shock_clearance_mm"].value == pytest.approx(result.shock.clearance_m.max())
 
 
 def test_a_limit_whose_excitation_is_missing_is_skipped():
@@ -65,7 +72,7 @@ def test_a_limit_whose_excitation_is_missing_is_skipped():
     limits = Limits.from_file(FILE_VALUES)
     result = analyze(project.system(), None, project.random(), limits)
     checked = {c.name for c in result.checks}
-    assert checked == {s.key for s in LIMITS if s.needs != "harmonic"}
+    assert checked == {s.key for s in LIMITS if s.needs not in ("harmonic", "shock")}
     inputs = LimitInputs(result.modal, result.static, None, result.random)
     assert LIMIT_SPECS["harmonic_acceleration_g"].measure(inputs, 1.0) is None
     assert limits.needs("random") and limits.needs("harmonic")

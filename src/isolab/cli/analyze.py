@@ -66,7 +66,8 @@ def _cmd_analyze(args) -> int:
 
 #: the report tables the terminal summary shows, in order (all of them go to --csv and --report)
 SUMMARY_TABLES = ("energy_distribution", "static_body", "static_isolators", "static_isolator_forces",
-                  "harmonic_points", "harmonic_sum", "random_points", "random_isolators", "limits")
+                  "harmonic_points", "harmonic_sum", "random_points", "random_isolators", "shock_points",
+                  "shock_isolators", "shock_clearance", "limits")
 
 
 def summary_text(project: Project, result: AnalysisResult) -> str:

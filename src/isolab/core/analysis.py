@@ -20,6 +20,7 @@ from .limits import LimitCheck, Limits, evaluate_limits
 from .modal import ModalResult, modal_analysis
 from .model import MountArrays, MountSystem
 from .random_response import RandomResult, random_response
+from .shock import ShockExcitation, ShockResult, shock_response
 from .static import StaticResult, static_deflection
 
 __all__ = ["AnalysisResult", "analyze", "response_points", "random_grid", "MountModel"]
@@ -98,6 +99,11 @@ class MountModel:
         extra = self._isolator_args() if isolators else {}
         return random_response(self.receptance, points_m, excitation, grid, **extra)
 
+    def shock(self, points_m, excitation: ShockExcitation, corners_m=None) -> ShockResult:
+        """Peak shock responses of the (batched) model; ``corners_m`` default: the isolator points."""
+        return shock_response(self, excitation.cases, points_m, corners_m, srs_frequencies_hz=excitation.srs_frequencies_hz,
+                              q=excitation.q, history_samples=excitation.history_samples)
+
     def transmissibility(self, points_m, frequencies_hz) -> np.ndarray:
         """(…, F, P, 3, 3) complex transmissibility."""
         return self.receptance.transmissibility(points_m, frequencies_hz)
@@ -115,6 +121,7 @@ class AnalysisResult:
     modal, static : ModalResult, StaticResult
     harmonic : HarmonicResult or None
     random : RandomResult or None
+    shock : ShockResult or None — the shock load cases (names of points and isolators filled in)
     model : MountModel — for further transmissibility evaluations
     checks : list of LimitCheck — every limit given to :func:`analyze` that these
         results can check (empty without limits)
@@ -129,6 +136,7 @@ class AnalysisResult:
     random: RandomResult | None
     model: MountModel
     checks: list[LimitCheck] = field(default_factory=list)
+    shock: ShockResult | None = None
 
     @property
     def isolator_names(self) -> list[str]:
@@ -137,7 +145,7 @@ class AnalysisResult:
     def check(self, limits: Limits) -> list[LimitCheck]:
         """Every limit of ``limits`` that these results can check (named worst entries)."""
         return evaluate_limits(limits, self.modal, self.static, self.harmonic, self.random, self.point_names,
-                               self.isolator_names)
+                               self.isolator_names, shock=self.shock)
 
     def transmissibility(self, frequencies_hz=None, range_hz=(1.0, 2000.0)):
         """(F,) grid and (F, P, 3, 3) complex transmissibility at the reported points.
@@ -153,8 +161,9 @@ class AnalysisResult:
 
 
 def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
-            random: RandomExcitation | None = None, limits: Limits | None = None) -> AnalysisResult:
-    """Modal, static, harmonic and random analysis of one mount system, and its limit checks.
+            random: RandomExcitation | None = None, limits: Limits | None = None,
+            shock: ShockExcitation | None = None) -> AnalysisResult:
+    """Modal, static, harmonic, random and shock analysis of one mount system, and its limit checks.
 
     This is the one analysis entry point: the command line, the GUI, the reports, the
     optimizer's final check and Monte Carlo's nominal design all call it.
@@ -170,6 +179,10 @@ def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
     static = model.static()
     harmonic_result = model.harmonic(positions, harmonic) if harmonic is not None else None
     random_result = model.random(positions, random) if random is not None else None
+    shock_result = None
+    if shock is not None:
+        shock_result = replace(model.shock(positions, shock, system.corners_m), point_names=tuple(names),
+                               isolator_names=tuple(iso.name for iso in system.isolators))
     result = AnalysisResult(
         system=system,
         point_names=names,
@@ -179,6 +192,7 @@ def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
         harmonic=harmonic_result,
         random=random_result,
         model=model,
+        shock=shock_result,
     )
     if limits is None or limits.is_empty():
         return result

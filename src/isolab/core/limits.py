@@ -24,6 +24,7 @@ from .harmonic import HarmonicResult
 from .modal import ModalResult
 from .psd import AccelerationPsd
 from .random_response import RandomResult
+from .shock import ShockResult
 from .static import StaticResult
 from .units import si_per_unit, unit_per_si
 
@@ -40,7 +41,7 @@ class LimitInputs:
     Attributes
     ----------
     modal : ModalResult
-    static, harmonic, random : the results that were computed, else None
+    static, harmonic, random, shock : the results that were computed, else None
     point_names, isolator_names : labels of the worst entry (unbatched results only)
     """
 
@@ -50,6 +51,7 @@ class LimitInputs:
     random: RandomResult | None = None
     point_names: list | None = None
     isolator_names: list | None = None
+    shock: ShockResult | None = None
 
     @property
     def batched(self) -> bool:
@@ -87,7 +89,7 @@ class LimitSpec:
     form_label : str — the GUI form's label
     unit : str — unit of the file value (a key of :data:`isolab.core.units.UNIT_FACTORS`)
     sense : "max" (value <= limit) or "min" (value >= limit)
-    needs : "random", "harmonic" or None — the excitation without which it cannot be checked
+    needs : "random", "harmonic", "shock" or None — the excitation without which it cannot be checked
     applies_to : str — the entries it bounds ("each isolator and global axis, at most")
     measure : Measure — how the worst value is found on results
     value_kind : "number" or "psd" (a breakpoint table [[Hz, g²/Hz], ...])
@@ -232,6 +234,30 @@ def _psd_envelope_gradual(inputs, envelope: AccelerationPsd):
     return psd_envelope_excess(envelope, inputs.random, integrate=True) / envelope.mean_square_g2()
 
 
+def _cases(inputs):
+    return [c.name for c in inputs.shock.cases]
+
+
+def _shock_acceleration(inputs, _limit):
+    if inputs.shock is None:
+        return None
+    return _worst(inputs, inputs.shock.acceleration_g, 3, (_cases(inputs), _points(inputs), _AXES))
+
+
+def _shock_isolator_deflection(inputs, _limit):
+    if inputs.shock is None:
+        return None
+    return _worst(inputs, inputs.shock.isolator_deflection_m, 3, (_cases(inputs), _isolators(inputs), ("p", "q", "r")))
+
+
+def _shock_clearance(inputs, _limit):
+    shock = inputs.shock
+    if shock is None:
+        return None
+    corners = [f"corner {k + 1}" for k in range(shock.corner_excursion_m.shape[-2])]
+    return _worst(inputs, shock.corner_excursion_m, 3, (_cases(inputs), corners, _AXES))
+
+
 def _first_frequency(inputs, _limit):
     return Measured(inputs.modal.frequencies_hz[..., 0], "mode 1")
 
@@ -256,6 +282,15 @@ LIMITS: tuple[LimitSpec, ...] = (
     LimitSpec("psd_envelope_g2_per_hz", "psd_envelope", "response PSD envelope", "response PSD / envelope",
               "Response PSD envelope", "g^2/Hz", "max", "random", "each point and axis over its range, at most",
               _psd_envelope, value_kind="psd", check_unit="-", gradual=_psd_envelope_gradual),
+    LimitSpec("shock_acceleration_g", "shock_acceleration_g", "shock acceleration", "shock peak acceleration",
+              "Shock acceleration", "g", "max", "shock", "each point, axis and shock case, at most",
+              _shock_acceleration),
+    LimitSpec("shock_isolator_deflection_mm", "shock_isolator_deflection_m", "shock isolator deflection",
+              "shock peak isolator deflection", "Shock isolator deflection", "mm", "max", "shock",
+              "each isolator, own axis (p, q, r) and shock case, at most", _shock_isolator_deflection),
+    LimitSpec("shock_clearance_mm", "shock_clearance_m", "shock clearance (sway space)",
+              "shock peak excursion of the body", "Shock clearance", "mm", "max", "shock",
+              "each box corner (else isolator point), global axis and shock case, at most", _shock_clearance),
     LimitSpec("alignment_min_hz", "alignment_min_hz", "alignment", "alignment: first natural frequency",
               "Alignment: f₁ at least", "Hz", "min", None, "first natural frequency, at least", _first_frequency,
               allow_zero=True),
@@ -437,6 +472,7 @@ def evaluate_limits(
     point_names=None,
     isolator_names=None,
     *,
+    shock: ShockResult | None = None,
     gradual: bool = False,
 ) -> list[LimitCheck]:
     """Every set limit that the given results can check, in the order of :data:`LIMITS`.
@@ -446,7 +482,7 @@ def evaluate_limits(
     unbatched results. ``gradual=True`` also computes :attr:`LimitCheck.gradual` for
     the limits that define one (the optimizer's penalties).
     """
-    inputs = LimitInputs(modal, static, harmonic, random, point_names, isolator_names)
+    inputs = LimitInputs(modal, static, harmonic, random, point_names, isolator_names, shock)
     checks = []
     for spec, limit in limits.items():
         measured = spec.measure(inputs, limit)

@@ -216,12 +216,16 @@ class MountSystem:
     isolators : sequence of Isolator (at least one)
     gravity_ms2 : (3,) — gravity vector [m/s²], default (0, -9.80665, 0)
     points : sequence of PointOfInterest — the CG is always analysed in addition
+    corners_m : (K, 3) or None — the body's outline (the 8 corners of its box, from the
+        CG) [m], whose excursion relative to the base is the clearance a shock needs;
+        None: the isolator attachment points stand for it
     """
 
     body: RigidBody
     isolators: tuple
     gravity_ms2: np.ndarray = field(default_factory=lambda: np.array([0.0, -STANDARD_GRAVITY, 0.0]))
     points: tuple = ()
+    corners_m: np.ndarray | None = None
 
     def __post_init__(self):
         if not isinstance(self.body, RigidBody):
@@ -241,6 +245,12 @@ class MountSystem:
         object.__setattr__(self, "isolators", isolators)
         object.__setattr__(self, "points", points)
         object.__setattr__(self, "gravity_ms2", _vector3(self.gravity_ms2, "gravity_ms2"))
+        if self.corners_m is not None:
+            corners = np.asarray(self.corners_m, dtype=float).reshape(-1, 3)
+            if not np.all(np.isfinite(corners)):
+                raise ModelError("body.dimensions_mm: expected finite box corners")
+            corners.setflags(write=False)
+            object.__setattr__(self, "corners_m", corners)
 
     def arrays(self) -> MountArrays:
         """The system as stacked arrays (no batch axis)."""
@@ -259,7 +269,7 @@ class MountSystem:
         return np.array([p.position_m for p in self.points]).reshape(-1, 3)
 
     def with_isolators(self, isolators) -> "MountSystem":
-        return MountSystem(self.body, tuple(isolators), self.gravity_ms2, self.points)
+        return MountSystem(self.body, tuple(isolators), self.gravity_ms2, self.points, self.corners_m)
 
 
 def _unique(names, where):

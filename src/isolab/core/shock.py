@@ -77,6 +77,7 @@ from .pulses import ShockCase, ShockPulse
 from .units import STANDARD_GRAVITY
 
 __all__ = [
+    "ShockExcitation",
     "ShockModes",
     "ShockExtremes",
     "ShockHistory",
@@ -97,6 +98,46 @@ _MAX_TAIL_PERIODS = 48.0
 _ALIVE = 1e-8
 #: bytes of sampled outputs held at once; larger batches are processed in chunks of designs
 _CHUNK_BYTES = 64e6
+
+
+# --------------------------------------------------------------------------- the excitation
+
+
+@dataclass(frozen=True)
+class ShockExcitation:
+    """The shock load cases of a project and what to compute for them.
+
+    Parameters
+    ----------
+    cases : sequence of ShockCase — each pulse on each axis and polarity
+    q : float — quality factor of the shock response spectra (ζ = 1/(2Q))
+    srs_frequencies_hz : (F,) or None — compute the maximax SRS there [Hz]; None: no spectra
+    history_samples : int — samples of the time histories kept for plots (0: none)
+    """
+
+    cases: tuple
+    q: float = 10.0
+    srs_frequencies_hz: np.ndarray | None = None
+    history_samples: int = 2000
+
+    def __post_init__(self):
+        cases = tuple(self.cases)
+        if not cases:
+            raise ModelError("excitation.shock: expected at least one pulse")
+        object.__setattr__(self, "cases", cases)
+
+    @property
+    def pulses(self) -> list:
+        """The distinct pulses, in order of their first case."""
+        out = []
+        for c in self.cases:
+            if not any(c.pulse is p for p in out):
+                out.append(c.pulse)
+        return out
+
+    def peaks_only(self) -> "ShockExcitation":
+        """The same cases without spectra and histories (what a search or a Monte Carlo needs)."""
+        return ShockExcitation(self.cases, self.q, None, 0)
 
 
 # --------------------------------------------------------------------------- modal data

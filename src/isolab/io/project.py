@@ -25,7 +25,10 @@ from ..core.psd import AccelerationPsd
 from .atomic import write_text_atomically
 from .records import isolator_from_record
 from .schema import FORMAT, ProjectModel
-from ..core.units import M_PER_MM
+from ..core.pulses import ShockPulse, shock_cases
+from ..core.shock import ShockExcitation, box_corners
+from ..core.srs import srs_frequencies_hz
+from ..core.units import M_PER_MM, S_PER_MS
 
 __all__ = [
     "ProjectError",
@@ -163,6 +166,7 @@ def parse_project(data, source=None) -> "Project":
         project.system()
         project.harmonic()
         project.random()
+        project.shock()
         project.limits()
     except ModelError as exc:
         raise ProjectError([str(exc)], source) from None
@@ -261,7 +265,11 @@ class Project:
             PointOfInterest(p.name, np.array(p.position_mm) * M_PER_MM, where=f"points[{i}]")
             for i, p in enumerate(m.points)
         )
-        return MountSystem(body, isolators, np.array(m.gravity_ms2), points)
+        corners = None
+        if m.body.dimensions_mm is not None:
+            centre = m.body.box_center_mm if m.body.box_center_mm is not None else [0.0, 0.0, 0.0]
+            corners = box_corners(np.array(m.body.dimensions_mm) * M_PER_MM, np.array(centre) * M_PER_MM)
+        return MountSystem(body, isolators, np.array(m.gravity_ms2), points, corners)
 
     def harmonic(self) -> HarmonicExcitation | None:
         h = self.model.excitation.harmonic
@@ -282,6 +290,30 @@ class Project:
         psd = AccelerationPsd.from_pairs(r.psd_g2_per_hz, "excitation.random.psd_g2_per_hz")
         return RandomExcitation(psd, tuple(r.axes), r.correlation)
 
+    def shock(self) -> ShockExcitation | None:
+        """``excitation.shock`` as load cases (each pulse on each axis and polarity), with the spectra
+        on ``analysis.frequency_range_hz`` (6 per octave) at Q = ``analysis.srs_q``."""
+        pulses = self.model.excitation.shock
+        if pulses is None:
+            return None
+        cases = []
+        for i, rec in enumerate(pulses):
+            where = f"excitation.shock[{i}]"
+            pulse = ShockPulse(
+                name=rec.name, kind=rec.pulse, peak_g=rec.peak_g,
+                duration_s=None if rec.duration_ms is None else rec.duration_ms * S_PER_MS,
+                rise_s=None if rec.rise_ms is None else rec.rise_ms * S_PER_MS,
+                fall_s=None if rec.fall_ms is None else rec.fall_ms * S_PER_MS,
+                time_history=rec.time_history, where=where,
+            )
+            cases += shock_cases(pulse, tuple(rec.axes), rec.polarity)
+        names = [c.name for c in cases]
+        for i, name in enumerate(names):
+            if names.index(name) != i:
+                raise ModelError(f"excitation.shock: two pulses give the load case {name!r}; give them different names")
+        lo, hi = self.model.analysis.frequency_range_hz
+        return ShockExcitation(tuple(cases), q=self.model.analysis.srs_q, srs_frequencies_hz=srs_frequencies_hz(lo, hi))
+
     def limits(self) -> Limits:
         """The project's limits (``optimization.limits``) in SI; empty when none are set."""
         opt = self.model.optimization
@@ -291,7 +323,7 @@ class Project:
 
     def analyze(self):
         """:func:`isolab.core.analyze` of the project with its excitation and limits."""
-        return analyze(self.system(), self.harmonic(), self.random(), self.limits())
+        return analyze(self.system(), self.harmonic(), self.random(), self.limits(), self.shock())
 
     def montecarlo_settings(self, samples=None, seed=None):
         """The ``montecarlo`` section as core settings in SI (mm -> m, deg -> rad).

@@ -11,7 +11,7 @@ from .. import __version__
 from ..core.analysis import AnalysisResult
 from ..core.units import MM_PER_M
 
-__all__ = ["analysis_to_dict", "to_json_text"]
+__all__ = ["analysis_to_dict", "to_json_text", "shock_to_dict"]
 
 
 
@@ -93,6 +93,35 @@ def analysis_to_dict(result: AnalysisResult) -> dict:
                 for i, iso in enumerate(system.isolators)
             ],
         }
+    s = result.shock
+    if s is not None:
+        out["shock"] = shock_to_dict(s, result.point_names, [iso.name for iso in system.isolators])
+    return out
+
+
+def shock_to_dict(s, point_names, isolator_names) -> dict:
+    """The ``shock`` section: per load case the peaks at points, isolators and the clearance (mm, g, s)."""
+    cases = []
+    for c, case in enumerate(s.cases):
+        cases.append({
+            "name": case.name,
+            "pulse": case.pulse.name,
+            "axis": case.axis_name,
+            "polarity": "+" if case.polarity > 0 else "-",
+            "input_peak_g": float(s.input_peak_g[c]),
+            "points": [{"name": name, "peak_acceleration_g": _list(s.acceleration_g[c, p]),
+                        "peak_time_s": _list(s.acceleration.peak_time_s[c, p])}
+                       for p, name in enumerate(point_names)],
+            "isolators": [{"name": name, "peak_deflection_mm": _list(s.isolator_deflection_m[c, i], MM_PER_M),
+                           "peak_time_s": _list(s.isolator_deflection.peak_time_s[c, i])}
+                          for i, name in enumerate(isolator_names)],
+            "clearance_mm": _list(s.clearance_m[c], MM_PER_M),
+            "window_s": float(s.window_s[c]),
+        })
+    out = {"cases": cases}
+    if s.spectrum is not None:
+        out["srs"] = {"q": float(s.spectrum.q), "frequencies_hz": _list(s.spectrum.frequencies_hz),
+                      "input_g": _list(s.spectrum.input_g)}
     return out
 
 

@@ -26,6 +26,7 @@ __all__ = [
     "HarmonicModel",
     "RandomModel",
     "ExcitationModel",
+    "ShockPulseModel",
     "ProfileModel",
     "HelicopterProfileModel",
     "PropellerProfileModel",
@@ -331,9 +332,51 @@ ProfileModel = Annotated[
 ]
 
 
+def _time_history(v):
+    """[[t_s, a_g], ...] rows of two finite numbers (order and length are checked by the core)."""
+    if not isinstance(v, (list, tuple)):
+        raise ValueError(f"expected a list of [t_s, a_g] rows, got {type(v).__name__}")
+    out = []
+    for i, row in enumerate(v):
+        if not isinstance(row, (list, tuple)) or len(row) != 2:
+            raise ValueError(f"row {i}: expected [t_s, a_g], got {row!r}")
+        try:
+            t_s, a_g = (float(_number(x)) for x in row)
+        except (TypeError, ValueError):
+            raise ValueError(f"row {i}: expected two numbers, got {row!r}") from None
+        if not (math.isfinite(t_s) and math.isfinite(a_g)):
+            raise ValueError(f"row {i}: expected finite numbers, got {row!r}")
+        out.append([t_s, a_g])
+    return out
+
+
+TimeHistory = Annotated[list, BeforeValidator(_time_history)]
+
+
+class ShockPulseModel(_Strict):
+    """One shock pulse (SPEC §9), applied on each of ``axes`` with each ``polarity``."""
+
+    name: str = Field(min_length=1)
+    pulse: Literal["half_sine", "terminal_peak_sawtooth", "initial_peak_sawtooth", "trapezoid", "table"]
+    #: peak acceleration [g]; for a table, optional: scales the table to this peak
+    peak_g: Optional[PositiveNumber] = None
+    #: pulse duration [ms]; not used by a table (its last row ends it)
+    duration_ms: Optional[PositiveNumber] = None
+    #: trapezoid only: rise and fall times [ms]
+    rise_ms: Optional[NonNegativeNumber] = None
+    fall_ms: Optional[NonNegativeNumber] = None
+    #: table only: [[t_s, a_g], ...], piecewise linear, zero outside
+    time_history: Optional[TimeHistory] = None
+    axes: Axes = ["x", "y", "z"]
+    polarity: Literal["both", "positive", "negative"] = "both"
+    note: str = ""
+
+
 class ExcitationModel(_Strict):
     harmonic: Optional[HarmonicModel] = None
     random: Optional[RandomModel] = None
+    #: shock pulses, each its own load cases per axis and polarity (SPEC §9)
+    shock: Optional[Annotated[list[ShockPulseModel], Field(min_length=1)]] = None
     #: parameters of the generator that produced the tones / PSD (isolab.core.profiles),
     #: kept so that a design is reproducible and editable; isolab.io.profiles regenerates
     #: the harmonic / random sections from it
@@ -341,7 +384,10 @@ class ExcitationModel(_Strict):
 
 
 class AnalysisModel(_Strict):
+    #: plots, transmissibility and the shock response spectra
     frequency_range_hz: Range = [1.0, 2000.0]
+    #: quality factor Q of the shock response spectra (damping ratio 1/(2Q))
+    srs_q: Annotated[Number, Field(ge=0.5, le=1000)] = 10.0
 
     @field_validator("frequency_range_hz")
     @classmethod
@@ -364,7 +410,8 @@ class MonteCarloModel(_Strict):
 
 class ObjectiveModel(_Strict):
     quantity: Literal["acceleration", "displacement"] = "acceleration"
-    excitation: Literal["random", "harmonic"] = "random"
+    #: shock: the peak absolute acceleration, worst case over the shock load cases
+    excitation: Literal["random", "harmonic", "shock"] = "random"
     #: weight per point name (CG included); points not named weigh 0; empty = all 1
     weights: dict[str, NonNegativeNumber] = {}
 

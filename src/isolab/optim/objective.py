@@ -33,7 +33,6 @@ import numpy as np
 from ..core.analysis import MountModel, random_grid
 from ..core.limits import evaluate_limits
 from .problem import OptimizationProblem
-from ..core.units import MM_PER_M
 
 __all__ = ["Evaluation", "Evaluator", "FEASIBILITY_TOLERANCE"]
 
@@ -123,6 +122,11 @@ class Evaluator:
         p = self.problem
         return p.harmonic is not None and (p.excitation == "harmonic" or p.limits.needs("harmonic"))
 
+    @property
+    def needs_shock(self) -> bool:
+        p = self.problem
+        return p.shock is not None and (p.excitation == "shock" or p.limits.needs("shock"))
+
     def grid_for(self, X, density=None):
         """The random-analysis grid that resolves the resonances of every design in X."""
         p = self.problem
@@ -164,9 +168,12 @@ class Evaluator:
                 random = model.random(p.point_positions_m, p.random, grid, isolators=False)
             if self.needs_harmonic:
                 harmonic = model.harmonic(p.point_positions_m, p.harmonic, isolators=False)
+            shock = None
+            if self.needs_shock:
+                shock = model.shock(p.point_positions_m, p.shock, p.system.corners_m)
             static = model.static()
-            checks = evaluate_limits(p.limits, model.modal, static, harmonic, random, gradual=True)
-            objective = self._objective(random, harmonic)
+            checks = evaluate_limits(p.limits, model.modal, static, harmonic, random, shock=shock, gradual=True)
+            objective = self._objective(random, harmonic, shock)
         return self._score(X, objective, checks, stable, 0 if grid is None else len(grid))
 
     def _split(self, X, model, density):
@@ -181,13 +188,8 @@ class Evaluator:
         inverse[order] = np.arange(order.size)
         return _take(ev, inverse)
 
-    def _objective(self, random, harmonic):
-        p = self.problem
-        if p.excitation == "random":
-            r = random.acceleration_grms if p.quantity == "acceleration" else random.displacement_rms_m * MM_PER_M
-        else:
-            r = harmonic.acceleration_sum_g if p.quantity == "acceleration" else harmonic.displacement_sum_m * MM_PER_M
-        return np.einsum("...pi,p->...", r, p.weights)
+    def _objective(self, random, harmonic, shock=None):
+        return self.problem.objective(random, harmonic, shock)
 
     def _score(self, X, objective, checks, stable, grid_size) -> Evaluation:
         S = X.shape[0]

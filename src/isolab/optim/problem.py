@@ -36,7 +36,8 @@ from ..core.errors import ModelError
 from ..core.excitation import HarmonicExcitation, RandomExcitation
 from ..core.limits import Limits
 from ..core.model import Isolator, MountArrays, MountSystem
-from ..core.units import M_PER_MM, STANDARD_GRAVITY
+from ..core.shock import ShockExcitation
+from ..core.units import M_PER_MM, MM_PER_M, STANDARD_GRAVITY
 from .location import LocationSpace
 from .variables import AXIS_INDEX, AxialStiffness, DesignArrays, Location, Variable, VariableKind, _Columns, variable_kinds
 
@@ -86,10 +87,12 @@ class OptimizationProblem:
     """
 
     def __init__(self, system: MountSystem, kinds, *, harmonic=None, random=None, limits=None,
-                 quantity="acceleration", excitation="random", weights=None):
+                 quantity="acceleration", excitation="random", weights=None, shock=None):
         self.system = system
         self.harmonic: HarmonicExcitation | None = harmonic
         self.random: RandomExcitation | None = random
+        #: the shock load cases (peaks only: no spectra or histories in the search)
+        self.shock: ShockExcitation | None = None if shock is None else shock.peaks_only()
         self.limits = limits if limits is not None else Limits()
         self.quantity = quantity
         self.excitation = excitation
@@ -152,6 +155,7 @@ class OptimizationProblem:
             variable_kinds(opt.variables, len(project.model.isolators)),
             harmonic=project.harmonic(),
             random=project.random(),
+            shock=project.shock(),
             limits=project.limits(),
             quantity=opt.objective.quantity,
             excitation=opt.objective.excitation,
@@ -159,11 +163,13 @@ class OptimizationProblem:
         )
 
     def _check_excitation(self):
-        if self.excitation == "random" and self.random is None:
-            raise ModelError("optimization.objective.excitation: 'random' needs excitation.random in the project")
-        if self.excitation == "harmonic" and self.harmonic is None:
-            raise ModelError("optimization.objective.excitation: 'harmonic' needs excitation.harmonic in the project")
-        available = {"random": self.random, "harmonic": self.harmonic}
+        available = {"random": self.random, "harmonic": self.harmonic, "shock": self.shock}
+        if available.get(self.excitation) is None:
+            raise ModelError(f"optimization.objective.excitation: {self.excitation!r} needs "
+                             f"excitation.{self.excitation} in the project")
+        if self.excitation == "shock" and self.quantity != "acceleration":
+            raise ModelError("optimization.objective.quantity: a shock objective is the peak acceleration; "
+                             "limit the sway space with shock_clearance_mm or shock_isolator_deflection_mm")
         for spec in self.limits.specs():
             if spec.needs is not None and available.get(spec.needs) is None:
                 raise ModelError(
@@ -220,7 +226,7 @@ class OptimizationProblem:
     @property
     def objective_unit(self) -> str:
         if self.quantity == "acceleration":
-            return "g-rms" if self.excitation == "random" else "g"
+            return "g-rms" if self.excitation == "random" else "g"  # harmonic: sum of tones; shock: peak
         return "mm-rms" if self.excitation == "random" else "mm"
 
     @property
@@ -345,11 +351,31 @@ class OptimizationProblem:
 
         return [isolator_record(iso) for iso in self.system_for(x).isolators]
 
+    def objective(self, random, harmonic, shock=None) -> np.ndarray:
+        """Eq. 70/71 of (batched) results, (...): the weighted mean over points of x + y + z.
+
+        Random: RMS; harmonic: sum over tones; shock: the peak acceleration, worst case
+        over the load cases. Accelerations in g, displacements in mm.
+        """
+        if self.excitation == "random":
+            r = random.acceleration_grms if self.quantity == "acceleration" else random.displacement_rms_m * MM_PER_M
+        elif self.excitation == "harmonic":
+            r = harmonic.acceleration_sum_g if self.quantity == "acceleration" else harmonic.displacement_sum_m * MM_PER_M
+        else:
+            r = shock.acceleration_g.max(axis=-3)
+        return np.einsum("...pi,p->...", r, self.weights)
+
     def unisolated_objective(self) -> float:
         """The objective of a rigidly mounted body (every point moves with the base).
 
         The natural scale of the objective: the penalty of a violated limit.
         """
+        if self.shock is not None and self.excitation == "shock":
+            # every point moves with the base: the largest pulse on each axis
+            peak = np.zeros(3)
+            for case in self.shock.cases:
+                peak[case.axis] = max(peak[case.axis], abs(float(case.pulse.peak_g)))
+            return float(peak.sum())
         exc = self.random if self.excitation == "random" else self.harmonic
         n_axes = float(np.sum(exc.mask))
         if self.excitation == "random":

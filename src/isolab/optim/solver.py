@@ -37,7 +37,6 @@ from ..core.errors import ModelError
 from .objective import Evaluator
 from .problem import OptimizationProblem
 from .result import BestSoFar, OptimizationResult, limit_status
-from ..core.units import M_PER_MM
 
 __all__ = ["SolverSettings", "optimize", "optimize_project", "objective_of"]
 
@@ -581,12 +580,7 @@ def _local_phase(tracker, problem, evaluator, settings, seeds, state):
 
 def objective_of(problem: OptimizationProblem, result) -> float:
     """Eq. 70/71 from an :class:`~isolab.core.analysis.AnalysisResult` (CG first)."""
-    if problem.excitation == "random":
-        r = result.random.acceleration_grms if problem.quantity == "acceleration" else result.random.displacement_rms_m / M_PER_MM
-    else:
-        h = result.harmonic
-        r = h.acceleration_sum_g if problem.quantity == "acceleration" else h.displacement_sum_m / M_PER_MM
-    return float(np.einsum("pi,p->", r, problem.weights))
+    return float(problem.objective(result.random, result.harmonic, result.shock))
 
 
 def _system_from_design(problem, design):
@@ -669,7 +663,7 @@ def _finish(problem, tracker, evaluator, x, settings, t0) -> OptimizationResult:
     design = problem.isolator_dicts(x)
     system = _system_from_design(problem, design)
     try:
-        analysis = analyze(system, problem.harmonic, problem.random, problem.limits)
+        analysis = analyze(system, problem.harmonic, problem.random, problem.limits, problem.shock)
     except ModelError:
         analysis = None
     if analysis is None:

@@ -18,6 +18,7 @@ from ._text import csv_number
 from .curves import curve_tables, transmissibility
 from .montecarlo_tables import montecarlo_curves, montecarlo_tables
 from .optimization_tables import optimization_curves, optimization_tables
+from .shock_tables import shock_curves
 from .tables import Table, analysis_tables
 
 __all__ = ["write_csv_report", "csv_tables", "table_to_csv"]
@@ -36,6 +37,7 @@ def csv_tables(project, result: AnalysisResult, *, montecarlo=None, optimization
     """Every table and curve set of the report, in file order."""
     tables = list(analysis_tables(project, result).values())
     tables += list(curve_tables(project, result, transmissibility(project, result)).values())
+    tables += list(shock_curves(result).values())
     tables += montecarlo_tables(montecarlo)
     tables += list(montecarlo_curves(montecarlo).values())
     tables += optimization_tables(project, result, optimization)

@@ -7,7 +7,7 @@ a failed report leaves any previous file untouched.
 Contents: title block and summary (the pass/fail of every limit); 1 design (body,
 isolators, points, layout views, excitation, limits); 2 results (modes and kinetic
 energy, transmissibility, static deflection, harmonic and random response,
-isolation performance, dynamic isolator deflection); 3 Monte Carlo and
+isolation performance, dynamic isolator deflection, shock); 3 Monte Carlo and
 4 optimization when those results are given.
 """
 
@@ -33,6 +33,7 @@ from .optimization_tables import objective_before, optimization_tables, optimize
 from .pdf_page import build_document
 from .pdf_story import Story
 from .pdf_style import register_fonts
+from .shock_figures import shock_figures
 from .tables import analysis_tables, limit_checks
 
 __all__ = ["write_pdf_report", "build_pdf_report"]
@@ -164,6 +165,21 @@ def _results(story, project, result, tables, checks):
         story.checks(checks, ("random_acceleration_grms", "random_displacement_mm_rms", "psd_envelope_g2_per_hz"))
         story.figures(psd_figures(result, envelope=project.limits().psd_envelope))
         story.table(tables["random_isolators"])
+        section += 1
+    if result.shock is not None:
+        story.heading(f"2.{section} Shock", 2)
+        story.text("Modal superposition in coordinates relative to the base, exact for the pulse shapes; each mode "
+                   "damped with the viscous equivalent of its modal loss factor (zeta = eta / 2) at its own "
+                   "frequency. Peaks are the largest magnitudes over the pulse and a free tail long enough that "
+                   "no later peak is possible.")
+        story.table(tables["shock_pulses"])
+        story.figures(shock_figures(result))
+        story.table(tables["shock_points"])
+        story.checks(checks, ("shock_acceleration_g",))
+        story.table(tables["shock_isolators"])
+        story.checks(checks, ("shock_isolator_deflection_mm",))
+        story.table(tables["shock_clearance"])
+        story.checks(checks, ("shock_clearance_mm",))
 
 
 def _montecarlo(story, mc, number):

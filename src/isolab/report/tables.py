@@ -20,7 +20,7 @@ from ._text import ZERO_BELOW, format_number
 
 __all__ = [
     "Column", "Table", "limit_checks", "design_tables", "modal_tables", "static_tables",
-    "harmonic_tables", "random_tables", "limits_table", "analysis_tables",
+    "harmonic_tables", "random_tables", "limits_table", "analysis_tables", "beyond",
 ]
 
 XYZ = ("x", "y", "z")
@@ -266,7 +266,7 @@ def modal_tables(result: AnalysisResult) -> list[Table]:
     ]
 
 
-def _beyond(values, limit, first_col, scale=1.0) -> set:
+def beyond(values, limit, first_col, scale=1.0) -> set:
     """(row, col) of |values| (rows x cols) above ``limit`` (None = no limit)."""
     if limit is None:
         return set()
@@ -282,7 +282,7 @@ def static_tables(project, result: AnalysisResult) -> list[Table]:
     lim_deg = None if limits.static_rotation_rad is None else np.degrees(limits.static_rotation_rad)
     rot_deg = np.degrees(st.rotation_rad)
     body_rows = [("CG translation", "mm", *_floats(st.cg_translation_m, MM_PER_M)), ("body rotation", "deg", *_floats(rot_deg))]
-    body_hl = {(1, c) for _, c in _beyond(rot_deg[None, :], lim_deg, 2)}
+    body_hl = {(1, c) for _, c in beyond(rot_deg[None, :], lim_deg, 2)}
     defl = st.isolator_deflection_m * MM_PER_M
     note = "Deflection = displacement of the isolator's body end (base fixed), global axes and the isolator's own p, q, r."
     if lim_mm is not None:
@@ -294,7 +294,7 @@ def static_tables(project, result: AnalysisResult) -> list[Table]:
         Table("static_isolators", "Static deflection under gravity: isolators",
               _cols("isolator") + _axis_cols("d", "mm") + _axis_cols("d", "mm", ".5g", PQR),
               [(n, *_floats(defl[i]), *_floats(st.isolator_deflection_local_m[i], MM_PER_M)) for i, n in enumerate(names)],
-              note, frozenset(_beyond(defl, lim_mm, 1))),
+              note, frozenset(beyond(defl, lim_mm, 1))),
         Table("static_isolator_forces", "Static isolator forces",
               _cols("isolator") + _axis_cols("F", "N") + _axis_cols("F", "N", ".5g", PQR),
               [(n, *_floats(st.isolator_force_n[i]), *_floats(st.isolator_force_local_n[i])) for i, n in enumerate(names)],
@@ -314,8 +314,8 @@ def harmonic_tables(project, result: AnalysisResult) -> list[Table]:
         for t, f in enumerate(h.frequencies_hz):
             a = h.acceleration_g[t, p]
             d = h.displacement_m[t, p] * MM_PER_M
-            hl |= {(len(rows), c) for _, c in _beyond(a[None, :], lim_g, 3)}
-            hl |= {(len(rows), c) for _, c in _beyond(d[None, :], lim_mm, 6)}
+            hl |= {(len(rows), c) for _, c in beyond(a[None, :], lim_g, 3)}
+            hl |= {(len(rows), c) for _, c in beyond(d[None, :], lim_mm, 6)}
             rows.append((name, float(f), float(h.input_acceleration_g[t]), *_floats(a), *_floats(d)))
     cols = _cols("point", ("frequency", "Hz", ".5g"), ("input", "g", ".4g")) + _axis_cols("a", "g", ".4g") \
         + _axis_cols("d", "mm", ".4g")
@@ -353,7 +353,7 @@ def random_tables(project, result: AnalysisResult) -> list[Table]:
     disp = r.displacement_rms_m * MM_PER_M
     n_axes = int(np.sum(r.excited_axes))
     rows = [(name, *_floats(acc[p]), *_floats(disp[p]), float(perf[p])) for p, name in enumerate(result.point_names)]
-    hl = _beyond(acc, lim_g, 1) | _beyond(disp, lim_mm, 4)
+    hl = beyond(acc, lim_g, 1) | beyond(disp, lim_mm, 4)
     iso_rows = [(iso.name, *_floats(r.isolator_deflection_rms_m[i], MM_PER_M), *_floats(r.isolator_deflection_rms_m[i], 3 * MM_PER_M),
                  *_floats(r.isolator_force_rms_n[i])) for i, iso in enumerate(result.system.isolators)]
     return [
@@ -374,6 +374,8 @@ def random_tables(project, result: AnalysisResult) -> list[Table]:
 
 def analysis_tables(project, result: AnalysisResult, checks=None) -> dict:
     """Every table of an analysis report, ``{key: Table}`` in report order."""
+    from .shock_tables import shock_tables
+
     if checks is None:
         checks = limit_checks(project, result)
     tables = design_tables(project, result)
@@ -381,5 +383,6 @@ def analysis_tables(project, result: AnalysisResult, checks=None) -> dict:
     tables += static_tables(project, result)
     tables += harmonic_tables(project, result)
     tables += random_tables(project, result)
+    tables += shock_tables(project, result)
     tables.append(limits_table(project, checks))
     return {t.key: t for t in tables}
