@@ -12,6 +12,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .assembly import SystemMatrices, assemble
+from .direct_response import DirectReceptance
+from .dynamic_modal import self_consistent_modal
 from .excitation import HarmonicExcitation, RandomExcitation
 from .frequency_response import ModalReceptance
 from .grid import resolving_grid
@@ -63,19 +65,39 @@ def random_grid(excitation: RandomExcitation, natural_hz, loss_factor_min, densi
 
 @dataclass(frozen=True)
 class MountModel:
-    """A (batched) mount system, its matrices, modes and receptance, computed once."""
+    """A (batched) mount system, its matrices, modes and receptance, computed once.
+
+    Constant isolators use the modal receptance. When the arrays carry frequency
+    dependence (SPEC §8) ``receptance`` is None, ``direct`` solves per frequency, and
+    ``modal`` is a :class:`~isolab.core.dynamic_modal.DynamicModalResult` (self-consistent
+    frequencies, static-stiffness ones beside them).
+    """
 
     arrays: MountArrays
     matrices: SystemMatrices
     modal: ModalResult
-    receptance: ModalReceptance
+    receptance: ModalReceptance | None
+    direct: DirectReceptance | None = None
 
     @classmethod
     def build(cls, arrays: MountArrays) -> "MountModel":
         matrices = assemble(arrays)
         modal = modal_analysis(matrices.mass, matrices.stiffness)
+        if arrays.frequency_dependence is not None:
+            direct = DirectReceptance.from_arrays(arrays, matrices)
+            dynamic = self_consistent_modal(matrices.mass, direct.isolator_matrices, arrays.frequency_dependence,
+                                            arrays.loss_factor, modal)
+            return cls(arrays, matrices, dynamic, None, direct)
         receptance = ModalReceptance.from_matrices(matrices, modal)
         return cls(arrays, matrices, modal, receptance)
+
+    @property
+    def loss_factor_min(self) -> float:
+        """The smallest loss factor of any isolator at any frequency [-] (sets the grid's resolution)."""
+        dep = self.arrays.frequency_dependence
+        if dep is None:
+            return float(np.min(self.arrays.loss_factor))
+        return dep.min_loss_factor(self.arrays.loss_factor)
 
     def static(self) -> StaticResult:
         return static_deflection(self.arrays, self.matrices)
@@ -89,17 +111,23 @@ class MountModel:
         )
 
     def harmonic(self, points_m, excitation: HarmonicExcitation, isolators=True) -> HarmonicResult:
+        if self.direct is not None:
+            return self.direct.harmonic(points_m, excitation, isolators=isolators)
         extra = self._isolator_args() if isolators else {}
         return harmonic_response(self.receptance, points_m, excitation, **extra)
 
     def random(self, points_m, excitation: RandomExcitation, grid=None, isolators=True) -> RandomResult:
         if grid is None:
-            grid = random_grid(excitation, self.modal.frequencies_hz, float(np.min(self.arrays.loss_factor)))
+            grid = random_grid(excitation, self.modal.frequencies_hz, self.loss_factor_min)
+        if self.direct is not None:
+            return self.direct.random(points_m, excitation, grid, isolators=isolators)
         extra = self._isolator_args() if isolators else {}
         return random_response(self.receptance, points_m, excitation, grid, **extra)
 
     def transmissibility(self, points_m, frequencies_hz) -> np.ndarray:
         """(…, F, P, 3, 3) complex transmissibility."""
+        if self.direct is not None:
+            return self.direct.transmissibility(points_m, frequencies_hz)
         return self.receptance.transmissibility(points_m, frequencies_hz)
 
 
@@ -146,7 +174,7 @@ class AnalysisResult:
         """
         if frequencies_hz is None:
             frequencies_hz = resolving_grid(
-                range_hz[0], range_hz[1], self.modal.frequencies_hz, float(np.min(self.model.arrays.loss_factor))
+                range_hz[0], range_hz[1], self.modal.frequencies_hz, self.model.loss_factor_min
             )
         f = np.asarray(frequencies_hz, dtype=float)
         return f, self.model.transmissibility(self.point_positions_m, f)

@@ -16,6 +16,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ModelError
+from .frequency_dependence import FrequencyDependence
+from .isolator_types import IsolatorType
 from .units import STANDARD_GRAVITY
 
 __all__ = [
@@ -130,6 +132,12 @@ class Isolator:
     stiffness_n_per_m : (3,) — kp, kq, kr along the isolator's own axes [N/m]
     loss_factor : float — hysteretic loss factor eta [-]
     orientation_rad : (3,) — angles (rx, ry, rz), R = Rx Ry Rz [rad]
+    isolator_type : IsolatorType, optional — the catalogue part (SPEC §8). Then
+        ``stiffness_n_per_m`` is the static stiffness at the type's reference
+        temperature and ``loss_factor`` the loss-factor scale (the type's
+        :attr:`~IsolatorType.nominal_loss_factor`); :meth:`of_type` fills both. An
+        optimizer or the GUI may change them: the type's static-factor and dynamic
+        tables then scale what is given.
     """
 
     name: str
@@ -138,6 +146,16 @@ class Isolator:
     loss_factor: float = 0.0
     orientation_rad: np.ndarray = field(default_factory=lambda: np.zeros(3))
     where: str = field(default="isolator", compare=False, repr=False)
+    isolator_type: IsolatorType | None = None
+
+    @classmethod
+    def of_type(cls, name, position_m, isolator_type: IsolatorType, orientation_rad=(0.0, 0.0, 0.0),
+                where="isolator") -> "Isolator":
+        """An isolator of a catalogue type: its stiffness and loss factor come from the type."""
+        if not isinstance(isolator_type, IsolatorType):
+            raise ModelError(f"{where}.type: expected an IsolatorType, got {isolator_type!r}")
+        return cls(name, position_m, np.array(isolator_type.stiffness_n_per_m), isolator_type.nominal_loss_factor,
+                   orientation_rad, where, isolator_type)
 
     def __post_init__(self):
         w = self.where
@@ -151,6 +169,8 @@ class Isolator:
         if self.loss_factor > 2:
             raise ModelError(f"{w}.loss_factor: expected a value between 0 and 2, got {self.loss_factor:g}")
         object.__setattr__(self, "orientation_rad", _vector3(self.orientation_rad, f"{w}.orientation"))
+        if self.isolator_type is not None and not isinstance(self.isolator_type, IsolatorType):
+            raise ModelError(f"{w}.type: expected an IsolatorType, got {self.isolator_type!r}")
 
 
 @dataclass(frozen=True)
@@ -188,6 +208,11 @@ class MountArrays:
     loss_factor : (..., n) [-]
     orientation_rad : (..., n, 3) [rad]
     gravity_ms2 : (3,) [m/s²]
+    frequency_dependence : FrequencyDependence or None — the isolators' frequency
+        tables (SPEC §8). None (the default) is the thesis model: constant stiffness
+        and loss factor. With it, ``stiffness_n_per_m`` is the static stiffness at the
+        analysis temperature and ``loss_factor`` each isolator's loss-factor scale, and
+        :class:`~isolab.core.analysis.MountModel` solves directly per frequency.
     """
 
     mass_matrix: np.ndarray
@@ -196,6 +221,7 @@ class MountArrays:
     loss_factor: np.ndarray
     orientation_rad: np.ndarray
     gravity_ms2: np.ndarray
+    frequency_dependence: FrequencyDependence | None = None
 
     @property
     def batch_shape(self) -> tuple:
@@ -216,12 +242,16 @@ class MountSystem:
     isolators : sequence of Isolator (at least one)
     gravity_ms2 : (3,) — gravity vector [m/s²], default (0, -9.80665, 0)
     points : sequence of PointOfInterest — the CG is always analysed in addition
+    temperature_c : float or None — operating temperature [°C] at which isolators of a
+        type (SPEC §8) are evaluated; None: each type at its reference temperature.
+        Isolators without a type do not depend on it.
     """
 
     body: RigidBody
     isolators: tuple
     gravity_ms2: np.ndarray = field(default_factory=lambda: np.array([0.0, -STANDARD_GRAVITY, 0.0]))
     points: tuple = ()
+    temperature_c: float | None = None
 
     def __post_init__(self):
         if not isinstance(self.body, RigidBody):
@@ -241,17 +271,42 @@ class MountSystem:
         object.__setattr__(self, "isolators", isolators)
         object.__setattr__(self, "points", points)
         object.__setattr__(self, "gravity_ms2", _vector3(self.gravity_ms2, "gravity_ms2"))
+        if self.temperature_c is not None:
+            t = _scalar(self.temperature_c, "temperature_c")
+            object.__setattr__(self, "temperature_c", t)
+            for iso in isolators:
+                if iso.isolator_type is not None:
+                    iso.isolator_type.check_temperature(t, "temperature_c")
+
+    @property
+    def frequency_dependent(self) -> bool:
+        """True when any isolator's type has a dynamic table."""
+        return any(i.isolator_type is not None and i.isolator_type.frequency_dependent for i in self.isolators)
 
     def arrays(self) -> MountArrays:
-        """The system as stacked arrays (no batch axis)."""
+        """The system as stacked arrays (no batch axis), at :attr:`temperature_c`.
+
+        Isolators of a type get their static stiffness at the temperature; when any
+        type is frequency-dependent the arrays carry the tables
+        (:class:`~isolab.core.frequency_dependence.FrequencyDependence`).
+        """
+        types = [i.isolator_type for i in self.isolators]
+        stiffness = np.array([i.stiffness_n_per_m for i in self.isolators])
+        factor = np.array([1.0 if t is None else float(t.static_stiffness_factor(self.temperature_c)) for t in types])
         return MountArrays(
             mass_matrix=self.body.mass_matrix,
             positions_m=np.array([i.position_m for i in self.isolators]),
-            stiffness_n_per_m=np.array([i.stiffness_n_per_m for i in self.isolators]),
+            stiffness_n_per_m=stiffness * factor[:, None],
             loss_factor=np.array([i.loss_factor for i in self.isolators]),
             orientation_rad=np.array([i.orientation_rad for i in self.isolators]),
             gravity_ms2=np.array(self.gravity_ms2),
+            frequency_dependence=(FrequencyDependence.of_types(types, self.temperature_c)
+                                  if self.frequency_dependent else None),
         )
+
+    def at_temperature(self, temperature_c) -> "MountSystem":
+        """The same system at another operating temperature [°C] (None: the types' reference)."""
+        return MountSystem(self.body, self.isolators, self.gravity_ms2, self.points, temperature_c)
 
     @property
     def point_positions_m(self) -> np.ndarray:
@@ -259,7 +314,7 @@ class MountSystem:
         return np.array([p.position_m for p in self.points]).reshape(-1, 3)
 
     def with_isolators(self, isolators) -> "MountSystem":
-        return MountSystem(self.body, tuple(isolators), self.gravity_ms2, self.points)
+        return MountSystem(self.body, tuple(isolators), self.gravity_ms2, self.points, self.temperature_c)
 
 
 def _unique(names, where):
