@@ -57,6 +57,16 @@ def close_results(a, b, rtol):
         close(getattr(a, f.name), getattr(b, f.name), rtol)
 
 
+def forced_solve(model):
+    """The same model with the exact modal shortcut of a common complex factor switched off."""
+    return dataclasses.replace(model, direct=dataclasses.replace(model.direct, common_factor=False))
+
+
+def both_paths(model):
+    assert model.direct is not None
+    return [model, forced_solve(model)] if model.direct.common_factor else [model]
+
+
 def typed(system, types):
     return system.with_isolators([dataclasses.replace(iso, stiffness_n_per_m=np.array(t.stiffness_n_per_m),
                                                       loss_factor=t.nominal_loss_factor, isolator_type=t)
@@ -141,30 +151,35 @@ def test_single_axis_closed_form_per_frequency():
     k1 = 4 * KY * ratio  # storage stiffness of the vertical mode
     w2 = (2 * np.pi * f) ** 2
     expected = k1**2 * (1 + eta**2) / ((k1 - MASS * w2) ** 2 + (k1 * eta) ** 2)
-    r = analyze(system, HarmonicExcitation(tuple(Tone(x, 0.5) for x in (3.0, 9.0, 17.0, 60.0)), ("y",)),
-                RandomExcitation(PSD, ("y",)))
-    _, tr = r.transmissibility(f)
-    close(np.abs(tr[:, 0, 1, 1]) ** 2, expected, 1e-12)
-    kc = k1 * (1 + 1j * eta)
-    close(tr[:, 0, 1, 1], kc / (kc - MASS * w2), 1e-12)
-    assert np.abs(tr[:, 0, 0, 1]).max() < 1e-12 and np.abs(tr[:, 0, 2, 1]).max() < 1e-12
-    # harmonic amplitudes, isolator deflection and force of the tones
+    tones = HarmonicExcitation(tuple(Tone(x, 0.5) for x in (3.0, 9.0, 17.0, 60.0)), ("y",))
+    r = analyze(system, tones, RandomExcitation(PSD, ("y",)))
+    cg = np.zeros((1, 3))
     ft = r.harmonic.frequencies_hz
     rt, et = t.stiffness_ratio_and_loss(ft)
     kct = 4 * KY * rt * (1 + 1j * et)
     w2t = (2 * np.pi * ft) ** 2
     tt = kct / (kct - MASS * w2t)
-    close(r.harmonic.acceleration_g[:, 0, 1], 0.5 * np.abs(tt), 1e-12)
     rel = 0.5 * STANDARD_GRAVITY / w2t * np.abs(tt - 1)
-    close(r.harmonic.isolator_deflection_m[:, :, 1], np.repeat(rel[:, None], 4, axis=1), 1e-11)
-    close(r.harmonic.isolator_force_n[:, :, 1], np.repeat((rel * np.abs(kct / 4))[:, None], 4, axis=1), 1e-11)
-    # random: the response PSD at the CG on its own grid
     g = r.random.frequencies_hz
     rg, eg = t.stiffness_ratio_and_loss(g)
     k1g = 4 * KY * rg
     w2g = (2 * np.pi * g) ** 2
     t2 = k1g**2 * (1 + eg**2) / ((k1g - MASS * w2g) ** 2 + (k1g * eg) ** 2)
-    close(r.random.acceleration_psd_g2_per_hz[:, 0, 1], t2 * PSD(g), 1e-12)
+    kc = k1 * (1 + 1j * eta)
+    for model in both_paths(r.model):
+        tr = model.transmissibility(cg, f)
+        close(np.abs(tr[:, 0, 1, 1]) ** 2, expected, 1e-12)
+        close(tr[:, 0, 1, 1], kc / (kc - MASS * w2), 1e-12)
+        assert np.abs(tr[:, 0, 0, 1]).max() < 1e-12 and np.abs(tr[:, 0, 2, 1]).max() < 1e-12
+        # harmonic amplitudes, isolator deflection and force of the tones
+        h = model.harmonic(cg, tones)
+        close(h.acceleration_g[:, 0, 1], 0.5 * np.abs(tt), 1e-12)
+        close(h.isolator_deflection_m[:, :, 1], np.repeat(rel[:, None], 4, axis=1), 1e-11)
+        close(h.isolator_deflection_local_m[:, :, 1], np.repeat(rel[:, None], 4, axis=1), 1e-11)
+        close(h.isolator_force_n[:, :, 1], np.repeat((rel * np.abs(kct / 4))[:, None], 4, axis=1), 1e-11)
+        # random: the response PSD at the CG on the analysis grid
+        rnd = model.random(cg, RandomExcitation(PSD, ("y",)), g)
+        close(rnd.acceleration_psd_g2_per_hz[:, 0, 1], t2 * PSD(g), 1e-12)
 
 
 def test_single_dof_self_consistent_frequency_equals_a_scalar_root_find():
@@ -261,6 +276,25 @@ def test_shift_equals_rescaling_the_table_frequencies():
         close_results(a.random, b.random, 1e-12)
         f = np.geomspace(1, 1000, 200)
         close(a.transmissibility(f)[1], b.transmissibility(f)[1], 1e-12)
+        # and through the general solve
+        solved = forced_solve(a.model)
+        close(solved.transmissibility(a.point_positions_m, f), b.transmissibility(f)[1], 1e-12)
+        close_results(solved.random(a.point_positions_m, RANDOM, b.random.frequencies_hz), b.random, 1e-12)
+
+
+def test_common_factor_shortcut_equals_the_general_solve():
+    neo = typical_neoprene([9000.0, 12000.0, 10000.0])
+    system = typed(chapter3_system(True), [neo] * 4).at_temperature(-10.0)
+    model = MountModel.build(system.arrays())
+    assert model.direct.common_factor
+    solved = forced_solve(model)
+    pts = np.array([[0.0, 0.0, 0.0], [0.1, 0.02, 0.05]])
+    f = np.geomspace(0.5, 3000, 300)
+    close(model.transmissibility(pts, f), solved.transmissibility(pts, f), 1e-12)
+    close_results(model.harmonic(pts, TONES), solved.harmonic(pts, TONES), 1e-12)
+    grid = random_grid(RANDOM, model.modal.frequencies_hz, model.loss_factor_min)
+    for rnd in (RANDOM, COHERENT):
+        close_results(model.random(pts, rnd, grid), solved.random(pts, rnd, grid), 1e-12)
 
 
 def test_cold_part_is_stiffer_and_wlf_pole_is_refused():

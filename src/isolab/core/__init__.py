@@ -14,6 +14,12 @@ from .model import STANDARD_GRAVITY, Isolator, MountArrays, MountSystem, PointOf
 from .psd import AccelerationPsd, loglog_integrate, loglog_segment_integral
 from .random_response import RandomResult, isolation_performance_pct, random_response
 from .static import StaticResult, static_deflection
+# real isolators (SPEC §8): types, their batched tables, the direct solve, self-consistent modes, ratings
+from .direct_response import DirectReceptance
+from .dynamic_modal import DynamicModalResult, modal_loss_factors, self_consistent_modal
+from .frequency_dependence import FrequencyDependence
+from .isolator_types import IsolatorType, Rating
+from .ratings import RatingQuantities, rating_quantities
 
 __all__ = [
     "CancelToken", "check_cancel", "report_progress", "LIMIT_NAMES", "LIMIT_SPECS", "LIMITS", "LimitCheck", "LimitSpec", "Limits",
@@ -26,4 +32,6 @@ __all__ = [
     "isolation_performance_pct", "isolator_global_stiffness", "log_grid", "loglog_integrate",
     "loglog_segment_integral", "modal_analysis", "point_transfer", "random_grid", "random_response",
     "resolving_grid", "response_points", "rotation_matrix", "static_deflection",
+    "DirectReceptance", "DynamicModalResult", "FrequencyDependence", "IsolatorType", "Rating", "RatingQuantities",
+    "modal_loss_factors", "rating_quantities", "self_consistent_modal",
 ]

@@ -84,7 +84,7 @@ class MountModel:
         matrices = assemble(arrays)
         modal = modal_analysis(matrices.mass, matrices.stiffness)
         if arrays.frequency_dependence is not None:
-            direct = DirectReceptance.from_arrays(arrays, matrices)
+            direct = DirectReceptance.from_arrays(arrays, matrices, modal)
             dynamic = self_consistent_modal(matrices.mass, direct.isolator_matrices, arrays.frequency_dependence,
                                             arrays.loss_factor, modal)
             return cls(arrays, matrices, dynamic, None, direct)
@@ -93,11 +93,16 @@ class MountModel:
 
     @property
     def loss_factor_min(self) -> float:
-        """The smallest loss factor of any isolator at any frequency [-] (sets the grid's resolution)."""
+        """The smallest isolator loss factor [-]: what sets the frequency grid's resolution.
+
+        With frequency-dependent isolators, the smallest loss factor any isolator has at
+        any natural frequency: a peak's half-power bandwidth is about ``η_r f_r`` with the
+        modal loss factor ``η_r``, which is never below the isolators' smallest at f_r.
+        """
         dep = self.arrays.frequency_dependence
         if dep is None:
             return float(np.min(self.arrays.loss_factor))
-        return dep.min_loss_factor(self.arrays.loss_factor)
+        return dep.min_loss_factor(self.arrays.loss_factor, self.modal.frequencies_hz)
 
     def static(self) -> StaticResult:
         return static_deflection(self.arrays, self.matrices)

@@ -110,7 +110,7 @@ def self_consistent_modal(mass, isolator_matrices, dependence: FrequencyDependen
     safe_lam = np.where(active, lam_s, 1.0)
 
     def g(u):  # ln λ_r(K'(f_r)) for every mode r at its own u_r, (..., 6)
-        rho = dependence.ratio_and_loss_shape(_frequency_hz(u)[..., None, :])[0]  # (..., n, 6)
+        rho = dependence.stiffness_ratio_at(_frequency_hz(u)[..., None, :])  # (..., n, 6)
         if common:
             return np.log(rho[..., 0, :]) + np.log(safe_lam)
         kp = np.einsum("...ir,...ijk->...rjk", rho, k_i)  # (..., 6 modes, 6, 6)

@@ -172,10 +172,16 @@ class FrequencyDependence:
         """(min, max) stiffness ratio of each isolator over all frequencies, each (..., n)."""
         return self.stiffness_ratio.min(axis=-1), self.stiffness_ratio.max(axis=-1)
 
-    def min_loss_factor(self, loss_factor) -> float:
-        """The smallest loss factor any isolator has at any frequency [-] (for the frequency grid)."""
+    def min_loss_factor(self, loss_factor, frequencies_hz=None) -> float:
+        """The smallest loss factor of any isolator [-] at the given frequencies [Hz] (..., m)
+        (e.g. the natural frequencies, batched like the arrays), or at any frequency."""
         eta = np.asarray(loss_factor, dtype=float)
-        return float(np.min(eta * self.loss_shape.min(axis=-1)))
+        if frequencies_hz is None:
+            return float(np.min(eta * self.loss_shape.min(axis=-1)))
+        f = np.asarray(frequencies_hz, dtype=float)
+        f = np.where(np.isfinite(f) & (f > 0), f, 10.0 ** self.log10_frequency_hz[..., :1].min())
+        _, shape = self.ratio_and_loss_shape(f[..., None, :])  # (..., n, m)
+        return float(np.min(eta[..., None] * shape))
 
     @property
     def common_ratio(self) -> bool:
@@ -192,6 +198,18 @@ class FrequencyDependence:
         # a constant ratio is common whatever the nodes are
         flat = np.all(r == r[..., :1, :1])
         return bool(flat or (same_nodes and same_ratio))
+
+    @property
+    def identical_isolators(self) -> bool:
+        """True when every isolator has the same table (nodes, ratio and loss shape)."""
+        x, r, s = np.broadcast_arrays(self.log10_frequency_hz, self.stiffness_ratio, self.loss_shape)
+        return bool(all(np.all(a == a[..., :1, :]) for a in (x, r, s)))
+
+    def stiffness_ratio_at(self, frequencies_hz) -> np.ndarray:
+        """Stiffness ratio of every isolator, (..., n, F), at frequencies (F,) or (..., n, F) [Hz]."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = np.log10(np.asarray(frequencies_hz, dtype=float))
+        return interpolate_log(self.log10_frequency_hz, self.stiffness_ratio, x)
 
     @property
     def constant_ratio(self) -> bool:
