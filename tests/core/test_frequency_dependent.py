@@ -406,3 +406,35 @@ def test_transmissibility_tends_to_identity_at_low_frequency_and_rigid_layout_is
     one = MountSystem(body, [Isolator.of_type("I1", [0, 0, 0], table_type(TABLE, (1e3, 1e3, 1e3)))])
     with pytest.raises(ModelError, match="rigid-body mode"):
         analyze(one)
+
+
+def test_designs_with_different_types_batched_equal_one_by_one():
+    # a population choosing different catalog parts: the tables themselves carry the batch axis
+    base = chapter3_system(True)
+    neo = [typical_neoprene(iso.stiffness_n_per_m) for iso in base.isolators]
+    other = [table_type(OTHER, iso.stiffness_n_per_m, "B") for iso in base.isolators]
+    designs = [typed(base, neo), typed(base, [neo[0], other[1], neo[2], other[3]]), typed(base, other)]
+    singles = [d.at_temperature(40.0).arrays() for d in designs]
+    stacked = dataclasses.replace(
+        singles[0],
+        positions_m=np.stack([a.positions_m for a in singles]),
+        stiffness_n_per_m=np.stack([a.stiffness_n_per_m for a in singles]),
+        loss_factor=np.stack([a.loss_factor for a in singles]),
+        orientation_rad=np.stack([a.orientation_rad for a in singles]),
+        frequency_dependence=FrequencyDependence.stack([a.frequency_dependence for a in singles]),
+    )
+    batch = MountModel.build(stacked)
+    pts = np.array([[0.0, 0.0, 0.0], [0.05, -0.02, 0.03]])
+    grid = random_grid(RANDOM, batch.modal.frequencies_hz, batch.loss_factor_min)
+    f = np.geomspace(1, 500, 100)
+    rb, hb, tb = batch.random(pts, RANDOM, grid), batch.harmonic(pts, TONES), batch.transmissibility(pts, f)
+    for s, arrays in enumerate(singles):
+        one = MountModel.build(arrays)
+        for key in ("frequencies_hz", "shapes", "loss_factor"):
+            close(getattr(batch.modal, key)[s], getattr(one.modal, key), 1e-12)
+        close(tb[s], one.transmissibility(pts, f), 1e-12)
+        r1, h1 = one.random(pts, RANDOM, grid), one.harmonic(pts, TONES)
+        for key in ("acceleration_grms", "isolator_deflection_rms_m", "isolator_force_rms_n"):
+            close(getattr(rb, key)[s], getattr(r1, key), 1e-12)
+        for key in ("acceleration_g", "isolator_deflection_local_m"):
+            close(getattr(hb, key)[s], getattr(h1, key), 1e-12)

@@ -306,30 +306,17 @@ class DirectReceptance:
         """
         f = np.asarray(frequencies_hz, dtype=float)
         s = excitation.psd(f)
-        e = _excitation_columns(excitation.mask, excitation.correlation == "coherent")
         w2 = (2 * np.pi * f) ** 2
         to_disp = (STANDARD_GRAVITY / w2) ** 2
         w_acc = quadrature_weights(f, s)
         w_disp = quadrature_weights(f, s, extra_power=-4.0) * (STANDARD_GRAVITY / (2 * np.pi) ** 2) ** 2
-        rows = self._rows(points_m, e, isolators)
-        p3, n3 = 3 * rows.points, 3 * rows.isolators
-        batch = rows.transfer.shape[:-2]
-        power = np.empty(batch + (p3, f.size))
-        ms = np.zeros(batch + (3 * n3,))
-        for sl in self._chunks(f.size, batch):
-            y = self._outputs(rows, f[sl], e)  # (..., R, Fc, J)
-            pw = _power(y).sum(axis=-1)  # (..., R, Fc)
-            power[..., sl] = pw[..., :p3, :]
-            if n3:
-                ms += pw[..., p3:, :] @ w_disp[sl]
-        power = np.swapaxes(power, -1, -2).reshape(batch + (f.size, rows.points, 3))  # (..., F, P, 3)
+        power, ms = self.random_power(points_m, excitation, f, isolators, w_disp)
         acc_psd = power * s[:, None, None]
         disp_psd = acc_psd * to_disp[:, None, None]
         acc_rms = np.sqrt(np.einsum("...fpi,f->...pi", power, w_acc))
         disp_rms = np.sqrt(np.einsum("...fpi,f->...pi", power, w_disp))
         if isolators:
-            rms = np.sqrt(np.maximum(ms, 0.0))
-            defl, local, force = (rms[..., k * n3:(k + 1) * n3].reshape(batch + (rows.isolators, 3)) for k in range(3))
+            defl, local, force = np.sqrt(np.maximum(ms, 0.0))
         else:
             defl = local = force = np.zeros(acc_rms.shape[:-2] + (0, 3))
         return RandomResult(
@@ -345,6 +332,46 @@ class DirectReceptance:
             isolator_deflection_local_rms_m=local,
             isolator_force_rms_n=force,
         )
+
+
+    def random_power(self, points_m, excitation: RandomExcitation, frequencies_hz, isolators=False, weights=None):
+        """Response power per unit input level and, optionally, isolator mean squares.
+
+        Parameters
+        ----------
+        points_m : (P, 3) or (..., P, 3) [m]
+        excitation : RandomExcitation — its axes and correlation (the level is not used)
+        frequencies_hz : (F,) [Hz]
+        isolators : bool — also the weighted mean squares of the isolator outputs
+        weights : (F,) — quadrature weights of those mean squares per unit ``|T − I|²``
+            (``random`` passes the displacement weights, so that they are [m²])
+
+        Returns
+        -------
+        power : (..., F, P, 3) — ``diag(T S_in T^H) / S`` at the points [-]
+        mean_squares : (3, ..., n, 3) or None — Σ_f w_f |·|² of the relative deflection
+            (global axes), the same along the own axes, and the force [m², m², N²]
+        """
+        f = np.asarray(frequencies_hz, dtype=float)
+        e = _excitation_columns(excitation.mask, excitation.correlation == "coherent")
+        rows = self._rows(points_m, e, isolators)
+        p3, n3 = 3 * rows.points, 3 * rows.isolators
+        batch = rows.transfer.shape[:-2]
+        power = np.empty(batch + (p3, f.size))
+        ms = np.zeros(batch + (3 * n3,))
+        if n3 and weights is None:
+            raise ModelError("random_power: expected quadrature weights for the isolator mean squares")
+        for sl in self._chunks(f.size, batch):
+            y = self._outputs(rows, f[sl], e)  # (..., R, Fc, J)
+            pw = _power(y).sum(axis=-1)  # (..., R, Fc)
+            power[..., sl] = pw[..., :p3, :]
+            if n3:
+                ms += pw[..., p3:, :] @ weights[sl]
+        power = np.swapaxes(power, -1, -2).reshape(batch + (f.size, rows.points, 3))  # (..., F, P, 3)
+        if not n3:
+            return power, None
+        ms = np.stack([ms[..., k * n3:(k + 1) * n3].reshape(batch + (rows.isolators, 3)) for k in range(3)])
+        return power, ms
 
 
 def _solve_each(dyn, b):

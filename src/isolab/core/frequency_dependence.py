@@ -142,6 +142,30 @@ class FrequencyDependence:
 
         return cls(*(np.array([pad(r[k]) for r in rows]) for k in range(3)))
 
+    @classmethod
+    def stack(cls, dependences) -> "FrequencyDependence":
+        """Stack the (unbatched) tables of several designs along a new leading batch axis.
+
+        For a population whose designs use different types (a catalog part choice):
+        shorter tables are padded by repeating their last node, which changes nothing.
+        """
+        deps = list(dependences)
+        if not deps:
+            raise ModelError("frequency_dependence: expected at least one design to stack")
+        width = max(d.log10_frequency_hz.shape[-1] for d in deps)
+        n = deps[0].n_isolators
+
+        def pad(a):
+            a = np.broadcast_to(a, a.shape[:-2] + (n, a.shape[-1]))
+            if a.ndim != 2:
+                raise ModelError("frequency_dependence: expected unbatched (n, N) tables to stack")
+            return np.concatenate([a, np.repeat(a[:, -1:], width - a.shape[-1], axis=-1)], axis=-1)
+
+        if any(d.n_isolators != n for d in deps):
+            raise ModelError("frequency_dependence: the designs to stack have different numbers of isolators")
+        return cls(*(np.stack([pad(getattr(d, key)) for d in deps])
+                     for key in ("log10_frequency_hz", "stiffness_ratio", "loss_shape")))
+
     # ------------------------------------------------------------------ evaluation
 
     @property

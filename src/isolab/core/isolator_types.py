@@ -239,6 +239,10 @@ class IsolatorType:
     static_factor: tuple | None = None
     rating: Rating | None = None
     where: str = field(default="isolator_type", compare=False, repr=False)
+    # the tables as arrays, for the vectorised methods (derived: not compared, not shown)
+    _table: np.ndarray | None = field(default=None, init=False, compare=False, repr=False)
+    _shift_table: np.ndarray | None = field(default=None, init=False, compare=False, repr=False)
+    _static_factor: np.ndarray | None = field(default=None, init=False, compare=False, repr=False)
 
     def __post_init__(self):
         w = self.where
@@ -262,7 +266,6 @@ class IsolatorType:
         self._validate_shift(d)
         self._validate_static_factor(d)
         self._validate_rating()
-        # arrays for the vectorised methods (not part of equality or repr)
         tab = None if self.dynamic_table is None else np.array(self.dynamic_table)
         object.__setattr__(self, "_table", tab)
         for key in ("shift_table", "static_factor"):
@@ -458,7 +461,7 @@ class IsolatorType:
             dt = t - self.reference_temperature_c
             return -c1 * dt / (c2 + dt)
         if self._shift_table is not None:
-            return np.interp(t, self._shift_table[:, 0], self._shift_table[:, 1])
+            return np.asarray(np.interp(t, self._shift_table[:, 0], self._shift_table[:, 1]))
         return np.zeros(np.shape(t))
 
     def static_stiffness_factor(self, temperature_c=None) -> np.ndarray:
@@ -466,7 +469,7 @@ class IsolatorType:
         t = self._temperature_or_reference(temperature_c)
         if self._static_factor is None:
             return np.ones(np.shape(t))
-        return np.interp(t, self._static_factor[:, 0], self._static_factor[:, 1])
+        return np.asarray(np.interp(t, self._static_factor[:, 0], self._static_factor[:, 1]))
 
     def static_stiffness_n_per_m(self, temperature_c=None) -> np.ndarray:
         """Static [kp, kq, kr] at temperature(s) [°C]; shape ``T.shape + (3,)`` [N/m]."""
