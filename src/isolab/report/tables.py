@@ -16,6 +16,7 @@ from ..core.limits import LIMITS, LimitCheck
 from ..core.modal import DOF_NAMES
 from ..core.psd import loglog_segment_integral
 from ..core.units import MM_PER_M
+from ._text import ZERO_BELOW, format_number
 
 __all__ = [
     "Column", "Table", "limit_checks", "design_tables", "modal_tables", "static_tables",
@@ -30,8 +31,10 @@ PQR = ("p", "q", "r")
 class Column:
     """A table column: name, ASCII unit ('' for none), display format ('s' = text).
 
-    ``zero``: in the PDF, |values| below it print as 0 (numerical noise); by default
-    a threshold that suits the unit.
+    ``fmt`` is a format spec, ``"s"`` (text), ``"d"`` (whole numbers) or ``"margin"``
+    (a signed percentage: one decimal below 1000 %, three significant digits above).
+    ``zero``: |values| below it print as 0 (numerical noise); by default a threshold
+    that suits the unit.
     """
 
     name: str
@@ -42,6 +45,22 @@ class Column:
     @property
     def header(self) -> str:
         return f"{self.name} [{self.unit}]" if self.unit else self.name
+
+    def text(self, value) -> str:
+        """A cell as printed (PDF, GUI, terminal): the column's format, numerical noise as 0."""
+        if self.fmt == "s" or not isinstance(value, (int, float)) or isinstance(value, bool):
+            return "" if value is None else str(value)
+        if self.fmt == "d" and isinstance(value, int):
+            return str(value)
+        zero = self.zero if self.zero is not None else ZERO_BELOW.get(self.unit, 0.0)
+        fmt = self.fmt
+        if fmt == "margin":
+            fmt = "+.1f" if abs(float(value)) < 1000 else "+.3g"
+        return format_number(value, fmt, zero)
+
+    @property
+    def numeric(self) -> bool:
+        return self.fmt != "s"
 
 
 @dataclass(frozen=True)
@@ -68,6 +87,10 @@ class Table:
     @property
     def headers(self) -> list:
         return [c.header for c in self.columns]
+
+    def text_rows(self) -> list[list[str]]:
+        """Every row as printed (see :meth:`Column.text`)."""
+        return [[c.text(v) for c, v in zip(self.columns, row)] for row in self.rows]
 
     def column(self, name) -> list:
         """The values of the column with this header (or name)."""
@@ -134,7 +157,7 @@ def limits_table(project, checks) -> Table:
     return Table(
         "limits", "Limits: pass/fail summary",
         _cols("limit", ("sense", "", "s"), ("limit value", "", ".4g"), ("worst value", "", ".4g"),
-              ("unit", "", "s"), "where", ("margin", "%", "+.1f"), "status"),
+              ("unit", "", "s"), "where", ("margin", "%", "margin"), "status"),
         rows, note, frozenset(highlight),
     )
 
