@@ -61,10 +61,6 @@ def isolator_matrices(matrices: SystemMatrices) -> np.ndarray:
     return 0.5 * (k + np.swapaxes(k, -1, -2))
 
 
-def _power(y):
-    return y.real**2 + y.imag**2
-
-
 def _excitation_columns(mask, coherent):
     """(3, J): base translation per unit input of each solved column (J excited axes, or 1 if coherent)."""
     mask = np.asarray(mask, dtype=float)
@@ -181,7 +177,10 @@ class DirectReceptance:
         if self.common_factor:
             return self._solve_common(f, w2, e)
         kc = self.complex_stiffness(f)  # (..., F, 6, 6)
-        b = (kc[..., :, :3].reshape(-1, 3) @ e).reshape(kc.shape[:-1] + (e.shape[1],))  # B* E, one product
+        if e.shape == (3, 3) and np.array_equal(e, np.eye(3)):
+            b = kc[..., :, :3].copy()  # B* itself (every axis excited, uncorrelated)
+        else:
+            b = (kc[..., :, :3].reshape(-1, 3) @ e).reshape(kc.shape[:-1] + (e.shape[1],))  # B* E, one product
         # K* − ω² M in place, entry by entry: M has at most 12 non-zero entries
         for r, c in zip(*np.nonzero(self.mass)):
             kc[..., r, c] -= w2 * self.mass[r, c]
@@ -362,8 +361,9 @@ class DirectReceptance:
         if n3 and weights is None:
             raise ModelError("random_power: expected quadrature weights for the isolator mean squares")
         for sl in self._chunks(f.size, batch):
-            y = self._outputs(rows, f[sl], e)  # (..., R, Fc, J)
-            pw = _power(y).sum(axis=-1)  # (..., R, Fc)
+            y = self._outputs(rows, f[sl], e)  # (..., R, Fc, J), contiguous
+            yv = y.view(float)  # (..., R, Fc, 2J): real and imaginary parts
+            pw = np.einsum("...k,...k->...", yv, yv)  # Σ_J |y|², (..., R, Fc)
             power[..., sl] = pw[..., :p3, :]
             if n3:
                 ms += pw[..., p3:, :] @ weights[sl]
