@@ -19,7 +19,7 @@ values, no vendor's data).
    deviated). For reference also ``run_montecarlo`` with constant isolators (its own
    partial-fraction fast path for |T|²).
 
-Each figure is the best of several runs (the machine is shared).
+Each figure is the best of several interleaved rounds (the machine is shared).
 
     .venv/bin/python bench/bench_frequency_dependent.py [--samples N] [--repeat R]
 """
@@ -41,30 +41,36 @@ from isolab.io import EXAMPLES_DIR, load_project
 TEMPERATURES_C = (-40.0, 23.0, 71.0)
 
 
-def best(fn, repeat):
-    fn()
-    times = []
+def interleaved(runners, repeat):
+    """Best time of each runner over ``repeat`` rounds that run every runner once.
+
+    Interleaving makes a change of the machine's load hit every runner alike (the
+    machine is shared); the best time is the least disturbed one.
+    """
+    for run in runners.values():
+        run()
+    times = {key: [] for key in runners}
     for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
+        for key, run in runners.items():
+            t = time.perf_counter()
+            run()
+            times[key].append(time.perf_counter() - t)
+    return {key: min(v) for key, v in times.items()}
 
 
-def batch_cost(system, settings, harmonic, random, isolators, repeat):
-    """Seconds per sample of one batch through MountModel, and the grid size."""
+def batch_runner(system, settings, harmonic, random, isolators, grids):
+    """One batch of deviated designs through MountModel; records the grid size in ``grids``."""
     arrays, points = sample_designs(system, settings)
-    grid_size = []
 
     def run():
         model = MountModel.build(arrays)
         model.static()
         model.harmonic(points, harmonic, isolators=isolators)
         grid = random_grid(random, model.modal.frequencies_hz[model.modal.stable], model.loss_factor_min)
-        grid_size.append(grid.size)
+        grids.append(grid.size)
         model.random(points, random, grid, isolators=isolators)
 
-    return best(run, repeat) / settings.samples, grid_size[-1]
+    return run
 
 
 def main(argv=None):
@@ -84,51 +90,51 @@ def main(argv=None):
     print(f"OH-6A unit, {len(constant.isolators)} isolators, {len(harmonic.tones)} tones + C-130B PSD; "
           f"isolator type {neoprene.name!r}")
     print("\n1. one analysis (modal, static, harmonic, random with isolator deflections)")
-    t_const = best(lambda: analyze(constant, harmonic, random), args.repeat)
-    r = analyze(constant, harmonic, random)
-    print(f"  constant isolators    : {t_const * 1e3:7.2f} ms  grid {r.random.frequencies_hz.size:4d}  "
-          f"f = {np.array2string(r.modal.frequencies_hz, precision=2)} Hz")
-    total = 0.0
-    for temp in TEMPERATURES_C:
-        system = typed.at_temperature(temp)
-        t = best(lambda s=system: analyze(s, harmonic, random), args.repeat)
-        total += t
+    systems = {"constant": constant, **{temp: typed.at_temperature(temp) for temp in TEMPERATURES_C}}
+    times = interleaved({key: (lambda sy=sy: analyze(sy, harmonic, random)) for key, sy in systems.items()},
+                        args.repeat)
+    for key, system in systems.items():
         r = analyze(system, harmonic, random)
-        lens = r.random.acceleration_grms[1]
-        print(f"  neoprene at {temp:5.0f} °C : {t * 1e3:7.2f} ms  grid {r.random.frequencies_hz.size:4d}  "
-              f"f = {np.array2string(r.modal.frequencies_hz, precision=2)} Hz "
-              f"(static stiffness {np.array2string(r.modal.static_stiffness_frequencies_hz, precision=2)}, "
-              f"{r.modal.iterations} iterations), Lens {np.array2string(lens, precision=3)} g-rms")
-    print(f"  three temperatures    : {total * 1e3:7.2f} ms")
+        label = "constant isolators" if key == "constant" else f"neoprene at {key:5.0f} °C"
+        extra = ""
+        if key != "constant":
+            extra = (f" (static stiffness {np.array2string(r.modal.static_stiffness_frequencies_hz, precision=2)}, "
+                     f"{r.modal.iterations} iterations), Lens {np.array2string(r.random.acceleration_grms[1], precision=3)}"
+                     " g-rms")
+        print(f"  {label:22s}: {times[key] * 1e3:7.2f} ms  grid {r.random.frequencies_hz.size:4d}  "
+              f"f = {np.array2string(r.modal.frequencies_hz, precision=2)} Hz{extra}")
+    print(f"  three temperatures    : {sum(times[t] for t in TEMPERATURES_C) * 1e3:7.2f} ms")
 
     s = args.samples
     deviations = dict(samples=s, seed=1, stiffness_pct=10, position_m=0.002, orientation_rad=np.radians(2.0))
     with_loss = MonteCarloSettings(loss_factor_pct=10, **deviations)
     no_loss = MonteCarloSettings(loss_factor_pct=0, **deviations)
+    warm = typed.at_temperature(23.0)
+    cases = {
+        "constant isolators": (constant, with_loss, False),
+        "frequency-dependent, general solve": (warm, with_loss, False),
+        "frequency-dependent, common factor": (warm, no_loss, False),
+        "constant isolators + isolator defl.": (constant, with_loss, True),
+        "freq.-dep., general + isolator defl.": (warm, with_loss, True),
+    }
+    grids = {key: [] for key in cases}
+    runners = {key: batch_runner(case[0], case[1], harmonic, random, case[2], grids[key])
+               for key, case in cases.items()}
+    runners["run_montecarlo constant"] = lambda: run_montecarlo(constant, with_loss, harmonic, random, batch_size=s)
+    runners["run_montecarlo constant + isolator defl."] = lambda: run_montecarlo(
+        constant, with_loss, harmonic, random, batch_size=s, isolators=True)
+    times = {key: t / s for key, t in interleaved(runners, args.repeat).items()}
     print(f"\n2. batch of {s} deviated designs through MountModel (static + harmonic + random), per sample")
-    rows = []
-    for label, system, settings, iso in [
-        ("constant isolators", constant, with_loss, False),
-        ("frequency-dependent, general solve", typed.at_temperature(23.0), with_loss, False),
-        ("frequency-dependent, common factor", typed.at_temperature(23.0), no_loss, False),
-        ("constant isolators + isolator defl.", constant, with_loss, True),
-        ("freq.-dep., general + isolator defl.", typed.at_temperature(23.0), with_loss, True),
-    ]:
-        cost, grid = batch_cost(system, settings, harmonic, random, iso, args.repeat)
-        rows.append((label, cost, grid))
-    base = {False: rows[0][1], True: rows[3][1]}
-    for label, cost, grid in rows:
-        ref = base["defl" in label]
-        print(f"  {label:38s}: {cost * 1e6:8.0f} us/sample {1 / cost:8.0f} samples/s  grid {grid:4d}  "
-              f"x{cost / ref:5.2f} of constant")
-
-    runs = max(args.repeat // 2, 2)
-    mc = best(lambda: run_montecarlo(constant, with_loss, harmonic, random, batch_size=s), runs) / s
-    mci = best(lambda: run_montecarlo(constant, with_loss, harmonic, random, batch_size=s, isolators=True), runs) / s
-    print(f"  run_montecarlo, constant (fast path): {mc * 1e6:8.0f} us/sample {1 / mc:8.0f} samples/s; "
+    for key in cases:
+        ref = times["constant isolators + isolator defl." if cases[key][2] else "constant isolators"]
+        print(f"  {key:38s}: {times[key] * 1e6:8.0f} us/sample {1 / times[key]:8.0f} samples/s  "
+              f"grid {grids[key][-1]:4d}  x{times[key] / ref:5.2f} of constant")
+    mc, mci = times["run_montecarlo constant"], times["run_montecarlo constant + isolator defl."]
+    print(f"  run_montecarlo, constant (its fast path): {mc * 1e6:8.0f} us/sample {1 / mc:8.0f} samples/s; "
           f"with isolator deflections {mci * 1e6:.0f} us/sample")
-    print(f"  general solve / run_montecarlo constant: x{rows[1][1] / mc:.1f}; "
-          f"with isolator deflections x{rows[4][1] / mci:.1f}")
+    print(f"  frequency-dependent general solve / run_montecarlo constant: "
+          f"x{times['frequency-dependent, general solve'] / mc:.1f}; with isolator deflections "
+          f"x{times['freq.-dep., general + isolator defl.'] / mci:.1f}")
     print(f"\n(BLAS threads: {os.environ.get('OMP_NUM_THREADS', 'default')}, "
           f"load average {os.getloadavg()[0]:.1f})")
 

@@ -232,8 +232,9 @@ class DirectReceptance:
         """Complex outputs (..., R, F, J) at frequencies f (one chunk): the row transfers times H E."""
         h = self.solve(f, e)  # (..., F, 6, J)
         j = e.shape[1]
-        ht = np.swapaxes(h, -2, -3).reshape(h.shape[:-3] + (6, -1))  # (..., 6, F·J)
-        y = np.matmul(rows.transfer, ht)  # (..., R, F·J)
+        ht = np.ascontiguousarray(np.swapaxes(h, -2, -3)).reshape(h.shape[:-3] + (6, -1))  # (..., 6, F·J)
+        # real rows times complex columns as one real product on the interleaved parts
+        y = np.matmul(rows.transfer, ht.view(float)).view(complex)  # (..., R, F·J)
         y = y.reshape(y.shape[:-1] + (f.size, j))
         p3, n3 = 3 * rows.points, 3 * rows.isolators
         if n3:
