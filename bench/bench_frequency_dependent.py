@@ -35,10 +35,13 @@ import numpy as np
 
 from isolab.core import MountModel, analyze, random_grid
 from isolab.core.montecarlo import MonteCarloSettings, run_montecarlo, sample_designs
+from isolab.core.psd import quadrature_weights
+from isolab.core.units import STANDARD_GRAVITY
 from isolab.core.typical_isolators import typical_neoprene
 from isolab.io import EXAMPLES_DIR, load_project
 
 TEMPERATURES_C = (-40.0, 23.0, 71.0)
+MC_DEFL = "freq.-dep., general + MC's deflections"
 
 
 def interleaved(runners, repeat):
@@ -59,15 +62,25 @@ def interleaved(runners, repeat):
 
 
 def batch_runner(system, settings, harmonic, random, isolators, grids):
-    """One batch of deviated designs through MountModel; records the grid size in ``grids``."""
+    """One batch of deviated designs through MountModel; records the grid size in ``grids``.
+
+    ``isolators``: False, True (every isolator quantity), or "deflection" (only the
+    dynamic deflections along global axes, what Monte Carlo collects, through the
+    direct path's Monte Carlo entry points).
+    """
     arrays, points = sample_designs(system, settings)
 
     def run():
         model = MountModel.build(arrays)
         model.static()
-        model.harmonic(points, harmonic, isolators=isolators)
         grid = random_grid(random, model.modal.frequencies_hz[model.modal.stable], model.loss_factor_min)
         grids.append(grid.size)
+        if isolators == "deflection":
+            model.direct.harmonic(points, harmonic, deflection_only=True)
+            w = quadrature_weights(grid, random.psd(grid), extra_power=-4.0) * (STANDARD_GRAVITY / (2 * np.pi) ** 2) ** 2
+            model.direct.random_power(points, random, grid, isolators=True, weights=w, deflection_only=True)
+            return
+        model.harmonic(points, harmonic, isolators=isolators)
         model.random(points, random, grid, isolators=isolators)
 
     return run
@@ -116,6 +129,7 @@ def main(argv=None):
         "frequency-dependent, common factor": (warm, no_loss, False),
         "constant isolators + isolator defl.": (constant, with_loss, True),
         "freq.-dep., general + isolator defl.": (warm, with_loss, True),
+        MC_DEFL: (warm, with_loss, "deflection"),
     }
     grids = {key: [] for key in cases}
     runners = {key: batch_runner(case[0], case[1], harmonic, random, case[2], grids[key])
@@ -126,15 +140,15 @@ def main(argv=None):
     times = {key: t / s for key, t in interleaved(runners, args.repeat).items()}
     print(f"\n2. batch of {s} deviated designs through MountModel (static + harmonic + random), per sample")
     for key in cases:
-        ref = times["constant isolators + isolator defl." if cases[key][2] else "constant isolators"]
+        ref = times["constant isolators + isolator defl." if cases[key][2] is True else "constant isolators"]
         print(f"  {key:38s}: {times[key] * 1e6:8.0f} us/sample {1 / times[key]:8.0f} samples/s  "
               f"grid {grids[key][-1]:4d}  x{times[key] / ref:5.2f} of constant")
     mc, mci = times["run_montecarlo constant"], times["run_montecarlo constant + isolator defl."]
     print(f"  run_montecarlo, constant (its fast path): {mc * 1e6:8.0f} us/sample {1 / mc:8.0f} samples/s; "
           f"with isolator deflections {mci * 1e6:.0f} us/sample")
     print(f"  frequency-dependent general solve / run_montecarlo constant: "
-          f"x{times['frequency-dependent, general solve'] / mc:.1f}; with isolator deflections "
-          f"x{times['freq.-dep., general + isolator defl.'] / mci:.1f}")
+          f"x{times['frequency-dependent, general solve'] / mc:.1f}; with Monte Carlo's isolator deflections "
+          f"x{times[MC_DEFL] / mci:.1f}")
     print(f"\n(BLAS threads: {os.environ.get('OMP_NUM_THREADS', 'default')}, "
           f"load average {os.getloadavg()[0]:.1f})")
 

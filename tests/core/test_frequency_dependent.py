@@ -438,3 +438,25 @@ def test_designs_with_different_types_batched_equal_one_by_one():
             close(getattr(rb, key)[s], getattr(r1, key), 1e-12)
         for key in ("acceleration_g", "isolator_deflection_local_m"):
             close(getattr(hb, key)[s], getattr(h1, key), 1e-12)
+
+
+def test_monte_carlo_entry_points_equal_the_full_results():
+    # what a frequency-dependent Monte Carlo batch calls: power per unit input and the
+    # isolators' deflections alone
+    system = two_type_system()
+    settings = MonteCarloSettings(samples=3, seed=2, loss_factor_pct=20)
+    arrays, points = sample_designs(system, settings)
+    model = MountModel.build(arrays)
+    grid = random_grid(RANDOM, model.modal.frequencies_hz, model.loss_factor_min)
+    full = model.random(points, RANDOM, grid)
+    from isolab.core.psd import quadrature_weights
+    w_disp = quadrature_weights(grid, PSD(grid), extra_power=-4.0) * (STANDARD_GRAVITY / (2 * np.pi) ** 2) ** 2
+    power, ms = model.direct.random_power(points, RANDOM, grid, isolators=True, weights=w_disp, deflection_only=True)
+    close(power * PSD(grid)[:, None, None], full.acceleration_psd_g2_per_hz, 1e-13)
+    assert ms.shape == (1, 3, 4, 3)
+    close(np.sqrt(ms[0]), full.isolator_deflection_rms_m, 1e-13)
+    h_full = model.harmonic(points, TONES)
+    h_defl = model.direct.harmonic(points, TONES, deflection_only=True)
+    close(h_defl.isolator_deflection_m, h_full.isolator_deflection_m, 1e-13)
+    close(h_defl.acceleration_g, h_full.acceleration_g, 1e-13)
+    assert h_defl.isolator_force_n.shape[-2] == 0

@@ -75,6 +75,7 @@ class _Rows:
     offset: np.ndarray  # (..., R, 3): subtracted base part (isolator rows), times E
     points: int
     isolators: int
+    parts: int  # isolator row groups: 1 (deflection) or 3 (deflection, own axes, force)
 
 
 @dataclass(frozen=True)
@@ -204,8 +205,9 @@ class DirectReceptance:
 
     # ------------------------------------------------------------------ outputs
 
-    def _rows(self, points_m, e, isolators) -> _Rows:
-        """Rows of the outputs: ``T(P)``; with isolators ``T(a_i)``, ``R_i T(a_i)``, ``K_{g,i} T(a_i)``.
+    def _rows(self, points_m, e, isolators, deflection_only=False) -> _Rows:
+        """Rows of the outputs: ``T(P)``; with isolators ``T(a_i)``, ``R_i T(a_i)``, ``K_{g,i} T(a_i)``
+        (only ``T(a_i)`` with ``deflection_only``).
 
         The isolator rows give ``δ = (T(a_i) H − I) u_b`` and its own-axis and force
         versions, so their base part ``[I, R_i, K_{g,i}] E`` is the offset.
@@ -219,14 +221,17 @@ class DirectReceptance:
             rot = rotation_matrix(self.orientation_rad)
             kg = self.isolator_stiffness
             n = ti.shape[-3]
-            blocks += [ti, rot @ ti, kg @ ti]
-            offsets += [np.broadcast_to(np.eye(3), ti.shape[:-1] + (3,)), rot, kg]
+            eye = np.broadcast_to(np.eye(3), ti.shape[:-1] + (3,))
+            if deflection_only:
+                blocks, offsets = blocks + [ti], offsets + [eye]
+            else:
+                blocks, offsets = blocks + [ti, rot @ ti, kg @ ti], offsets + [eye, rot, kg]
         batch = np.broadcast_shapes(*(b.shape[:-3] for b in blocks))
         g = np.concatenate([np.broadcast_to(b, batch + b.shape[-3:]).reshape(batch + (-1, 6)) for b in blocks],
                            axis=-2)
         o = np.concatenate([np.broadcast_to(b, batch + b.shape[-3:]).reshape(batch + (-1, 3)) for b in offsets],
                            axis=-2) @ e
-        return _Rows(g, o, p, n)
+        return _Rows(g, o, p, n, 1 if deflection_only else 3)
 
     def _outputs(self, rows: _Rows, f, e):
         """Complex outputs (..., R, F, J) at frequencies f (one chunk): the row transfers times H E."""
@@ -239,9 +244,10 @@ class DirectReceptance:
         p3, n3 = 3 * rows.points, 3 * rows.isolators
         if n3:
             y[..., p3:, :, :] -= rows.offset[..., p3:, None, :]
-            # the force rows carry each isolator's complex factor at each frequency
-            c = np.repeat(self.complex_factors(f), 3, axis=-2)  # (..., 3n, F)
-            y[..., p3 + 2 * n3:, :, :] *= c[..., None]
+            if rows.parts == 3:
+                # the force rows carry each isolator's complex factor at each frequency
+                c = np.repeat(self.complex_factors(f), 3, axis=-2)  # (..., 3n, F)
+                y[..., p3 + 2 * n3:, :, :] *= c[..., None]
         return y
 
     def transmissibility(self, points_m, frequencies_hz) -> np.ndarray:
@@ -259,7 +265,8 @@ class DirectReceptance:
         """T_P − I: point motion relative to the base, (..., F, P, 3, 3)."""
         return self.transmissibility(points_m, frequencies_hz) - np.eye(3)
 
-    def harmonic(self, points_m, excitation: HarmonicExcitation, isolators=True) -> HarmonicResult:
+    def harmonic(self, points_m, excitation: HarmonicExcitation, isolators=True,
+                 deflection_only=False) -> HarmonicResult:
         """Tone-by-tone amplitudes, as :func:`~isolab.core.harmonic.harmonic_response`.
 
         Parameters
@@ -267,23 +274,27 @@ class DirectReceptance:
         points_m : (P, 3) or (..., P, 3) — points relative to the CG [m]
         excitation : HarmonicExcitation — all excited axes in phase
         isolators : bool — also the isolator deflections and forces
+        deflection_only : bool — of the isolator quantities only the deflection along
+            the global axes (what Monte Carlo collects; the other two are then empty)
         """
         f = excitation.frequencies_hz
         amp = excitation.amplitudes_g
         w2 = (2 * np.pi * f) ** 2
         e = excitation.mask[:, None]  # the excited axes together, in phase
-        rows = self._rows(points_m, e, isolators)
+        rows = self._rows(points_m, e, isolators, deflection_only)
         y = self._outputs(rows, f, e)[..., 0] * amp  # (..., R, T) [g]
         y = np.swapaxes(y, -1, -2)  # (..., T, R)
         p3, n3 = 3 * rows.points, 3 * rows.isolators
         acc = np.abs(y[..., :p3]).reshape(y.shape[:-1] + (rows.points, 3))
         disp = acc * (STANDARD_GRAVITY / w2)[:, None, None]
+        defl = local = force = np.zeros(acc.shape[:-2] + (0, 3))
         if isolators:
             rel = np.abs(y[..., p3:]) * (STANDARD_GRAVITY / w2)[:, None]  # deflections [m], force [N]
-            defl, local, force = (rel[..., k * n3:(k + 1) * n3].reshape(rel.shape[:-1] + (rows.isolators, 3))
-                                  for k in range(3))
-        else:
-            defl = local = force = np.zeros(acc.shape[:-2] + (0, 3))
+            parts = [rel[..., k * n3:(k + 1) * n3].reshape(rel.shape[:-1] + (rows.isolators, 3))
+                     for k in range(rows.parts)]
+            defl = parts[0]
+            if rows.parts == 3:
+                local, force = parts[1], parts[2]
         return HarmonicResult(
             frequencies_hz=f,
             input_acceleration_g=amp,
@@ -334,7 +345,8 @@ class DirectReceptance:
         )
 
 
-    def random_power(self, points_m, excitation: RandomExcitation, frequencies_hz, isolators=False, weights=None):
+    def random_power(self, points_m, excitation: RandomExcitation, frequencies_hz, isolators=False, weights=None,
+                     deflection_only=False):
         """Response power per unit input level and, optionally, isolator mean squares.
 
         Parameters
@@ -345,20 +357,22 @@ class DirectReceptance:
         isolators : bool — also the weighted mean squares of the isolator outputs
         weights : (F,) — quadrature weights of those mean squares per unit ``|T − I|²``
             (``random`` passes the displacement weights, so that they are [m²])
+        deflection_only : bool — only the deflection along the global axes (Monte Carlo)
 
         Returns
         -------
         power : (..., F, P, 3) — ``diag(T S_in T^H) / S`` at the points [-]
         mean_squares : (3, ..., n, 3) or None — Σ_f w_f |·|² of the relative deflection
-            (global axes), the same along the own axes, and the force [m², m², N²]
+            (global axes), the same along the own axes, and the force [m², m², N²];
+            (1, ..., n, 3) with ``deflection_only``
         """
         f = np.asarray(frequencies_hz, dtype=float)
         e = _excitation_columns(excitation.mask, excitation.correlation == "coherent")
-        rows = self._rows(points_m, e, isolators)
+        rows = self._rows(points_m, e, isolators, deflection_only)
         p3, n3 = 3 * rows.points, 3 * rows.isolators
         batch = rows.transfer.shape[:-2]
         power = np.empty(batch + (p3, f.size))
-        ms = np.zeros(batch + (3 * n3,))
+        ms = np.zeros(batch + (rows.parts * n3,))
         if n3 and weights is None:
             raise ModelError("random_power: expected quadrature weights for the isolator mean squares")
         for sl in self._chunks(f.size, batch):
@@ -371,7 +385,7 @@ class DirectReceptance:
         power = np.swapaxes(power, -1, -2).reshape(batch + (f.size, rows.points, 3))  # (..., F, P, 3)
         if not n3:
             return power, None
-        ms = np.stack([ms[..., k * n3:(k + 1) * n3].reshape(batch + (rows.isolators, 3)) for k in range(3)])
+        ms = np.stack([ms[..., k * n3:(k + 1) * n3].reshape(batch + (rows.isolators, 3)) for k in range(rows.parts)])
         return power, ms
 
 
