@@ -21,7 +21,7 @@ def test_analyze_writes_spec_json_and_a_summary(tmp_path, capsys, path):
     assert project.name in summary and "Natural frequencies" in summary
     doc = json.loads(out.read_text())
     assert set(doc) >= {"isolab_version", "modal", "static"}
-    result = analyze(project.system(), project.harmonic(), project.random())
+    result = project.analyze()  # at the first operating temperature when the project lists several (SPEC §8)
     assert doc["modal"]["frequencies_hz"] == pytest.approx(result.modal.frequencies_hz.tolist())
     assert np.array(doc["modal"]["kinetic_energy_fraction"]).shape == (6, 6)
     assert len(doc["static"]["cg_translation_mm"]) == 3 and len(doc["static"]["rotation_deg"]) == 3

@@ -112,7 +112,7 @@ def test_check_temperature_rejects_the_wlf_pole_and_absolute_zero():
     t = make(wlf=(8.86, 101.6), reference_temperature_c=23.0)
     t.check_temperature([-40, 23, 71])
     with pytest.raises(ModelError, match=r"analysis.temperatures_c: -80 °C is at or below the pole of the WLF shift "
-                                         r"of isolator type 'T1' \(isolator_types\[1\].dynamic.temperature_shift.wlf"):
+                                         r"of isolator type 'T1' \(isolator_types\[1\].temperature_shift.wlf"):
         t.check_temperature([-80, 23], where="analysis.temperatures_c")
     with pytest.raises(ModelError, match="above absolute zero"):
         make().check_temperature(-300)
@@ -147,25 +147,25 @@ BAD_TABLES = [
     (dict(loss_factor=0.1), r"isolator_types\[1\].loss_factor: a type with a dynamic table takes its loss factor"),
     (dict(dynamic_table=None, loss_factor=3.0), r"isolator_types\[1\].loss_factor: expected a value between 0 and 2"),
     (dict(wlf=(8.86, 101.6), shift_table=NEOPRENE_SHIFT_TABLE),
-     r"dynamic.temperature_shift: give wlf or table, not both"),
-    (dict(wlf=(-8.86, 101.6)), r"dynamic.temperature_shift.wlf.c1: expected a positive number, got -8.86"),
-    (dict(wlf=(8.86, 0.0)), r"dynamic.temperature_shift.wlf.c2_k: expected a positive number, got 0"),
-    (dict(wlf=(8.86,)), r"dynamic.temperature_shift.wlf: expected the two constants c1 and c2_k"),
+     r"temperature_shift: give wlf or table, not both"),
+    (dict(wlf=(-8.86, 101.6)), r"temperature_shift.wlf.c1: expected a positive number, got -8.86"),
+    (dict(wlf=(8.86, 0.0)), r"temperature_shift.wlf.c2_k: expected a positive number, got 0"),
+    (dict(wlf=(8.86,)), r"temperature_shift.wlf: expected the two constants c1 and c2_k"),
     (dict(wlf=(8.86, 50.0), rating=Rating(temperature_c=(-54, 71))),
-     r"isolator_types\[1\].dynamic.temperature_shift.wlf: the WLF denominator C2 \+ T - T_ref crosses zero "
+     r"isolator_types\[1\].temperature_shift.wlf: the WLF denominator C2 \+ T - T_ref crosses zero "
      r"at T = -27 °C, inside the operating range isolator_types\[1\].rating.temperature_c \[-54, 71\] °C"),
     (dict(shift_table=((-40, 2.5), (-40, 0.0), (71, -1.1))),
-     r"dynamic.temperature_shift.table\[1\].temperature_c: temperatures must increase, got -40 °C after -40 °C"),
-    (dict(shift_table=((-40, 2.5),)), r"dynamic.temperature_shift.table: expected at least 2 rows, got 1"),
+     r"temperature_shift.table\[1\].temperature_c: temperatures must increase, got -40 °C after -40 °C"),
+    (dict(shift_table=((-40, 2.5),)), r"temperature_shift.table: expected at least 2 rows, got 1"),
     (dict(shift_table=((-40, 2.5), (71, -1.1))),
-     r"dynamic.temperature_shift.table: expected log10_shift 0 at the reference temperature 23 °C"),
+     r"temperature_shift.table: expected log10_shift 0 at the reference temperature 23 °C"),
     (dict(shift_table=((-300, 2.5), (23, 0.0))), r"temperature_shift.table\[0\].temperature_c: expected a temperature "
                                                  r"above absolute zero"),
     (dict(static_factor=((-40, 2.0), (71, 0.9))),
-     r"dynamic.static_factor: expected factor 1 at the reference temperature 23 °C"),
-    (dict(static_factor=((-40, -2.0), (23, 1.0))), r"dynamic.static_factor\[0\].factor: expected a positive number"),
+     r"static_factor: expected factor 1 at the reference temperature 23 °C"),
+    (dict(static_factor=((-40, -2.0), (23, 1.0))), r"static_factor\[0\].factor: expected a positive number"),
     (dict(static_factor=((23, 1.0), (-40, 2.0))),
-     r"dynamic.static_factor\[1\].temperature_c: temperatures must increase, got -40 °C after 23 °C"),
+     r"static_factor\[1\].temperature_c: temperatures must increase, got -40 °C after 23 °C"),
     (dict(reference_temperature_c=float("nan")), r"dynamic.reference_temperature_c: expected a finite number"),
     (dict(name=""), r"isolator_types\[1\].name: expected a non-empty name"),
     (dict(stiffness_n_per_m=(1, 0, 1)), r"isolator_types\[1\].static_stiffness_n_per_m: expected 3 positive numbers"),

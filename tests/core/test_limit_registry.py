@@ -18,7 +18,9 @@ FILE_VALUES = {
     "harmonic_displacement_mm": 1.5, "static_deflection_mm": 1.5, "static_rotation_deg": 0.1,
     "psd_envelope_g2_per_hz": [[20.0, 0.01], [2000.0, 0.01]], "alignment_min_hz": 5.0, "stability_min_hz": 11.0,
     "shock_acceleration_g": 10.0, "shock_isolator_deflection_mm": 12.0, "shock_clearance_mm": 20.0,
+    "rating_axial_load": True, "rating_radial_load": True, "rating_deflection": True, "rating_temperature": True,
 }
+RATED = EXAMPLES_DIR / "oh6a_neoprene_temperatures.isoproj"
 SHOCK = EXAMPLES_DIR / "oh6a_shock.isoproj"
 
 
@@ -33,8 +35,11 @@ def test_every_limit_has_a_file_key_a_unit_and_a_test_value():
 def test_file_value_round_trips_through_si(key):
     spec = LIMIT_SPECS[key]
     si = spec.to_si(FILE_VALUES[key])
-    np.testing.assert_allclose(spec.to_file(si), FILE_VALUES[key], rtol=1e-15)
-    limits = Limits.from_file({key: FILE_VALUES[key]})
+    if spec.value_kind == "switch":
+        assert si == 100.0 and spec.to_file(si) is True
+    else:
+        np.testing.assert_allclose(spec.to_file(si), FILE_VALUES[key], rtol=1e-15)
+    limits = Limits.from_file({key: FILE_VALUES[key]}, defaults=False)
     assert [s.key for s in limits.specs()] == [key]
 
 
@@ -47,10 +52,11 @@ def test_the_schema_rejects_bad_values_by_key():
 
 
 def test_every_limit_is_checked_and_its_worst_value_is_the_largest_entry():
-    project = load_project(HELI)
+    heli = load_project(HELI)
+    project = load_project(RATED)  # neoprene types with ratings, at -40, 23, 71 °C
     limits = Limits.from_file(FILE_VALUES)
-    result = analyze(project.system(), project.harmonic(), project.random(), limits,
-                     load_project(SHOCK).shock().peaks_only())
+    result = analyze(project.system(), heli.harmonic(), heli.random(), limits,
+                     load_project(SHOCK).shock().peaks_only(), temperatures_c=[23.0])
     assert [c.name for c in result.checks] == [s.key for s in LIMITS]
     for c in result.checks:
         if c.sense == "max":
@@ -72,7 +78,8 @@ def test_a_limit_whose_excitation_is_missing_is_skipped():
     limits = Limits.from_file(FILE_VALUES)
     result = analyze(project.system(), None, project.random(), limits)
     checked = {c.name for c in result.checks}
-    assert checked == {s.key for s in LIMITS if s.needs not in ("harmonic", "shock")}
+    # no harmonic or shock excitation, and no rated isolator
+    assert checked == {s.key for s in LIMITS if s.needs not in ("harmonic", "shock") and s.value_kind != "switch"}
     inputs = LimitInputs(result.modal, result.static, None, result.random)
     assert LIMIT_SPECS["harmonic_acceleration_g"].measure(inputs, 1.0) is None
     assert limits.needs("random") and limits.needs("harmonic")

@@ -65,7 +65,7 @@ def _cmd_analyze(args) -> int:
 
 
 #: the report tables the terminal summary shows, in order (all of them go to --csv and --report)
-SUMMARY_TABLES = ("energy_distribution", "static_body", "static_isolators", "static_isolator_forces",
+SUMMARY_TABLES = ("temperatures", "energy_distribution", "static_body", "static_isolators", "static_isolator_forces",
                   "harmonic_points", "harmonic_sum", "random_points", "random_isolators", "shock_points",
                   "shock_isolators", "shock_clearance", "limits")
 
@@ -81,6 +81,10 @@ def summary_text(project: Project, result: AnalysisResult) -> str:
            f"gravity {np.round(system.gravity_ms2, 5).tolist()} m/s²"]
     if result.random is not None:
         out.append(f"  random response on {result.random.frequencies_hz.size} frequencies")
+    if len(result.by_temperature) > 1:
+        temps = ", ".join(f"{r.temperature_c:g}" for r in result.by_temperature)
+        out.append(f"  operating temperatures {temps} °C: the tables below are at {result.temperature_c:g} °C, "
+                   "the limits the worst over all of them")
     tables = analysis_tables(project, result)
     for key in SUMMARY_TABLES:
         table = tables.get(key)

@@ -18,7 +18,7 @@ from .excitation import HarmonicExcitation, RandomExcitation
 from .frequency_response import ModalReceptance
 from .grid import resolving_grid
 from .harmonic import HarmonicResult, harmonic_response
-from .limits import LimitCheck, Limits, evaluate_limits
+from .limits import LimitCheck, Limits, evaluate_limits, worst_over_temperatures
 from .modal import ModalResult, modal_analysis
 from .model import MountArrays, MountSystem
 from .random_response import RandomResult, random_response
@@ -157,7 +157,12 @@ class AnalysisResult:
     shock : ShockResult or None — the shock load cases (names of points and isolators filled in)
     model : MountModel — for further transmissibility evaluations
     checks : list of LimitCheck — every limit given to :func:`analyze` that these
-        results can check (empty without limits)
+        results can check (empty without limits); with several operating temperatures
+        the worst over all of them, ``where`` naming the temperature
+    temperature_c : float or None — the operating temperature of these results [°C]
+        (None: every isolator type at its reference temperature)
+    by_temperature : tuple of AnalysisResult — one per operating temperature when
+        :func:`analyze` was given several (the first is these results), else empty
     """
 
     system: MountSystem
@@ -170,6 +175,8 @@ class AnalysisResult:
     model: MountModel
     checks: list[LimitCheck] = field(default_factory=list)
     shock: ShockResult | None = None
+    temperature_c: float | None = None
+    by_temperature: tuple = ()
 
     @property
     def isolator_names(self) -> list[str]:
@@ -177,8 +184,12 @@ class AnalysisResult:
 
     def check(self, limits: Limits) -> list[LimitCheck]:
         """Every limit of ``limits`` that these results can check (named worst entries)."""
+        if len(self.by_temperature) > 1:
+            return worst_over_temperatures([r.check(limits) for r in self.by_temperature],
+                                           [r.temperature_c for r in self.by_temperature])
         return evaluate_limits(limits, self.modal, self.static, self.harmonic, self.random, self.point_names,
-                               self.isolator_names, shock=self.shock)
+                               self.isolator_names, shock=self.shock, ratings=self.model.arrays.ratings,
+                               temperature_c=self.temperature_c)
 
     def transmissibility(self, frequencies_hz=None, range_hz=(1.0, 2000.0)):
         """(F,) grid and (F, P, 3, 3) complex transmissibility at the reported points.
@@ -195,17 +206,39 @@ class AnalysisResult:
 
 def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
             random: RandomExcitation | None = None, limits: Limits | None = None,
-            shock: ShockExcitation | None = None) -> AnalysisResult:
+            shock: ShockExcitation | None = None, temperatures_c=None) -> AnalysisResult:
     """Modal, static, harmonic, random and shock analysis of one mount system, and its limit checks.
 
     This is the one analysis entry point: the command line, the GUI, the reports, the
     optimizer's final check and Monte Carlo's nominal design all call it.
+
+    Parameters
+    ----------
+    system : MountSystem
+    harmonic, random, shock : the excitation (each optional)
+    limits : Limits, optional — checked on the results (``result.checks``)
+    temperatures_c : sequence of float, optional — operating temperatures [°C]: the
+        analysis runs at each (isolator types change with temperature, SPEC §8); the
+        result holds the first and ``by_temperature`` all of them, and the checks are
+        the worst over all. None: the system's own temperature.
 
     Raises
     ------
     UnstableLayoutError
         when the isolators leave a rigid-body mode (singular stiffness matrix).
     """
+    temps = None if temperatures_c is None else [float(t) for t in temperatures_c]
+    if not temps:
+        return _analyze_at(system, harmonic, random, limits, shock)
+    results = tuple(_analyze_at(system.at_temperature(t), harmonic, random, None, shock) for t in temps)
+    result = replace(results[0], by_temperature=results)
+    if limits is None:
+        return result
+    return replace(result, checks=result.check(limits))
+
+
+def _analyze_at(system, harmonic, random, limits, shock) -> AnalysisResult:
+    """:func:`analyze` at the system's own temperature."""
     model = MountModel.build(system.arrays())
     model.modal.require_stable()
     names, positions = response_points(system)
@@ -226,7 +259,8 @@ def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
         random=random_result,
         model=model,
         shock=shock_result,
+        temperature_c=system.temperature_c,
     )
-    if limits is None or limits.is_empty():
+    if limits is None:
         return result
     return replace(result, checks=result.check(limits))

@@ -263,8 +263,8 @@ class IsolatorType:
             if eta > _MAX_LOSS_FACTOR:
                 raise ModelError(f"{w}.loss_factor: expected a value between 0 and 2, got {eta:g}")
             object.__setattr__(self, "loss_factor", eta)
-        self._validate_shift(d)
-        self._validate_static_factor(d)
+        self._validate_shift(w)
+        self._validate_static_factor(w)
         self._validate_rating()
         tab = None if self.dynamic_table is None else np.array(self.dynamic_table)
         object.__setattr__(self, "_table", tab)
@@ -395,7 +395,7 @@ class IsolatorType:
             pole = self.wlf_pole_c
             if r.temperature_c[0] <= pole:
                 raise ModelError(
-                    f"{self.where}.dynamic.temperature_shift.wlf: the WLF denominator C2 + T - T_ref crosses zero "
+                    f"{self.where}.temperature_shift.wlf: the WLF denominator C2 + T - T_ref crosses zero "
                     f"at T = {pole:g} °C, inside the operating range {self.where}.rating.temperature_c "
                     f"[{r.temperature_c[0]:g}, {r.temperature_c[1]:g}] °C; expected c2_k > "
                     f"{self.reference_temperature_c - r.temperature_c[0]:g} K"
@@ -438,7 +438,7 @@ class IsolatorType:
         if pole is not None and np.any(t <= pole):
             raise ModelError(
                 f"{where}: {t.min():g} °C is at or below the pole of the WLF shift of isolator type "
-                f"{self.name!r} ({self.where}.dynamic.temperature_shift.wlf: T_ref - C2 = {pole:g} °C); "
+                f"{self.name!r} ({self.where}.temperature_shift.wlf: T_ref - C2 = {pole:g} °C); "
                 "the WLF equation holds only above it"
             )
         return t

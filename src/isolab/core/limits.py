@@ -24,13 +24,14 @@ from .harmonic import HarmonicResult
 from .modal import ModalResult
 from .psd import AccelerationPsd
 from .random_response import RandomResult
+from .ratings import RatingArrays, rating_quantities, shock_rating_deflection
 from .shock import ShockResult
 from .static import StaticResult
 from .units import si_per_unit, unit_per_si
 
 __all__ = [
     "LimitSpec", "LIMITS", "LIMIT_SPECS", "LIMIT_NAMES", "Limits", "LimitCheck", "LimitInputs", "Measured",
-    "evaluate_limits", "psd_envelope_excess",
+    "evaluate_limits", "psd_envelope_excess", "worst_over_temperatures", "RATED_UTILISATION_PCT",
 ]
 
 
@@ -43,6 +44,8 @@ class LimitInputs:
     modal : ModalResult
     static, harmonic, random, shock : the results that were computed, else None
     point_names, isolator_names : labels of the worst entry (unbatched results only)
+    ratings : RatingArrays or None — the isolators' rated values (rating checks)
+    temperature_c : float or None — the operating temperature of these results [°C]
     """
 
     modal: ModalResult
@@ -52,6 +55,8 @@ class LimitInputs:
     point_names: list | None = None
     isolator_names: list | None = None
     shock: ShockResult | None = None
+    ratings: RatingArrays | None = None
+    temperature_c: float | None = None
 
     @property
     def batched(self) -> bool:
@@ -92,7 +97,9 @@ class LimitSpec:
     needs : "random", "harmonic", "shock" or None — the excitation without which it cannot be checked
     applies_to : str — the entries it bounds ("each isolator and global axis, at most")
     measure : Measure — how the worst value is found on results
-    value_kind : "number" or "psd" (a breakpoint table [[Hz, g²/Hz], ...])
+    value_kind : "number", "psd" (a breakpoint table [[Hz, g²/Hz], ...]) or "switch"
+        (true/false: a check against the isolators' own ratings, at 100 % utilisation)
+    default_on : bool — a switch that is on unless the file turns it off
     allow_zero : bool — the file value may be 0 (else it must be positive)
     check_unit : str — unit of the checked value when it differs from ``unit`` (the PSD
         envelope is checked as a ratio "-")
@@ -114,6 +121,7 @@ class LimitSpec:
     value_kind: str = "number"
     allow_zero: bool = False
     check_unit: str | None = None
+    default_on: bool = False
     gradual: Callable[[LimitInputs, Any], np.ndarray] | None = field(default=None, repr=False, compare=False)
 
     @property
@@ -126,17 +134,24 @@ class LimitSpec:
         return unit_per_si(self.check_unit or self.unit)
 
     def to_si(self, file_value, where: str = ""):
-        """The file's value in SI (a number, or an AccelerationPsd for a PSD table)."""
+        """The file's value in SI (a number, or an AccelerationPsd for a PSD table); a switch: 100 %."""
+        if self.value_kind == "switch":
+            return RATED_UTILISATION_PCT
         if self.value_kind == "psd":
             return AccelerationPsd.from_pairs(file_value, where or f"optimization.limits.{self.key}")
         return float(file_value) * self.si_per_unit
 
     def to_file(self, si_value):
         """Inverse of :meth:`to_si`: the value as written in a project file."""
+        if self.value_kind == "switch":
+            return True
         if self.value_kind == "psd":
             return si_value.as_pairs()
         return float(si_value) * unit_per_si(self.unit)
 
+
+#: a rating check holds while the isolator uses at most this share of its rating [%]
+RATED_UTILISATION_PCT = 100.0
 
 # --------------------------------------------------------------------------- measuring
 
@@ -258,6 +273,73 @@ def _shock_clearance(inputs, _limit):
     return _worst(inputs, shock.corner_excursion_m, 3, (_cases(inputs), corners, _AXES))
 
 
+def _rated_isolators(inputs):
+    names = _isolators(inputs)
+    types = inputs.ratings.type_names
+    if names is None:
+        return None
+    return [f"{n} ({t})" if t else n for n, t in zip(names, types)]
+
+
+def _utilisation(value, rated):
+    """value / rated in %, 0 where there is no rating (NaN)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = np.asarray(value, dtype=float) / rated * 100.0
+    return np.where(np.isnan(rated), 0.0, np.nan_to_num(u, nan=0.0, posinf=np.inf))
+
+
+def _rating_axial_load(inputs, _limit):
+    r = inputs.ratings
+    if r is None or inputs.static is None or np.all(np.isnan(r.axial_load_max_n)):
+        return None
+    force = np.asarray(inputs.static.isolator_force_local_n)
+    axial = np.abs(np.where(r.onehot(), force, 0.0).sum(axis=-1))  # (..., n)
+    above = _utilisation(axial, r.axial_load_max_n)
+    with np.errstate(divide="ignore"):
+        below = _utilisation(r.axial_load_min_n, np.where(np.isnan(r.axial_load_min_n), np.nan, axial))
+    below = np.where(np.isnan(r.axial_load_min_n) | (r.axial_load_min_n == 0), 0.0, below)
+    return _worst(inputs, np.stack([above, below], axis=-1), 2,
+                  (_rated_isolators(inputs), ("above the rated maximum", "below the rated minimum")))
+
+
+def _rating_radial_load(inputs, _limit):
+    r = inputs.ratings
+    if r is None or inputs.static is None or np.all(np.isnan(r.radial_load_max_n)):
+        return None
+    force = np.asarray(inputs.static.isolator_force_local_n)
+    radial = np.sqrt(np.where(r.onehot(), 0.0, force**2).sum(axis=-1))
+    return _worst(inputs, _utilisation(radial, r.radial_load_max_n), 1, (_rated_isolators(inputs),))
+
+
+def _rating_deflection(inputs, _limit):
+    """Static + dynamic deflection along own axes (:func:`~isolab.core.ratings.rating_quantities`) and,
+    separately, static + shock peak, against the rated deflection of each axis."""
+    r = inputs.ratings
+    if r is None or inputs.static is None or np.all(np.isnan(r.max_deflection_axial_m)):
+        return None
+    q = rating_quantities(inputs.static, r.axial_axes, inputs.harmonic, inputs.random)
+    deflection = q.deflection_m
+    if inputs.shock is not None:
+        deflection = np.maximum(deflection, shock_rating_deflection(inputs.static, inputs.shock))
+    allowed = np.where(r.onehot(), r.max_deflection_axial_m[..., None], r.max_deflection_radial_m[..., None])
+    return _worst(inputs, _utilisation(deflection, allowed), 2, (_rated_isolators(inputs), ("p", "q", "r")))
+
+
+def _rating_temperature(inputs, _limit):
+    """Where the operating temperature sits in each rated range: 100 % at either end."""
+    r = inputs.ratings
+    if r is None or inputs.temperature_c is None or np.all(np.isnan(r.temperature_min_c)):
+        return None
+    mid = 0.5 * (r.temperature_min_c + r.temperature_max_c)
+    half = 0.5 * (r.temperature_max_c - r.temperature_min_c)
+    distance = np.abs(float(inputs.temperature_c) - mid)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = np.where(half > 0, distance / np.where(half > 0, half, 1.0) * 100.0,
+                     np.where(distance > 0, np.inf, RATED_UTILISATION_PCT))
+    u = np.where(np.isnan(r.temperature_min_c), 0.0, u)
+    return _worst(inputs, u, 1, (_rated_isolators(inputs),))
+
+
 def _first_frequency(inputs, _limit):
     return Measured(inputs.modal.frequencies_hz[..., 0], "mode 1")
 
@@ -291,6 +373,19 @@ LIMITS: tuple[LimitSpec, ...] = (
     LimitSpec("shock_clearance_mm", "shock_clearance_m", "shock clearance (sway space)",
               "shock peak excursion of the body", "Shock clearance", "mm", "max", "shock",
               "each box corner (else isolator point), global axis and shock case, at most", _shock_clearance),
+    LimitSpec("rating_axial_load", "rating_axial_load", "rated axial load", "static axial load / rated range",
+              "Rated axial load", "%", "max", None, "each rated isolator: static load along its axial axis within "
+              "the rated range (100 % = at an end)", _rating_axial_load, value_kind="switch", default_on=True),
+    LimitSpec("rating_radial_load", "rating_radial_load", "rated radial load", "static radial load / rated maximum",
+              "Rated radial load", "%", "max", None, "each rated isolator: static load across its axial axis",
+              _rating_radial_load, value_kind="switch", default_on=True),
+    LimitSpec("rating_deflection", "rating_deflection", "rated deflection",
+              "static + dynamic deflection / rated maximum", "Rated deflection", "%", "max", None,
+              "each rated isolator and own axis: static + 3 sigma random + sum of tones, and static + shock peak",
+              _rating_deflection, value_kind="switch", default_on=True),
+    LimitSpec("rating_temperature", "rating_temperature", "rated temperature", "operating temperature in rated range",
+              "Rated temperature", "%", "max", None, "each rated isolator at each operating temperature "
+              "(100 % = at an end of the range)", _rating_temperature, value_kind="switch", default_on=True),
     LimitSpec("alignment_min_hz", "alignment_min_hz", "alignment", "alignment: first natural frequency",
               "Alignment: f₁ at least", "Hz", "min", None, "first natural frequency, at least", _first_frequency,
               allow_zero=True),
@@ -326,15 +421,24 @@ class Limits:
         object.__setattr__(self, "_values", {k: v for k, v in values.items() if v is not None})
 
     @classmethod
-    def from_file(cls, file_values: dict, where: str = "optimization.limits") -> "Limits":
-        """From ``{file key: value in the file unit}`` (None = not set); raises ModelError."""
-        values = {}
-        for key, value in file_values.items():
-            spec = LIMIT_SPECS.get(key)
-            if spec is None:
+    def from_file(cls, file_values: dict, where: str = "optimization.limits", *, defaults: bool = True) -> "Limits":
+        """From ``{file key: value in the file unit}`` (None = not set); raises ModelError.
+
+        With ``defaults``, switches that are on by default (the rating checks) are set
+        unless the file turns them off with ``false``.
+        """
+        for key in file_values:
+            if key not in LIMIT_SPECS:
                 raise ModelError(f"{where}.{key}: unknown limit; expected one of {', '.join(LIMIT_NAMES)}")
-            if value is not None:
-                values[spec.field] = spec.to_si(value, f"{where}.{key}")
+        values = {}
+        for spec in LIMITS:
+            value = file_values.get(spec.key)
+            if spec.value_kind == "switch":
+                if value is False or (value is None and not (defaults and spec.default_on)):
+                    continue
+            elif value is None:
+                continue
+            values[spec.field] = spec.to_si(value, f"{where}.{spec.key}")
         return cls(**values)
 
     def __getattr__(self, name):
@@ -444,6 +548,29 @@ def _check(spec: LimitSpec, limit_si, measured: Measured, inputs: LimitInputs, g
                       "" if inputs.batched else measured.where, entries, smooth)
 
 
+def worst_over_temperatures(checks_by_temperature, temperatures_c) -> list[LimitCheck]:
+    """One check per limit: the worst over the operating temperatures, ``where`` naming it.
+
+    Parameters
+    ----------
+    checks_by_temperature : sequence (one per temperature) of lists of unbatched LimitCheck
+    temperatures_c : the temperatures [°C], in the same order
+    """
+    names = []
+    for checks in checks_by_temperature:
+        names += [c.name for c in checks if c.name not in names]
+    out = []
+    for name in [s.key for s in LIMITS if s.key in names]:
+        found = [(c, t) for checks, t in zip(checks_by_temperature, temperatures_c) for c in checks if c.name == name]
+        pick = max if found[0][0].sense == "max" else min
+        worst, t_worst = pick(found, key=lambda ct: float(ct[0].value))
+        where = f"{worst.where}, at {float(t_worst):g} °C" if worst.where else f"at {float(t_worst):g} °C"
+        entries = np.concatenate([np.atleast_1d(c.entries if c.entries is not None else c.value) for c, _ in found],
+                                 axis=-1)
+        out.append(worst.with_values(worst.value, entries, where))
+    return out
+
+
 def psd_envelope_excess(envelope: AccelerationPsd, random: RandomResult, integrate: bool = False) -> np.ndarray:
     """Thesis Eq. 73: sum over the grid of the response PSD above the envelope [g²/Hz], (...).
 
@@ -473,6 +600,8 @@ def evaluate_limits(
     isolator_names=None,
     *,
     shock: ShockResult | None = None,
+    ratings: RatingArrays | None = None,
+    temperature_c: float | None = None,
     gradual: bool = False,
 ) -> list[LimitCheck]:
     """Every set limit that the given results can check, in the order of :data:`LIMITS`.
@@ -482,7 +611,7 @@ def evaluate_limits(
     unbatched results. ``gradual=True`` also computes :attr:`LimitCheck.gradual` for
     the limits that define one (the optimizer's penalties).
     """
-    inputs = LimitInputs(modal, static, harmonic, random, point_names, isolator_names, shock)
+    inputs = LimitInputs(modal, static, harmonic, random, point_names, isolator_names, shock, ratings, temperature_c)
     checks = []
     for spec, limit in limits.items():
         measured = spec.measure(inputs, limit)

@@ -18,6 +18,7 @@ import numpy as np
 from .errors import ModelError
 from .frequency_dependence import FrequencyDependence
 from .isolator_types import IsolatorType
+from .ratings import RatingArrays
 from .units import STANDARD_GRAVITY
 
 __all__ = [
@@ -213,6 +214,8 @@ class MountArrays:
         and loss factor. With it, ``stiffness_n_per_m`` is the static stiffness at the
         analysis temperature and ``loss_factor`` each isolator's loss-factor scale, and
         :class:`~isolab.core.analysis.MountModel` solves directly per frequency.
+    ratings : RatingArrays or None — the rated loads, deflections and temperatures of
+        the isolators' types (SPEC §8); None when no isolator is rated
     """
 
     mass_matrix: np.ndarray
@@ -222,6 +225,7 @@ class MountArrays:
     orientation_rad: np.ndarray
     gravity_ms2: np.ndarray
     frequency_dependence: FrequencyDependence | None = None
+    ratings: RatingArrays | None = None
 
     @property
     def batch_shape(self) -> tuple:
@@ -312,6 +316,7 @@ class MountSystem:
             gravity_ms2=np.array(self.gravity_ms2),
             frequency_dependence=(FrequencyDependence.of_types(types, self.temperature_c)
                                   if self.frequency_dependent else None),
+            ratings=RatingArrays.of_isolators(self.isolators),
         )
 
     def at_temperature(self, temperature_c) -> "MountSystem":

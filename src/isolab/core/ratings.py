@@ -24,12 +24,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ModelError
-from .harmonic import HarmonicResult
-from .isolator_types import AXIS_NAMES
-from .random_response import RandomResult
-from .static import StaticResult
+from typing import TYPE_CHECKING
 
-__all__ = ["RatingQuantities", "rating_quantities", "RANDOM_SIGMA"]
+from .isolator_types import AXIS_NAMES
+
+if TYPE_CHECKING:  # annotations only: model.py imports this module before the analyses exist
+    from .harmonic import HarmonicResult
+    from .random_response import RandomResult
+    from .static import StaticResult
+
+__all__ = ["RatingQuantities", "rating_quantities", "RANDOM_SIGMA", "RatingArrays", "shock_rating_deflection"]
 
 #: random deflections enter the rating as this many standard deviations (3σ)
 RANDOM_SIGMA = 3.0
@@ -97,3 +101,68 @@ def rating_quantities(static: StaticResult, axial_axes, harmonic: HarmonicResult
         axial_deflection_m=np.where(onehot, deflection, 0.0).sum(axis=-1),
         radial_deflection_m=np.where(onehot, 0.0, deflection).max(axis=-1),
     )
+
+
+@dataclass(frozen=True)
+class RatingArrays:
+    """The ratings of the isolators as arrays (..., n); an entry without a rating is NaN.
+
+    Attributes
+    ----------
+    axial_index : (n,) int — each isolator's axial own axis (0, 1, 2 for p, q, r)
+    axial_load_min_n, axial_load_max_n : (..., n) rated static load range along it [N]
+    radial_load_max_n : (..., n) largest rated static load across it [N]
+    max_deflection_axial_m, max_deflection_radial_m : (..., n) largest deflection [m]
+    temperature_min_c, temperature_max_c : (..., n) rated temperature range [°C]
+    type_names : (n,) the isolators' type names (labels of the checks)
+    """
+
+    axial_index: np.ndarray
+    axial_load_min_n: np.ndarray
+    axial_load_max_n: np.ndarray
+    radial_load_max_n: np.ndarray
+    max_deflection_axial_m: np.ndarray
+    max_deflection_radial_m: np.ndarray
+    temperature_min_c: np.ndarray
+    temperature_max_c: np.ndarray
+    type_names: tuple = ()
+
+    @classmethod
+    def of_isolators(cls, isolators) -> "RatingArrays | None":
+        """From core Isolators (their types' ratings); None when no isolator is rated."""
+        ratings = [None if i.isolator_type is None else i.isolator_type.rating for i in isolators]
+        if all(r is None for r in ratings):
+            return None
+        nan = float("nan")
+        rows = []
+        for iso, r in zip(isolators, ratings):
+            t = iso.isolator_type
+            axis = (r.axial_index if r is not None and r.axial_axis is not None
+                    else (AXIS_NAMES.index(t.axial_axis) if t is not None and t.axial_axis else 1))
+            load = r.axial_load_n if r is not None and r.axial_load_n is not None else (nan, nan)
+            radial = r.radial_load_n if r is not None and r.radial_load_n is not None else nan
+            defl = r.max_deflection_m if r is not None and r.max_deflection_m is not None else (nan, nan)
+            temp = r.temperature_c if r is not None and r.temperature_c is not None else (nan, nan)
+            rows.append((axis, *load, radial, *defl, *temp))
+        a = np.array(rows, dtype=float)
+        return cls(a[:, 0].astype(int), *(a[:, k] for k in range(1, 8)),
+                   type_names=tuple("" if i.isolator_type is None else i.isolator_type.name for i in isolators))
+
+    def onehot(self) -> np.ndarray:
+        """(n, 3) True at each isolator's axial axis."""
+        return np.eye(3, dtype=bool)[self.axial_index]
+
+    @property
+    def axial_axes(self) -> list:
+        return [AXIS_NAMES[k] for k in self.axial_index]
+
+
+def shock_rating_deflection(static: StaticResult, shock) -> np.ndarray:
+    """(..., n, 3) largest |static + shock| deflection along own axes over the load cases [m].
+
+    The shock peaks are signed extremes over time (:class:`~isolab.core.shock.ShockExtremes`),
+    so the worst total is the static sag plus the extreme of the same sign.
+    """
+    u = np.asarray(static.isolator_deflection_local_m)[..., None, :, :]
+    ext = shock.isolator_deflection
+    return np.maximum(np.abs(u + ext.maximum), np.abs(u + ext.minimum)).max(axis=-3)

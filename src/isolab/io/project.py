@@ -23,7 +23,7 @@ from ..core.excitation import HarmonicExcitation, RandomExcitation, Tone
 from ..core.model import MountSystem, PointOfInterest, RigidBody
 from ..core.psd import AccelerationPsd
 from .atomic import write_text_atomically
-from .records import isolator_from_record
+from .records import isolator_from_record, isolator_type_from_record
 from .schema import FORMAT, ProjectModel
 from ..core.pulses import ShockPulse, shock_cases
 from ..core.shock import ShockExcitation, box_corners
@@ -163,7 +163,11 @@ def parse_project(data, source=None) -> "Project":
         raise ProjectError(_format_errors(exc), source) from None
     project = Project(model, Path(source) if source else None)
     try:
-        project.system()
+        system = project.system()
+        for k, temp in enumerate(project.temperatures_c or ()):
+            for iso in system.isolators:
+                if iso.isolator_type is not None:
+                    iso.isolator_type.check_temperature(temp, f"analysis.temperatures_c[{k}]")
         project.harmonic()
         project.random()
         project.shock()
@@ -260,7 +264,8 @@ class Project:
         m = self.model
         inertia = m.body.inertia_kgm2
         body = RigidBody(m.body.mass_kg, inertia.xx, inertia.yy, inertia.zz, inertia.xy, inertia.xz, inertia.yz)
-        isolators = tuple(isolator_from_record(iso, f"isolators[{i}]") for i, iso in enumerate(m.isolators))
+        types = self.isolator_types()
+        isolators = tuple(isolator_from_record(iso, f"isolators[{i}]", types) for i, iso in enumerate(m.isolators))
         points = tuple(
             PointOfInterest(p.name, np.array(p.position_mm) * M_PER_MM, where=f"points[{i}]")
             for i, p in enumerate(m.points)
@@ -270,6 +275,17 @@ class Project:
             centre = m.body.box_center_mm if m.body.box_center_mm is not None else [0.0, 0.0, 0.0]
             corners = box_corners(np.array(m.body.dimensions_mm) * M_PER_MM, np.array(centre) * M_PER_MM)
         return MountSystem(body, isolators, np.array(m.gravity_ms2), points, corners)
+
+    def isolator_types(self) -> dict:
+        """The project's ``isolator_types`` as core :class:`IsolatorType` objects, by name."""
+        return {rec.name: isolator_type_from_record(rec, f"isolator_types[{j}]")
+                for j, rec in enumerate(self.model.isolator_types)}
+
+    @property
+    def temperatures_c(self) -> list | None:
+        """``analysis.temperatures_c`` (None: each isolator type at its reference temperature)."""
+        temps = self.model.analysis.temperatures_c
+        return None if temps is None else list(temps)
 
     def harmonic(self) -> HarmonicExcitation | None:
         h = self.model.excitation.harmonic
@@ -315,15 +331,16 @@ class Project:
         return ShockExcitation(tuple(cases), q=self.model.analysis.srs_q, srs_frequencies_hz=srs_frequencies_hz(lo, hi))
 
     def limits(self) -> Limits:
-        """The project's limits (``optimization.limits``) in SI; empty when none are set."""
+        """The project's limits (``optimization.limits``) in SI; with rated isolator types also the
+        rating checks, which are on unless the file turns them off."""
         opt = self.model.optimization
-        if opt is None:
-            return Limits()
-        return Limits.from_file(opt.limits.model_dump())
+        rated = self.system().arrays().ratings is not None
+        return Limits.from_file({} if opt is None else opt.limits.model_dump(), defaults=rated)
 
     def analyze(self):
         """:func:`isolab.core.analyze` of the project with its excitation and limits."""
-        return analyze(self.system(), self.harmonic(), self.random(), self.limits(), self.shock())
+        return analyze(self.system(), self.harmonic(), self.random(), self.limits(), self.shock(),
+                       temperatures_c=self.temperatures_c)
 
     def montecarlo_settings(self, samples=None, seed=None):
         """The ``montecarlo`` section as core settings in SI (mm -> m, deg -> rad).

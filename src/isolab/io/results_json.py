@@ -20,12 +20,34 @@ def _list(a, scale=1.0):
 
 
 def analysis_to_dict(result: AnalysisResult) -> dict:
-    """The ``isolab analyze --json`` document; extra keys beyond SPEC §6.3 are additive."""
+    """The ``isolab analyze --json`` document; extra keys beyond SPEC §6.3 are additive.
+
+    With several operating temperatures (SPEC §8) the top-level sections hold the first
+    and ``by_temperature`` holds every one of them, each with its own sections.
+    """
+    out = {"isolab_version": __version__}
+    out.update(_sections(result))
+    if result.temperature_c is not None:
+        out["temperature_c"] = float(result.temperature_c)
+    if len(result.by_temperature) > 1:
+        out["by_temperature"] = [{"temperature_c": float(r.temperature_c), **_sections(r)} for r in result.by_temperature]
+    if result.checks:
+        out["limits"] = [_limit(c) for c in result.checks]
+    return out
+
+
+def _limit(check) -> dict:
+    return {"name": check.name, "label": check.label, "unit": check.unit, "sense": check.sense,
+            "limit": float(check.display_limit), "value": float(check.display_value), "where": check.where,
+            "margin": float(check.margin), "ok": bool(check.ok)}
+
+
+def _sections(result: AnalysisResult) -> dict:
+    """modal, static, harmonic, random and shock of one analysis (one temperature)."""
     system = result.system
     modal = result.modal
     static = result.static
     out = {
-        "isolab_version": __version__,
         "modal": {
             "frequencies_hz": _list(modal.frequencies_hz),
             "kinetic_energy_fraction": _list(modal.kinetic_energy_fraction),
@@ -45,6 +67,10 @@ def analysis_to_dict(result: AnalysisResult) -> dict:
             ],
         },
     }
+    static_f = getattr(modal, "static_stiffness_frequencies_hz", None)
+    if static_f is not None:
+        out["modal"]["static_stiffness_frequencies_hz"] = _list(static_f)
+        out["modal"]["loss_factor"] = _list(modal.loss_factor)
     h = result.harmonic
     if h is not None:
         out["harmonic"] = {

@@ -12,7 +12,7 @@ from ..core.limits import LIMITS
 from ..core.units import STANDARD_GRAVITY
 from typing import Annotated, Literal, Optional, Union
 
-from pydantic import BaseModel, ConfigDict, Field, create_model, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, create_model, field_validator, model_validator
 from pydantic.functional_validators import AfterValidator, BeforeValidator
 
 __all__ = [
@@ -21,6 +21,7 @@ __all__ = [
     "BodyModel",
     "InertiaModel",
     "IsolatorModel",
+    "IsolatorTypeModel",
     "PointModel",
     "ToneModel",
     "HarmonicModel",
@@ -96,6 +97,7 @@ def _vector(n, *, positive=False, nonnegative=False):
 
 Vector3 = _vector(3)
 PositiveVector3 = _vector(3, positive=True)
+PositivePair = _vector(2, positive=True)
 
 
 def _range(v):
@@ -161,12 +163,108 @@ class BodyModel(_Strict):
     box_center_mm: Optional[Vector3] = None
 
 
+LossFactor = Annotated[Number, Field(ge=0, le=2)]
+Temperature = Annotated[Number, Field(gt=-273.15, le=1000.0)]
+
+
+def _temperature_rows(v):
+    """[[temperature_c, value], ...] rows of two finite numbers (order checked by the core)."""
+    if not isinstance(v, (list, tuple)) or len(v) < 2:
+        raise ValueError("expected at least 2 [temperature_c, value] rows")
+    out = []
+    for i, row in enumerate(v):
+        if not isinstance(row, (list, tuple)) or len(row) != 2:
+            raise ValueError(f"row {i}: expected [temperature_c, value], got {row!r}")
+        try:
+            a, b = (float(_number(x)) for x in row)
+        except (TypeError, ValueError):
+            raise ValueError(f"row {i}: expected two numbers, got {row!r}") from None
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise ValueError(f"row {i}: expected finite numbers, got {row!r}")
+        out.append([a, b])
+    return out
+
+
+TemperatureRows = Annotated[list, BeforeValidator(_temperature_rows)]
+
+
+class DynamicRowModel(_Strict):
+    frequency_hz: PositiveNumber
+    #: dynamic storage stiffness / static stiffness
+    stiffness_ratio: PositiveNumber
+    loss_factor: LossFactor
+
+
+class DynamicModel(_Strict):
+    """The dynamic table at the reference temperature: interpolated linearly in log f."""
+
+    reference_temperature_c: Temperature = 23.0
+    table: Annotated[list[DynamicRowModel], Field(min_length=2)]
+
+
+class WlfModel(_Strict):
+    c1: PositiveNumber
+    c2_k: PositiveNumber
+
+
+class TemperatureShiftModel(_Strict):
+    """Time-temperature superposition: a table of [temperature_c, log10 a_T] or WLF constants."""
+
+    table: Optional[TemperatureRows] = None
+    wlf: Optional[WlfModel] = None
+
+    @model_validator(mode="after")
+    def _one(self):
+        if (self.table is None) == (self.wlf is None):
+            raise ValueError("give exactly one of table or wlf")
+        return self
+
+
+class RatingModel(_Strict):
+    axial_axis: Optional[Literal["p", "q", "r"]] = None
+    axial_load_n: Optional[Range] = None
+    radial_load_n: Optional[PositiveNumber] = None
+    #: [axial, radial] largest static + dynamic deflection
+    max_deflection_mm: Optional[PositivePair] = None
+    temperature_c: Optional[Range] = None
+
+
+class IsolatorTypeModel(_Strict):
+    """A catalogue isolator (SPEC §8); the same record forms a catalog file."""
+
+    name: str = Field(min_length=1)
+    #: kp, kq, kr at the reference temperature; or axial_n_per_m + axial_to_radial + axial_axis
+    static_stiffness_n_per_m: Optional[PositiveVector3] = None
+    axial_n_per_m: Optional[PositiveNumber] = None
+    axial_to_radial: Optional[PositiveNumber] = None
+    axial_axis: Optional[Literal["p", "q", "r"]] = None
+    #: constant loss factor of a type without a dynamic table
+    loss_factor: Optional[LossFactor] = None
+    dynamic: Optional[DynamicModel] = None
+    temperature_shift: Optional[TemperatureShiftModel] = None
+    #: [[temperature_c, static stiffness at T / at the reference temperature], ...]
+    static_factor: Optional[TemperatureRows] = None
+    rating: Optional[RatingModel] = None
+    note: str = ""
+
+
 class IsolatorModel(_Strict):
     name: str = Field(min_length=1)
     position_mm: Vector3
-    stiffness_n_per_m: PositiveVector3
-    loss_factor: Annotated[Number, Field(ge=0, le=2)] = 0.0
+    #: the name of one of the project's isolator_types; then stiffness_n_per_m and
+    #: loss_factor are optional and, when given, replace the type's static stiffness (at
+    #: its reference temperature) and scale its loss factors
+    type: Optional[str] = Field(default=None, min_length=1)
+    stiffness_n_per_m: Optional[PositiveVector3] = None
+    loss_factor: Optional[LossFactor] = None
     orientation_deg: Vector3 = [0.0, 0.0, 0.0]
+
+    @model_validator(mode="after")
+    def _stiffness_or_type(self):
+        if self.type is None and self.stiffness_n_per_m is None:
+            raise ValueError("give stiffness_n_per_m (and loss_factor), or the type of one of the project's "
+                             "isolator_types")
+        return self
 
 
 class PointModel(_Strict):
@@ -383,9 +481,26 @@ class ExcitationModel(_Strict):
     profile: Optional[ProfileModel] = None
 
 
+def _temperatures(v):
+    if not isinstance(v, (list, tuple)) or not v:
+        raise ValueError("expected a non-empty list of temperatures [°C]")
+    out = []
+    for x in v:
+        x = float(_number(x))
+        if not math.isfinite(x) or not -273.15 < x <= 1000.0:
+            raise ValueError(f"expected temperatures above -273.15 °C, got {x!r}")
+        if x in out:
+            raise ValueError(f"the temperature {x:g} °C is listed twice")
+        out.append(x)
+    return out
+
+
 class AnalysisModel(_Strict):
     #: plots, transmissibility and the shock response spectra
     frequency_range_hz: Range = [1.0, 2000.0]
+    #: operating temperatures [°C]: every analysis runs at each (isolator types, SPEC §8);
+    #: none: each type at its reference temperature
+    temperatures_c: Optional[Annotated[list, BeforeValidator(_temperatures)]] = None
     #: quality factor Q of the shock response spectra (damping ratio 1/(2Q))
     srs_q: Annotated[Number, Field(ge=0.5, le=1000)] = 10.0
 
@@ -406,6 +521,8 @@ class MonteCarloModel(_Strict):
     orientation_deg: NonNegativeNumber = 2.0
     point_mm: NonNegativeNumber = 0.0
     distribution: Literal["uniform", "normal"] = "uniform"
+    #: operating temperature of the samples [°C]; default: the first of analysis.temperatures_c
+    temperature_c: Optional[Temperature] = None
 
 
 class ObjectiveModel(_Strict):
@@ -419,6 +536,8 @@ class ObjectiveModel(_Strict):
 def _limit_field(spec):
     if spec.value_kind == "psd":
         return (Optional[Pairs], None)
+    if spec.value_kind == "switch":
+        return (Optional[StrictBool], None)
     return (Optional[NonNegativeNumber if spec.allow_zero else PositiveNumber], None)
 
 
@@ -498,6 +617,8 @@ class ProjectModel(_Strict):
     description: str = ""
     body: BodyModel
     gravity_ms2: Vector3 = [0.0, -STANDARD_GRAVITY, 0.0]
+    #: catalogue parts the isolators may name (SPEC §8)
+    isolator_types: list[IsolatorTypeModel] = []
     isolators: list[IsolatorModel] = Field(min_length=1)
     points: list[PointModel] = []
     excitation: ExcitationModel = ExcitationModel()
@@ -507,10 +628,16 @@ class ProjectModel(_Strict):
 
     @model_validator(mode="after")
     def _unique_names(self):
-        for key, items in (("isolators", self.isolators), ("points", self.points)):
+        for key, items in (("isolator_types", self.isolator_types), ("isolators", self.isolators),
+                           ("points", self.points)):
             seen = set()
             for i, item in enumerate(items):
                 if item.name in seen:
                     raise ValueError(f"{key}[{i}].name: the name {item.name!r} is used twice")
                 seen.add(item.name)
+        types = [t.name for t in self.isolator_types]
+        for i, iso in enumerate(self.isolators):
+            if iso.type is not None and iso.type not in types:
+                known = ", ".join(repr(n) for n in types) if types else "none (add isolator_types)"
+                raise ValueError(f"isolators[{i}].type: unknown isolator type {iso.type!r}; the project's types: {known}")
         return self

@@ -24,6 +24,7 @@ _PRETTY = (
     (re.compile(r"\b3-sigma\b"), "3σ"),
     (re.compile(r"\bsigma\b"), "σ"),
     (re.compile(r"\beta\b"), "η"),
+    (re.compile(r"\bdegC\b"), "°C"),
 )
 
 

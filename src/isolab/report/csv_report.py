@@ -18,6 +18,7 @@ from ._text import csv_number
 from .curves import curve_tables, transmissibility
 from .montecarlo_tables import montecarlo_curves, montecarlo_tables
 from .optimization_tables import optimization_curves, optimization_tables
+from .isolator_type_tables import isolator_type_curves
 from .shock_tables import shock_curves
 from .tables import Table, analysis_tables
 
@@ -38,6 +39,7 @@ def csv_tables(project, result: AnalysisResult, *, montecarlo=None, optimization
     tables = list(analysis_tables(project, result).values())
     tables += list(curve_tables(project, result, transmissibility(project, result)).values())
     tables += list(shock_curves(result).values())
+    tables += list(isolator_type_curves(project).values())
     tables += montecarlo_tables(montecarlo)
     tables += list(montecarlo_curves(montecarlo).values())
     tables += optimization_tables(project, result, optimization)

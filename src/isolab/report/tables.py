@@ -165,7 +165,9 @@ def limits_table(project, checks) -> Table:
 # --------------------------------------------------------------------------- design
 
 def design_tables(project, result: AnalysisResult) -> list[Table]:
-    """The design as entered: body, isolators, points, excitation, limits."""
+    """The design as entered: body, isolators (and their types), points, excitation, limits."""
+    from .isolator_type_tables import isolator_type_tables
+
     m = project.model
     body = m.body
     inertia = body.inertia_kgm2
@@ -180,15 +182,23 @@ def design_tables(project, result: AnalysisResult) -> list[Table]:
                  "Inertia about the CG; products are the positive integrals of xy dm etc. "
                  "(entered with a minus sign in the inertia tensor).")]
 
+    isolators = project.system().isolators
+    typed = any(iso.isolator_type is not None for iso in isolators)
+    note = ("Position from the CG; kp, kq, kr along the isolator's own axes p, q, r; "
+            "orientation R = Rx(rx) Ry(ry) Rz(rz), global stiffness Kg = R^T diag(k) R.")
+    if typed:
+        note += (" For an isolator of a type: the static stiffness at the type's reference temperature and the "
+                 "loss-factor scale (the largest loss factor of its table).")
     out.append(Table(
         "isolators", "Isolators",
-        _cols("isolator") + _axis_cols("", "mm", ".6g") + _axis_cols("k", "N/m", ".6g", PQR)
-        + (Column("loss factor eta", "-", ".4g"),) + _axis_cols("r", "deg", ".4g"),
-        [(iso.name, *iso.position_mm, *iso.stiffness_n_per_m, iso.loss_factor, *iso.orientation_deg)
-         for iso in m.isolators],
-        "Position from the CG; kp, kq, kr along the isolator's own axes p, q, r; "
-        "orientation R = Rx(rx) Ry(ry) Rz(rz), global stiffness Kg = R^T diag(k) R.",
+        _cols("isolator") + (_cols("type") if typed else ()) + _axis_cols("", "mm", ".6g")
+        + _axis_cols("k", "N/m", ".6g", PQR) + (Column("loss factor eta", "-", ".4g"),) + _axis_cols("r", "deg", ".4g"),
+        [(rec.name, *((rec.type or "",) if typed else ()), *rec.position_mm, *_floats(iso.stiffness_n_per_m),
+          float(iso.loss_factor), *rec.orientation_deg)
+         for rec, iso in zip(m.isolators, isolators)],
+        note,
     ))
+    out += isolator_type_tables(project)
     out.append(Table(
         "points", "Reported points (CG first)",
         _cols("point") + _axis_cols("", "mm", ".6g"),
@@ -249,14 +259,29 @@ def modal_tables(result: AnalysisResult) -> list[Table]:
     modal = result.modal
     freq = modal.frequencies_hz
     ke = modal.kinetic_energy_fraction * 100.0
+    static_f = getattr(modal, "static_stiffness_frequencies_hz", None)  # frequency-dependent isolators only
     modal_rows = [(i + 1, float(f), float(f) * 2 * np.pi) for i, f in enumerate(freq)]
+    modal_cols = _cols(("mode", "", "d"), ("frequency", "Hz", ".4f"), ("angular frequency", "rad/s", ".4f"))
+    modal_note = ""
+    extra = []
+    if static_f is not None:
+        modal_note = ("Frequency-dependent isolators: each mode's frequency is self-consistent (the isolators' "
+                      "dynamic stiffness at that frequency).")
+        extra.append(Table(
+            "modal_frequency_dependence", "Natural frequencies: dynamic and static stiffness",
+            _cols(("mode", "", "d"), ("self-consistent frequency", "Hz", ".4f"),
+                  ("frequency with static stiffness", "Hz", ".4f"), ("modal loss factor", "-", ".4g")),
+            [(i + 1, float(f), float(fs), float(eta)) for i, (f, fs, eta) in
+             enumerate(zip(freq, static_f, modal.loss_factor))],
+            "Each mode with the isolators' storage stiffness at its own frequency, beside the modes of the static "
+            "stiffness at the same temperature; the modal loss factor is the mode's at its own frequency."))
     energy_rows = []
     for i, f in enumerate(freq):
         k = int(np.argmax(ke[i]))
         energy_rows.append((i + 1, float(f), *_floats(ke[i]), f"{DOF_NAMES[k]} ({ke[i, k]:.1f} %)"))
     return [
-        Table("modal", "Natural frequencies", _cols(("mode", "", "d"), ("frequency", "Hz", ".4f"),
-                                                     ("angular frequency", "rad/s", ".4f")), modal_rows),
+        Table("modal", "Natural frequencies", modal_cols, modal_rows, modal_note),
+        *extra,
         Table("energy_distribution", "Natural frequencies and modal kinetic energy distribution",
               _cols(("mode", "", "d"), ("frequency", "Hz", ".4f"))
               + tuple(Column(d, "%", ".1f") for d in DOF_NAMES) + _cols("dominant"),
@@ -378,7 +403,12 @@ def analysis_tables(project, result: AnalysisResult, checks=None) -> dict:
 
     if checks is None:
         checks = limit_checks(project, result)
+    from .isolator_type_tables import temperature_table
+
     tables = design_tables(project, result)
+    by_temperature = temperature_table(result)
+    if by_temperature is not None:
+        tables.append(by_temperature)
     tables += modal_tables(result)
     tables += static_tables(project, result)
     tables += harmonic_tables(project, result)
