@@ -11,6 +11,8 @@ import sys
 
 from .. import __version__
 from ..core.errors import IsolabError, ModelError
+from ..io.catalog import CatalogError
+from ..io.profile_csv import CsvError
 from ..io.project import ProjectError
 
 __all__ = ["main", "UsageError"]
@@ -26,12 +28,12 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _build_parser() -> argparse.ArgumentParser:
-    from . import analyze, gui, montecarlo, optimize
+    from . import analyze, catalog, gui, montecarlo, optimize
 
     parser = _Parser(prog="isolab", description="Vibration isolation analysis and optimization.")
     parser.add_argument("--version", action="version", version=f"isolab {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
-    for module in (gui, analyze, montecarlo, optimize):
+    for module in (gui, analyze, montecarlo, optimize, catalog):
         module.register(sub)
     return parser
 
@@ -46,7 +48,7 @@ def main(argv=None) -> int:
 
             return run_gui(None)
         return int(args.func(args) or 0)
-    except (ProjectError, ModelError, UsageError) as exc:
+    except (ProjectError, CatalogError, CsvError, ModelError, UsageError) as exc:
         print(f"isolab: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -177,16 +177,20 @@ def parse_project(data, source=None) -> "Project":
     return project
 
 
-def loads_project(text: str, source=None) -> "Project":
-    """Parse YAML text (safe loader only)."""
+def load_yaml_text(text: str, source=None):
+    """Decoded YAML (safe loader only); a syntax error is a ProjectError naming line and column."""
     try:
-        data = yaml.safe_load(text)
+        return yaml.safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown position"
         problem = getattr(exc, "problem", None) or str(exc)
         raise ProjectError([f"(YAML syntax) {where}: {problem}"], source) from None
-    return parse_project(data, source)
+
+
+def loads_project(text: str, source=None) -> "Project":
+    """Parse YAML text (safe loader only)."""
+    return parse_project(load_yaml_text(text, source), source)
 
 
 def load_project(path) -> "Project":
@@ -202,7 +206,8 @@ def load_project(path) -> "Project":
 
 
 class _Dumper(yaml.SafeDumper):
-    pass
+    def ignore_aliases(self, data):  # never write anchors: every value in place, as a person writes it
+        return True
 
 
 def _represent_float(dumper, value):
@@ -230,11 +235,16 @@ def _flow_short_lists(dumper, value):
 _Dumper.add_representer(list, _flow_short_lists)
 
 
+def dump_yaml(data) -> str:
+    """YAML text of plain data as isolab writes it (floats that read back, short lists in flow style)."""
+    return yaml.dump(data, Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=100)
+
+
 def dumps_project(model: ProjectModel) -> str:
     """YAML text of a project (keys in schema order, defaults left out where unset)."""
     data = model.model_dump(mode="python", exclude_none=True)
     header = f"# isolab project — {model.name}\n"
-    return header + yaml.dump(data, Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=100)
+    return header + dump_yaml(data)
 
 
 def save_project(model, path) -> Path:

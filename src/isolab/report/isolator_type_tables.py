@@ -14,7 +14,8 @@ from ..core.analysis import AnalysisResult
 from ..core.units import MM_PER_M
 from .tables import Column, Table
 
-__all__ = ["isolator_type_tables", "isolator_type_curves", "temperature_table", "type_curve_frequencies"]
+__all__ = ["isolator_type_tables", "isolator_type_curves", "temperature_table", "type_curve_frequencies",
+           "catalog_table"]
 
 
 def type_curve_frequencies(project) -> np.ndarray:
@@ -144,3 +145,14 @@ def temperature_table(result: AnalysisResult) -> Table | None:
         note += (" Natural frequencies are self-consistent (each mode's stiffness at its own frequency); "
                  "f1 static stiffness is the first mode of the static stiffness at that temperature.")
     return Table("temperatures", "Results at each operating temperature", tuple(cols), rows, note)
+
+
+def catalog_table(catalog) -> Table:
+    """A catalog's parts: static stiffness, rated loads, travel and temperature range."""
+    from ..io.catalog import CATALOG_COLUMNS, catalog_rows
+
+    fmt = {"N/m": ".6g", "N": ".4g", "mm": ".3g", "degC": ".4g"}
+    cols = tuple(Column(name, unit, fmt.get(unit, "s")) for name, unit in CATALOG_COLUMNS)
+    return Table("catalog", f"Catalog: {catalog.name}", cols, catalog_rows(catalog),
+                 "Static stiffness at the reference temperature along p, q, r; rated static load along the axial "
+                 "axis, largest radial load, largest static + dynamic deflection, operating temperatures.")
