@@ -99,7 +99,7 @@ def test_json_by_temperature_and_static_stiffness_frequencies(tmp_path, result):
 def test_report_tables_name_the_types_and_temperatures(project, result):
     tables = analysis_tables(project, result)
     types = tables["isolator_types"]
-    assert types.rows[0][0] == "NE-10 neoprene (typical)" and types.rows[0][1] == "I1, I2, I3, I4"
+    assert types.rows[0][0] == "NE-10 neoprene (typical)" and types.column("used by") == ["I1, I2, I3, I4"]
     assert tables["isolators"].column("type")[0] == "NE-10 neoprene (typical)"
     assert tables["temperatures"].column("temperature [degC]") == [-40.0, 23.0, 71.0]
     assert "modal_frequency_dependence" in tables

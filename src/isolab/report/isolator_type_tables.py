@@ -77,7 +77,7 @@ def isolator_type_tables(project) -> list[Table]:
                      _rating_text(kind.rating)))
     return [Table(
         "isolator_types", "Isolator types",
-        (Column("type", "", "s"), Column("isolators", "", "s"), Column("kp static", "N/m", ".6g"),
+        (Column("type", "", "s"), Column("used by", "", "s"), Column("kp static", "N/m", ".6g"),
          Column("kq static", "N/m", ".6g"), Column("kr static", "N/m", ".6g"), Column("T ref", "degC", ".4g"),
          Column("dynamic", "", "s"), Column("temperature shift", "", "s"), Column("static factor", "", "s"),
          Column("rating", "", "s")),

@@ -25,6 +25,7 @@ from ..io.atomic import require_folder, write_files_atomically
 from ..core.units import MM_PER_M
 from .curves import excited_axes, transmissibility
 from .figures import STYLE, psd_figures, transmissibility_figures
+from .isolator_type_figures import isolator_type_figures
 from .layout import layout_figure
 from .montecarlo_figures import montecarlo_figures
 from .montecarlo_tables import montecarlo_tables
@@ -124,8 +125,9 @@ def _title_and_summary(story, project, result, tables, mc, opt):
 def _design(story, project, result, tables):
     story.heading("1 Design")
     story.heading("1.1 Body, isolators and points", 2)
-    for key in ("body", "isolators", "points"):
+    for key in ("body", "isolators", "isolator_types", "points"):
         story.table(tables.get(key))
+    story.figures(isolator_type_figures(project))
     story.figures(layout_figure(project, result))
     story.heading("1.2 Excitation", 2)
     if "tones" not in tables and "input_psd" not in tables:
@@ -141,8 +143,14 @@ def _design(story, project, result, tables):
 
 def _results(story, project, result, tables, checks):
     story.heading("2 Results")
+    if "temperatures" in tables:
+        story.text(f"The analysis runs at every operating temperature; the detailed results below are at "
+                   f"{result.temperature_c:g} °C, the first of them, and every limit is checked at all of them "
+                   f"(the worst case is named with its temperature).")
+        story.table(tables["temperatures"])
     story.heading("2.1 Natural frequencies and modes", 2)
     story.table(tables["energy_distribution"])
+    story.table(tables.get("modal_frequency_dependence"))
     story.checks(checks, ("alignment_min_hz", "stability_min_hz"))
     tones = result.harmonic.frequencies_hz if result.harmonic is not None else ()
     story.figures(transmissibility_figures(transmissibility(project, result), result.modal.frequencies_hz,
@@ -150,7 +158,8 @@ def _results(story, project, result, tables, checks):
     story.heading("2.2 Static deflection under gravity", 2)
     for key in ("static_body", "static_isolators", "static_isolator_forces"):
         story.table(tables[key])
-    story.checks(checks, ("static_deflection_mm", "static_rotation_deg"))
+    story.checks(checks, ("static_deflection_mm", "static_rotation_deg", "rating_axial_load", "rating_radial_load",
+                          "rating_deflection", "rating_temperature"))
     section = 3
     if result.harmonic is not None:
         story.heading(f"2.{section} Harmonic response", 2)
