@@ -337,6 +337,7 @@ def _rating_temperature(inputs, _limit):
         u = np.where(half > 0, distance / np.where(half > 0, half, 1.0) * 100.0,
                      np.where(distance > 0, np.inf, RATED_UTILISATION_PCT))
     u = np.where(np.isnan(r.temperature_min_c), 0.0, u)
+    u = np.broadcast_to(u, inputs.modal.frequencies_hz.shape[:-1] + u.shape[-1:])  # one value per design
     return _worst(inputs, u, 1, (_rated_isolators(inputs),))
 
 

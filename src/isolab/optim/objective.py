@@ -128,11 +128,20 @@ class Evaluator:
         return p.shock is not None and (p.excitation == "shock" or p.limits.needs("shock"))
 
     def grid_for(self, X, density=None):
-        """The random-analysis grid that resolves the resonances of every design in X."""
+        """The random-analysis grid that resolves the resonances of every design in X; with several
+        operating temperatures a tuple of grids, one per temperature."""
         p = self.problem
-        model = MountModel.build(p.decode(np.atleast_2d(X)))
-        f = model.modal.frequencies_hz[model.modal.stable]
-        return random_grid(p.random, f, self.loss_min, density=self.density if density is None else density)
+        grids = []
+        for k in range(len(p.temperatures_c)):
+            model = MountModel.build(p.decode(np.atleast_2d(X), temperature=k))
+            f = model.modal.frequencies_hz[model.modal.stable]
+            grids.append(random_grid(p.random, f, self._loss_min(model),
+                                     density=self.density if density is None else density))
+        return grids[0] if len(grids) == 1 else tuple(grids)
+
+    def _loss_min(self, model) -> float:
+        """The loss factor that sets the grid: with frequency-dependent isolators the model's own."""
+        return self.loss_min if model.direct is None else model.loss_factor_min
 
     def evaluate(self, X, grid=None, density=None) -> Evaluation:
         """Objective, limits and penalties of designs X (S, D).
@@ -149,40 +158,57 @@ class Evaluator:
             return _concatenate(X, results)
         return self._evaluate(X, grid, density)
 
+    @property
+    def needs_isolators(self) -> bool:
+        """Rating deflections need the dynamic isolator deflections."""
+        return self.problem.base.ratings is not None and any(
+            s.key == "rating_deflection" for s in self.problem.limits.specs())
+
     def _evaluate(self, X, grid, density) -> Evaluation:
+        """The designs at every operating temperature; the worst over them is what counts."""
+        temps = self.problem.temperatures_c
+        if len(temps) == 1:
+            return self._evaluate_at(X, 0, grid, density)
+        grids = grid if isinstance(grid, tuple) else (grid,) * len(temps)
+        return _worst_over(self, X, [self._evaluate_at(X, k, grids[k], density) for k in range(len(temps))])
+
+    def _evaluate_at(self, X, k, grid, density) -> Evaluation:
         p = self.problem
         density = self.density if density is None else density
+        isolators = self.needs_isolators
         with np.errstate(all="ignore"):
-            arrays = p.decode(X)
+            arrays = p.decode(X, temperature=k)
             model = MountModel.build(arrays)
             stable = np.asarray(model.modal.stable).copy()
             random = harmonic = None
             if self.needs_random:
                 if grid is None:
                     f = model.modal.frequencies_hz[stable]
-                    grid = random_grid(p.random, f, self.loss_min, density=density)
+                    loss = self._loss_min(model)
+                    grid = random_grid(p.random, f, loss, density=density)
                     limit = self.max_grid or 2 * random_grid(
-                        p.random, f[:1] if f.size else f, self.loss_min, density=density).size
+                        p.random, f[:1] if f.size else f, loss, density=density).size
                     if grid.size > limit and X.shape[0] > 8:
-                        return self._split(X, model, density)
-                random = model.random(p.point_positions_m, p.random, grid, isolators=False)
+                        return self._split(X, model, k, density)
+                random = model.random(p.point_positions_m, p.random, grid, isolators=isolators)
             if self.needs_harmonic:
-                harmonic = model.harmonic(p.point_positions_m, p.harmonic, isolators=False)
+                harmonic = model.harmonic(p.point_positions_m, p.harmonic, isolators=isolators)
             shock = None
             if self.needs_shock:
                 shock = model.shock(p.point_positions_m, p.shock, p.system.corners_m)
             static = model.static()
-            checks = evaluate_limits(p.limits, model.modal, static, harmonic, random, shock=shock, gradual=True)
+            checks = evaluate_limits(p.limits, model.modal, static, harmonic, random, shock=shock,
+                                     ratings=arrays.ratings, temperature_c=p.temperatures_c[k], gradual=True)
             objective = self._objective(random, harmonic, shock)
         return self._score(X, objective, checks, stable, 0 if grid is None else len(grid))
 
-    def _split(self, X, model, density):
+    def _split(self, X, model, k, density):
         """Evaluate groups of similar natural frequencies, each on its own (short) grid."""
         f = model.modal.frequencies_hz
         key = np.where(np.isfinite(f), f, 0.0).mean(axis=-1)
         order = np.argsort(key, kind="stable")
         halves = np.array_split(order, 2)
-        parts = [self._evaluate(X[idx], None, density) for idx in halves]
+        parts = [self._evaluate_at(X[idx], k, None, density) for idx in halves]
         ev = _concatenate(X[order], parts)
         inverse = np.empty_like(order)
         inverse[order] = np.arange(order.size)
@@ -209,6 +235,23 @@ class Evaluator:
         objective = np.where(stable, objective, np.inf)
         score = np.where(stable, objective + penalties.sum(axis=1), self.penalty_scale * (L + 2))
         return Evaluation(X, objective, checks, stable, penalties, violation, score, grid_size)
+
+
+def _worst_over(evaluator, X, parts) -> Evaluation:
+    """One Evaluation of the same designs at several temperatures: the worst of each limit and objective."""
+    names = [c.name for c in parts[0].checks]
+    checks = []
+    for i, c in enumerate(parts[0].checks):
+        stack = np.stack([p.checks[i].value for p in parts])
+        value = stack.max(axis=0) if c.sense == "max" else stack.min(axis=0)
+        entries = np.concatenate([p.checks[i].entries if p.checks[i].entries is not None else p.checks[i].value[:, None]
+                                  for p in parts], axis=-1)
+        gradual = None if c.gradual is None else np.stack([p.checks[i].gradual for p in parts]).max(axis=0)
+        checks.append(c.with_values(value, entries, gradual=gradual))
+    assert all([c.name for c in p.checks] == names for p in parts)
+    objective = np.stack([p.objective for p in parts]).max(axis=0)
+    stable = np.logical_and.reduce([p.stable for p in parts])
+    return evaluator._score(X, objective, checks, stable, max(p.grid_size for p in parts))
 
 
 def _concatenate(X, parts) -> Evaluation:

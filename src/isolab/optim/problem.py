@@ -87,8 +87,12 @@ class OptimizationProblem:
     """
 
     def __init__(self, system: MountSystem, kinds, *, harmonic=None, random=None, limits=None,
-                 quantity="acceleration", excitation="random", weights=None, shock=None):
+                 quantity="acceleration", excitation="random", weights=None, shock=None, temperatures_c=None):
         self.system = system
+        #: the operating temperatures [°C] every design is scored at (the worst counts); [None]: the
+        #: types' reference temperatures
+        self.temperatures_c: list = list(temperatures_c) if temperatures_c else [None]
+        self._at_temperature = [self._temperature_state(t) for t in self.temperatures_c]
         self.harmonic: HarmonicExcitation | None = harmonic
         self.random: RandomExcitation | None = random
         #: the shock load cases (peaks only: no spectra or histories in the search)
@@ -124,6 +128,13 @@ class OptimizationProblem:
         self.integrality = np.array([v.integer for v in self.variables])
         self.scenario = self._scenario()
 
+    def _temperature_state(self, temperature_c):
+        """(static factor (n,), frequency dependence) of the isolators at a temperature."""
+        at = self.system.at_temperature(temperature_c).arrays()
+        factor = np.array([1.0 if iso.isolator_type is None else float(iso.isolator_type.static_stiffness_factor(
+            temperature_c)) for iso in self.system.isolators])
+        return factor, at.frequency_dependence
+
     def kind(self, cls):
         """The variable kind of this class in the problem, or None."""
         return next((k for k in self.kinds if isinstance(k, cls)), None)
@@ -157,6 +168,7 @@ class OptimizationProblem:
             random=project.random(),
             shock=project.shock(),
             limits=project.limits(),
+            temperatures_c=project.temperatures_c,
             quantity=opt.objective.quantity,
             excitation=opt.objective.excitation,
             weights=dict(opt.objective.weights),
@@ -243,8 +255,13 @@ class OptimizationProblem:
             X[..., ii] = np.clip(np.rint(X[..., ii]), self.lower[ii], self.upper[ii])
         return X
 
-    def decode(self, X) -> MountArrays:
-        """Batched mount arrays for designs X (..., D); duplicates are repaired first."""
+    def decode(self, X, temperature: int | None = None) -> MountArrays:
+        """Batched mount arrays for designs X (..., D); duplicates are repaired first.
+
+        ``temperature`` (an index into :attr:`temperatures_c`) gives the arrays at that
+        operating temperature (isolator types' static factor and shifted tables); None:
+        the design as defined, at the types' reference temperature.
+        """
         X = self.repair(X)
         batch = X.shape[:-1]
         base = self.base
@@ -257,8 +274,13 @@ class OptimizationProblem:
                               broadcast(base.orientation_rad, (n, 3)), broadcast(base.positions_m, (n, 3)))
         for kind in self.kinds:
             kind.decode(X, design)
-        return replace(base, positions_m=design.positions_m, stiffness_n_per_m=design.stiffness_n_per_m,
-                       loss_factor=design.loss_factor, orientation_rad=design.orientation_rad)
+        arrays = replace(base, positions_m=design.positions_m, stiffness_n_per_m=design.stiffness_n_per_m,
+                         loss_factor=design.loss_factor, orientation_rad=design.orientation_rad)
+        if temperature is None:
+            return arrays
+        factor, dependence = self._at_temperature[temperature]
+        return replace(arrays, stiffness_n_per_m=arrays.stiffness_n_per_m * factor[:, None],
+                       frequency_dependence=dependence)
 
     def repair(self, X):
         """Designs with integers rounded and every discrete location used at most once.
@@ -340,7 +362,7 @@ class OptimizationProblem:
         isolators = [
             Isolator(name=iso.name, position_m=arrays.positions_m[i], stiffness_n_per_m=arrays.stiffness_n_per_m[i],
                      loss_factor=arrays.loss_factor[i], orientation_rad=arrays.orientation_rad[i],
-                     where=f"design[{i}]")
+                     where=f"design[{i}]", isolator_type=iso.isolator_type)
             for i, iso in enumerate(self.system.isolators)
         ]
         return self.system.with_isolators(isolators)

@@ -579,14 +579,18 @@ def _local_phase(tracker, problem, evaluator, settings, seeds, state):
 
 
 def objective_of(problem: OptimizationProblem, result) -> float:
-    """Eq. 70/71 from an :class:`~isolab.core.analysis.AnalysisResult` (CG first)."""
-    return float(problem.objective(result.random, result.harmonic, result.shock))
+    """Eq. 70/71 from an :class:`~isolab.core.analysis.AnalysisResult` (CG first); with several
+    operating temperatures the worst of them, as the optimizer scores it."""
+    results = result.by_temperature or (result,)
+    return max(float(problem.objective(r.random, r.harmonic, r.shock)) for r in results)
 
 
 def _system_from_design(problem, design):
     from ..io.records import isolator_from_record
 
-    return problem.system.with_isolators([isolator_from_record(d, f"design[{i}]") for i, d in enumerate(design)])
+    types = {iso.isolator_type.name: iso.isolator_type for iso in problem.system.isolators
+             if iso.isolator_type is not None}
+    return problem.system.with_isolators([isolator_from_record(d, f"design[{i}]", types) for i, d in enumerate(design)])
 
 
 def _seed_designs(problem, initial):
@@ -663,7 +667,8 @@ def _finish(problem, tracker, evaluator, x, settings, t0) -> OptimizationResult:
     design = problem.isolator_dicts(x)
     system = _system_from_design(problem, design)
     try:
-        analysis = analyze(system, problem.harmonic, problem.random, problem.limits, problem.shock)
+        analysis = analyze(system, problem.harmonic, problem.random, problem.limits, problem.shock,
+                           temperatures_c=[t for t in problem.temperatures_c if t is not None] or None)
     except ModelError:
         analysis = None
     if analysis is None:
