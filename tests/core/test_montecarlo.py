@@ -352,7 +352,7 @@ def test_reusing_the_first_pass_changes_nothing(oh6a, monkeypatch):
     system, harmonic, random, limits = oh6a
     settings = MonteCarloSettings(samples=90, seed=21)
     kept = run_montecarlo(system, settings, harmonic, random, limits, keep_samples=True, batch_size=32)
-    monkeypatch.setattr(mc_module, "_REUSE_BUDGET_BYTES", 0)
+    monkeypatch.setattr(mc_module.driver, "_REUSE_BUDGET_BYTES", 0)
     again = run_montecarlo(system, settings, harmonic, random, limits, keep_samples=True, batch_size=32)
     _same(kept.per_sample, again.per_sample)
     assert np.array_equal(kept.psd_samples, again.psd_samples)

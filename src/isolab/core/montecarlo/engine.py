@@ -1,0 +1,209 @@
+"""The fast batched random response of the Monte Carlo samples, and the dynamic isolator deflections."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from ..analysis import MountModel
+from ..assembly import point_transfer
+from ..excitation import HarmonicExcitation, RandomExcitation
+from ..model import STANDARD_GRAVITY
+from ..psd import quadrature_weights
+from ..random_response import RandomResult
+
+__all__: list[str] = []
+
+
+def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, work=None, isolator_modal=None,
+                 w_isolator=None):
+    """(B, 3P, F) response power per unit input level, ``diag(T S_in T^H) / S``, by partial fractions.
+
+    With ``isolator_modal`` (B, n, 3, 6) (:func:`_isolator_modal`) and ``w_isolator`` (F,)
+    (see :func:`_quadrature`) it also returns the (B, 3n) mean-square relative deflections
+    across the isolators [m²], else None.
+
+    With the modal receptance ``y_j(ω) = Σ_r M_rj g_r``, ``g_r = 1/(μ_r − ω²)`` and
+    ``g_r ḡ_s = (g_r − ḡ_s) / (μ̄_s − μ_r)``, the diagonal of ``T S_in T^H`` per unit
+    input level is
+
+    .. math::
+
+        \\sum_j |y_j|^2 = 2\\,\\mathrm{Re} \\sum_r c_r g_r(\\omega), \\qquad
+        c_r = L_r \\sum_s \\bar L_s \\frac{C_{rs}}{\\bar\\mu_s - \\mu_r}, \\quad
+        C_{rs} = \\sum_j R_{rj} \\bar R_{sj}
+
+    (``C = r r^H`` with ``r = Σ_j R_j`` for coherent axes): per sample one real
+    (3P × 12)·(12 × F) product instead of complex sums over the grid.
+
+    Isolator deflections: the rigid body follows a static base, ``T(0) = Σ_r L_r R_r / μ_r = I``,
+    so ``T(ω) − I = ω² Σ_r (L_r / μ_r) R_r g_r`` (no cancellation at low frequency) and
+    ``|T − I|²`` is the same form with ``L_r / μ_r`` and a factor ω⁴ that goes into the
+    quadrature weights. Only the RMS is needed: ``Σ_f w_f |T − I|²`` is the weights times
+    ``Σ_f g(f) w_f``, one (12 × F)·(F) product per sample.
+    """
+    rec = model.receptance
+    mu = rec.poles  # (B, 6)
+    lp = rec.point_modal(points_m)  # (B, P, 3, 6)
+    cols = np.flatnonzero(excitation.mask)
+    right = rec.modal_right[..., :, cols]  # (B, 6, J)
+    if excitation.correlation == "coherent":
+        right = right.sum(axis=-1, keepdims=True)
+    h = np.einsum("...rj,...sj->...rs", right, right.conj()) / (mu.conj()[..., None, :] - mu[..., :, None])
+    b = mu.shape[0]
+    # g = 1/(α − ω² + iβ) with t = (α − ω²)/β and q = 1/(1 + t²): g = (t q − i q)/β, and
+    # 2 Re(c g) = (2 c.re/β) t q + (2 c.im/β) q; the 1/β goes into the weights
+    inv_beta = 1.0 / mu.imag  # (B, 6), > 0 (damped poles)
+    inv_beta2 = np.tile(inv_beta, 2)[:, None, :]
+
+    def weights_of(left):  # (B, K, 12) weights of the power at the rows of ``left`` (B, P, 3, 6)
+        c = (left * np.einsum("...pis,...rs->...pir", left.conj(), h)).reshape(b, -1, 6)
+        return np.concatenate([2.0 * c.real, 2.0 * c.imag], axis=-1) * inv_beta2
+
+    weights = weights_of(lp)
+    k = weights.shape[1]
+    w2 = (2 * np.pi * f) ** 2
+    work = {} if work is None else work
+    t = _buffer(work, "t", (b, 6, f.size))
+    g = _buffer(work, "g", (b, 12, f.size))
+    tq, q = g[:, :6], g[:, 6:]
+    # t = α/β − ω²/β as one small product per sample: (6 × 2)·(2 × F)
+    coef = np.stack([mu.real * inv_beta, -inv_beta], axis=-1)  # (B, 6, 2)
+    np.matmul(coef, np.stack([np.ones_like(w2), w2]), out=t)
+    np.multiply(t, t, out=q)
+    q += 1.0
+    np.divide(1.0, q, out=q)
+    np.multiply(t, q, out=tq)
+    power = np.matmul(weights, g, out=_buffer(work, "power", (b, k, f.size)))
+    if isolator_modal is None:
+        return power, None
+    li = isolator_modal.reshape(b, -1, 6) / mu[:, None, :]  # (B, 3n, 6): L_r / μ_r
+    c = li * np.matmul(li.conj(), np.swapaxes(h, -1, -2))
+    wi = np.concatenate([2.0 * c.real, 2.0 * c.imag], axis=-1) * inv_beta2  # (B, 3n, 12)
+    ms = np.matmul(wi, np.matmul(g, w_isolator)[..., None])[..., 0]  # (B, 3n)
+    return power, ms
+
+
+def _buffer(work: dict, name: str, shape) -> np.ndarray:
+    """A work array reused from batch to batch (fresh large arrays cost page faults)."""
+    arr = work.get(name)
+    if arr is None or arr.shape != tuple(shape):
+        arr = work[name] = np.empty(shape)
+    return arr
+
+
+def _quadrature(excitation, f):
+    """(F, 2) weights of the mean-square acceleration [g²] and displacement [m²] per unit |T|², S(f), and
+    (F,) weights of the mean-square isolator deflection [m²] per unit ``|T − I|² / ω⁴``.
+
+    The core's quadrature: exact for the log-log input times |T|² (or |T − I|²) linear
+    between grid points, as in :func:`~isolab.core.random_response.random_response`.
+    """
+    s = excitation.psd(f)
+    w = np.stack([quadrature_weights(f, s),
+                  quadrature_weights(f, s, extra_power=-4.0) * (STANDARD_GRAVITY / (2 * np.pi) ** 2) ** 2], axis=1)
+    return w, s, w[:, 1] * (2 * np.pi * f) ** 4
+
+
+class _RandomBatch:
+    """Random results of a batch: |T|² per unit input (B, 3P, F), RMS values, PSDs on demand;
+    ``isolator_deflection_rms_m`` (B, n, 3) when the isolators' mean squares (B, 3n) are given."""
+
+    def __init__(self, excitation, f, power_kf, quadrature=None, isolator_ms=None):
+        self.excitation, self.f, self.power_kf = excitation, f, power_kf
+        w, self.s, _ = _quadrature(excitation, f) if quadrature is None else quadrature
+        b, k, _ = power_kf.shape
+        ms = np.matmul(power_kf, w)  # (B, K, 2)
+        np.maximum(ms, 0.0, out=ms)
+        self.acceleration_grms = np.sqrt(ms[..., 0]).reshape(b, k // 3, 3)
+        self.displacement_rms_m = np.sqrt(ms[..., 1]).reshape(b, k // 3, 3)
+        self.isolator_deflection_rms_m = (None if isolator_ms is None
+                                          else np.sqrt(np.maximum(isolator_ms, 0.0)).reshape(b, -1, 3))
+
+    @property
+    def power(self) -> np.ndarray:
+        """(B, F, P, 3) view."""
+        b, k, f = self.power_kf.shape
+        return np.swapaxes(self.power_kf, 1, 2).reshape(b, f, k // 3, 3)
+
+    def result(self, with_psd=True) -> RandomResult:
+        """A core RandomResult (no isolator quantities; PSDs only when asked)."""
+        power = self.power
+        b = power.shape[0]
+        acc = power * self.s[:, None, None] if with_psd else np.zeros((b, 0) + power.shape[2:])
+        to_disp = (STANDARD_GRAVITY / (2 * np.pi * self.f) ** 2) ** 2
+        empty = np.zeros((b, 0, 3))
+        return RandomResult(
+            frequencies_hz=self.f,
+            input_psd_g2_per_hz=self.s,
+            input_grms=self.excitation.psd.grms(),
+            excited_axes=self.excitation.mask,
+            acceleration_psd_g2_per_hz=acc,
+            displacement_psd_m2_per_hz=acc * to_disp[:, None, None] if with_psd else acc,
+            acceleration_grms=self.acceleration_grms,
+            displacement_rms_m=self.displacement_rms_m,
+            isolator_deflection_rms_m=empty,
+            isolator_deflection_local_rms_m=empty,
+            isolator_force_rms_n=empty,
+        )
+
+
+def _random(model, points_m, excitation, f, quadrature=None, work=None, isolator_modal=None) -> _RandomBatch:
+    """Random response of a batch; with ``isolator_modal`` (:func:`_isolator_modal`) also the
+    RMS isolator deflections."""
+    quadrature = _quadrature(excitation, f) if quadrature is None else quadrature
+    isolators = isolator_modal is not None
+    # the partial fractions need damped poles (Im μ > 0 for every mode); with a
+    # (nearly) undamped mode use the transmissibility directly
+    mu = model.receptance.poles
+    if np.all(mu.imag > 1e-6 * np.abs(mu)):
+        power, iso_ms = _power_batch(model, points_m, excitation, f, work, isolator_modal, quadrature[2])
+    else:
+        cols = np.flatnonzero(excitation.mask)
+
+        def power_of(t):  # (B, F, P, 3, 3) -> (B, F, P, 3) power per unit input level
+            t = t[..., cols]
+            if excitation.correlation == "coherent":
+                t = t.sum(axis=-1, keepdims=True)
+            return (t.real**2 + t.imag**2).sum(axis=-1)
+
+        power = power_of(model.transmissibility(points_m, f))
+        power = np.ascontiguousarray(np.swapaxes(power.reshape(power.shape[0], f.size, -1), 1, 2))
+        iso_ms = None
+        if isolators:
+            rel = power_of(model.receptance.relative_transmissibility(model.arrays.positions_m, f))  # (B, F, n, 3)
+            iso_ms = np.einsum("bfni,f->bni", rel, quadrature[0][:, 1]).reshape(rel.shape[0], -1)
+    return _RandomBatch(excitation, f, power, quadrature, iso_ms)
+
+
+# --------------------------------------------------------------------------- isolator deflections
+
+
+def _isolator_modal(model: MountModel) -> np.ndarray:
+    """(B, n, 3, 6) ``L = T(a_i) Φ V`` at the isolators (as ``ModalReceptance.point_modal``, as one matmul)."""
+    return np.matmul(point_transfer(model.arrays.positions_m), model.receptance.modal_left[..., None, :, :])
+
+
+def _harmonic_deflection(model: MountModel, isolator_modal, excitation: HarmonicExcitation) -> np.ndarray:
+    """(B, T, n, 3) amplitude of the relative displacement across each isolator [m].
+
+    :func:`~isolab.core.harmonic.harmonic_response`'s ``isolator_deflection_m``,
+    ``|(T_{a_i} − I) A e| g0 / ω²``, without the local axes and forces it also computes.
+    """
+    rec = model.receptance
+    f = excitation.frequencies_hz
+    base = excitation.amplitudes_g[:, None] * excitation.mask  # (T, 3) [g]
+    gr = rec.modal_factor(f) * np.einsum("...rj,tj->...tr", rec.modal_right, base)  # (B, T, 6)
+    b = gr.shape[0]
+    y = np.matmul(isolator_modal.reshape(b, -1, 6), np.swapaxes(gr, -1, -2))  # (B, 3n, T)
+    y = np.swapaxes(y, -1, -2).reshape(b, f.size, -1, 3) - base[:, None, :]
+    return np.abs(y) * (STANDARD_GRAVITY / (2 * np.pi * f) ** 2)[:, None, None]
+
+
+def _nominal_psd(arrays, points, random, grid):
+    """(F, P, 3) acceleration PSD of the nominal design on the common grid [g²/Hz]."""
+    one = replace(arrays, positions_m=arrays.positions_m[None], stiffness_n_per_m=arrays.stiffness_n_per_m[None],
+                  loss_factor=arrays.loss_factor[None], orientation_rad=arrays.orientation_rad[None])
+    power = _random(MountModel.build(one), points[None], random, grid).power[0]
+    return np.maximum(power, 0.0) * random.psd(grid)[:, None, None]

@@ -1,0 +1,102 @@
+"""Seeded unit deviates in fixed blocks, and the deviated designs they make."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..analysis import response_points
+from ..errors import ModelError
+from ..model import MountSystem
+from .settings import MonteCarloSettings
+
+__all__ = ["BLOCK_SAMPLES", "sample_designs"]
+
+#: samples per block of random deviates (fixed: part of the reproducibility contract)
+BLOCK_SAMPLES = 1024
+
+
+@dataclass(frozen=True)
+class _Layout:
+    n: int  # isolators
+    p: int  # reported points, CG included
+    moving: np.ndarray  # indices of the points that deviate (not the CG)
+
+    @property
+    def columns(self) -> int:
+        return 10 * self.n + 3 * self.moving.size
+
+
+def _layout(system: MountSystem, point_positions) -> _Layout:
+    return _Layout(len(system.isolators), point_positions.shape[0], np.arange(1, point_positions.shape[0]))
+
+
+def _block(settings: MonteCarloSettings, columns: int, block: int, cache: dict) -> np.ndarray:
+    """(BLOCK_SAMPLES, columns) unit deviates of one block; ``cache`` keeps the last few (batches share blocks)."""
+    u = cache.get(block)
+    if u is None:
+        rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(settings.seed, spawn_key=(block,))))
+        if settings.distribution == "uniform":
+            u = rng.uniform(-1.0, 1.0, size=(BLOCK_SAMPLES, columns))
+        else:
+            u = rng.standard_normal(size=(BLOCK_SAMPLES, columns)) / 3.0
+        if len(cache) >= 2:
+            cache.pop(min(cache))
+        cache[block] = u
+    return u
+
+
+def _unit_deviates(settings: MonteCarloSettings, columns: int, start: int, stop: int, cache=None) -> np.ndarray:
+    """(stop - start, columns) unit deviates of samples start..stop-1, independent of batching."""
+    cache = {} if cache is None else cache
+    out = np.empty((stop - start, columns))
+    first, last = start // BLOCK_SAMPLES, (stop - 1) // BLOCK_SAMPLES
+    for block in range(first, last + 1):
+        u = _block(settings, columns, block, cache)
+        b0 = block * BLOCK_SAMPLES
+        lo, hi = max(start, b0), min(stop, b0 + BLOCK_SAMPLES)
+        out[lo - start: hi - start] = u[lo - b0: hi - b0]
+    return out
+
+
+def _deviate(arrays, points, settings, layout, start, stop, cache=None):
+    """Deviated MountArrays and points for samples start..stop-1 (``cache``: see :func:`_block`)."""
+    n = layout.n
+    u = _unit_deviates(settings, layout.columns, start, stop, cache)
+    b = stop - start
+    u_k = u[:, 0: 3 * n].reshape(b, n, 3)
+    u_eta = u[:, 3 * n: 4 * n]
+    u_pos = u[:, 4 * n: 7 * n].reshape(b, n, 3)
+    u_ori = u[:, 7 * n: 10 * n].reshape(b, n, 3)
+    u_pts = u[:, 10 * n:].reshape(b, layout.moving.size, 3)
+    batched = replace(
+        arrays,
+        stiffness_n_per_m=arrays.stiffness_n_per_m * (1.0 + settings.stiffness_pct / 100.0 * u_k),
+        loss_factor=arrays.loss_factor * (1.0 + settings.loss_factor_pct / 100.0 * u_eta),
+        positions_m=arrays.positions_m + settings.position_m * u_pos,
+        orientation_rad=arrays.orientation_rad + settings.orientation_rad * u_ori,
+    )
+    pts = np.broadcast_to(points, (b,) + points.shape).copy()
+    if layout.moving.size:
+        pts[:, layout.moving] += settings.point_m * u_pts
+    return batched, pts
+
+
+def sample_designs(system: MountSystem, settings: MonteCarloSettings, start: int = 0, stop: int | None = None):
+    """The deviated designs of samples ``start..stop-1`` (exactly those :func:`run_montecarlo` analyses).
+
+    Returns
+    -------
+    arrays : MountArrays with a leading batch axis (S, ...)
+    points_m : (S, P, 3) reported points, CG first [m]
+    """
+    stop = settings.samples if stop is None else stop
+    if not 0 <= start < stop:
+        raise ModelError(f"sample_designs: expected 0 <= start < stop, got {start}, {stop}")
+    _, points = response_points(system)
+    return _deviate(system.arrays(), points, settings, _layout(system, points), start, stop)
+
+
+def _physical(arrays):
+    return np.all(arrays.stiffness_n_per_m > 0, axis=(-2, -1)) & np.all(arrays.loss_factor >= 0, axis=-1)
