@@ -44,7 +44,8 @@ always and the rest only with ``keep_samples=True``.
 """
 
 from . import driver  # noqa: F401 - the module, for tests that tune its budgets
-from .driver import run_montecarlo
+from .budget import DEFAULT_MEMORY_BUDGET_BYTES, MemoryPlan
+from .driver import keep_samples_limit, run_montecarlo
 from .quantities import ISOLATOR_QUANTITIES, QUANTITIES, QUANTITY_DISPLAY
 from .result import MonteCarloResult, PsdEnvelope
 from .sampling import BLOCK_SAMPLES, sample_designs
@@ -57,6 +58,9 @@ __all__ = [
     "SampleStatistics",
     "PsdEnvelope",
     "run_montecarlo",
+    "keep_samples_limit",
+    "DEFAULT_MEMORY_BUDGET_BYTES",
+    "MemoryPlan",
     "sample_designs",
     "BLOCK_SAMPLES",
     "QUANTITIES",

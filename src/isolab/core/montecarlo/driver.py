@@ -1,4 +1,12 @@
-"""The Monte Carlo run: :func:`run_montecarlo`."""
+"""The Monte Carlo run: :func:`run_montecarlo`, in steps.
+
+1. the nominal analysis and its limit checks (:class:`_Run`);
+2. with random excitation, a first pass over the samples' natural frequencies for the
+   common grid (:meth:`_Run.common_grid`);
+3. the memory plan (:func:`~.budget.plan_memory`): batch size, exact or reservoir;
+4. the second pass, batch by batch (:meth:`_Run.evaluate` → :class:`~.collector._Collector`);
+5. the result (:meth:`_Run.finish`), also for a cancelled run.
+"""
 
 from __future__ import annotations
 
@@ -16,158 +24,33 @@ from ..limits import LimitCheck, Limits, evaluate_limits
 from ..modal import modal_analysis
 from ..model import STANDARD_GRAVITY, MountSystem
 from ..random_response import isolation_performance_pct
+from .budget import DEFAULT_MEMORY_BUDGET_BYTES, MIN_MEMORY_BUDGET_BYTES, MemoryPlan, plan_memory, row_width
+from .collector import _Collector
 from .engine import _harmonic_deflection, _isolator_modal, _nominal_psd, _quadrature, _random
+from .quantities import quantity_shapes
 from .result import MonteCarloResult, PsdEnvelope
-from .sampling import _deviate, _layout, _physical
+from .sampling import _deviate, _layout, _physical, _selection_uniforms
 from .settings import MonteCarloSettings
-from .statistics import SampleStatistics
 
-__all__ = ["run_montecarlo"]
+__all__ = ["run_montecarlo", "keep_samples_limit"]
 
+#: the first pass' results are kept for the second up to this much memory (and the plan's share)
+_REUSE_BUDGET_BYTES = 64 * 2**20
 
-class _Collector:
-    """Per-sample arrays and PSD reductions, filled batch by batch."""
-
-    def __init__(self, s, layout, tones, has_random, limits_names, grid, median_samples, keep, isolators):
-        n, p = layout.n, layout.p
-        self.shapes = {"frequencies_hz": (6,), "static_deflection_m": (n, 3), "static_rotation_rad": (3,)}
-        if has_random:
-            self.shapes.update(random_acceleration_grms=(p, 3), random_displacement_rms_m=(p, 3),
-                               isolation_performance_pct=(p,))
-            if isolators:
-                self.shapes.update(random_isolator_deflection_rms_m=(n, 3), random_isolator_deflection_3sigma_m=(n, 3))
-        if tones:
-            self.shapes.update(harmonic_acceleration_g=(tones, p, 3), harmonic_displacement_m=(tones, p, 3),
-                               harmonic_acceleration_sum_g=(p, 3), harmonic_displacement_sum_m=(p, 3))
-            if isolators:
-                self.shapes.update(harmonic_isolator_deflection_m=(tones, n, 3),
-                                   harmonic_isolator_deflection_sum_m=(n, 3))
-        self.data = {k: np.full((s,) + shape, np.nan) for k, shape in self.shapes.items()}
-        self.valid = np.zeros(s, dtype=bool)
-        self.limit_values = {name: np.full(s, np.nan) for name in limits_names}
-        self.limit_meta = {}
-        self.keep = keep
-        self.designs = None
-        if keep:
-            self.designs = {"stiffness_n_per_m": np.empty((s, n, 3)), "loss_factor": np.empty((s, n)),
-                            "positions_m": np.empty((s, n, 3)), "orientation_rad": np.empty((s, n, 3)),
-                            "points_m": np.empty((s, p, 3))}
-        self.grid = grid
-        self.psd_min = self.psd_max = None
-        self.median_samples = median_samples
-        self.reservoir = [] if has_random else None
-        self.reservoir_count = 0
-        self.done = 0
-
-    def add(self, start, stop, arrays, points, valid, values, power, checks):
-        sl = slice(start, stop)
-        self.valid[sl] = valid
-        bad = ~valid
-        for key, v in values.items():
-            self.data[key][sl] = v
-            if bad.any():
-                self.data[key][sl][bad] = np.nan
-        for chk in checks:
-            self.limit_values[chk.name][sl] = chk.value
-            if bad.any():
-                self.limit_values[chk.name][sl][bad] = np.nan
-            self.limit_meta[chk.name] = chk
-        if self.keep:
-            self.designs["stiffness_n_per_m"][sl] = arrays.stiffness_n_per_m
-            self.designs["loss_factor"][sl] = arrays.loss_factor
-            self.designs["positions_m"][sl] = arrays.positions_m
-            self.designs["orientation_rad"][sl] = arrays.orientation_rad
-            self.designs["points_m"][sl] = points
-        # envelopes of |T|² (the PSD is |T|² S with S >= 0 per frequency, so min,
-        # median and max commute with the scaling applied at the end)
-        if power is not None and valid.any():
-            good = power if valid.all() else power[valid]
-            lo, hi = good.min(axis=0), good.max(axis=0)
-            self.psd_min = lo if self.psd_min is None else np.minimum(self.psd_min, lo)
-            self.psd_max = hi if self.psd_max is None else np.maximum(self.psd_max, hi)
-            room = self.median_samples - self.reservoir_count
-            if room > 0:
-                take = good[:room]
-                self.reservoir.append(take.copy())
-                self.reservoir_count += take.shape[0]
-        self.done = stop
+#: share of the progress bar taken by the first pass (random excitation only)
+_PASS1_SHARE = 0.15
 
 
-def _finish(collector, *, settings, system, nominal, names, harmonic, random, limits, nominal_checks,
-            nominal_psd, complete, started, batch_size):
-    s = collector.done
-    valid = collector.valid[:s]
-    nominal_values = _nominal_values(nominal)
-    every = bool(valid.all())
-    stats = {key: SampleStatistics.of(arr[:s] if every else arr[:s][valid], nominal_values[key])
-             for key, arr in collector.data.items()}
-    per_sample = {key: arr[:s] for key, arr in collector.data.items()}
-    if not collector.keep:
-        per_sample = {"frequencies_hz": per_sample["frequencies_hz"]}
-    designs = None if collector.designs is None else {k: v[:s] for k, v in collector.designs.items()}
-    envelope = psd_samples = None
-    if random is not None:
-        f = collector.grid
-        level = random.psd(f)[:, None, None]
-        to_disp = ((STANDARD_GRAVITY / (2 * np.pi * f) ** 2) ** 2)[:, None, None]
-        if collector.reservoir:
-            # rounding far from resonance can leave |T|² at -1e-17: clip for log plots
-            shape = nominal_psd.shape
+def _first_pass_bytes(layout) -> int:
+    """Bytes per sample of the deviated arrays, system matrices and modes of the first pass."""
+    n, p = layout.n, layout.p
+    return 8 * ((10 * n + 3 * p) + (72 + 9 * n + 18 * n) + (6 + 6 + 36 + 36) + 8)
 
-            def fpi(a):  # (..., 3P, F) -> (..., F, P, 3)
-                return np.swapaxes(a, -1, -2).reshape(a.shape[:-2] + shape)
 
-            kept = np.concatenate(collector.reservoir, axis=0)
-            med = fpi(np.maximum(np.median(kept, axis=0), 0.0)) * level
-            lo = fpi(np.maximum(collector.psd_min, 0.0)) * level
-            hi = fpi(np.maximum(collector.psd_max, 0.0)) * level
-            if collector.keep:
-                kept = fpi(np.maximum(kept, 0.0)) * level
-        else:
-            kept = np.zeros((0,) + nominal_psd.shape)
-            med = lo = hi = np.full(nominal_psd.shape, np.nan)
-        envelope = PsdEnvelope(
-            frequencies_hz=f,
-            acceleration_min_g2_per_hz=lo,
-            acceleration_median_g2_per_hz=med,
-            acceleration_max_g2_per_hz=hi,
-            displacement_min_m2_per_hz=lo * to_disp,
-            displacement_median_m2_per_hz=med * to_disp,
-            displacement_max_m2_per_hz=hi * to_disp,
-            nominal_acceleration_g2_per_hz=nominal_psd,
-            nominal_displacement_m2_per_hz=nominal_psd * to_disp,
-            median_samples=int(kept.shape[0]),
-        )
-        psd_samples = kept if collector.keep else None
-    checks, probability = [], {}
-    for name, values in collector.limit_values.items():
-        meta = collector.limit_meta.get(name)
-        if meta is None:  # no batch finished: take the labels from the nominal check
-            meta = next(c for c in nominal_checks if c.name == name)
-        chk = LimitCheck(meta.name, meta.label, meta.unit, meta.scale, meta.sense, meta.limit, values[:s])
-        checks.append(chk)
-        probability[name] = float(np.mean(~chk.ok)) if s else float("nan")
-    return MonteCarloResult(
-        settings=settings,
-        samples=s,
-        requested=settings.samples,
-        complete=complete,
-        point_names=list(names),
-        isolator_names=[iso.name for iso in system.isolators],
-        tone_frequencies_hz=None if harmonic is None else harmonic.frequencies_hz,
-        nominal=nominal,
-        valid=valid,
-        per_sample=per_sample,
-        designs=designs,
-        stats=stats,
-        psd_envelope=envelope,
-        psd_samples=psd_samples,
-        limit_checks=checks,
-        exceed_probability=probability,
-        nominal_checks=nominal_checks,
-        elapsed_s=time.perf_counter() - started,
-        batch_size=batch_size,
-    )
+def _whole(value, name, minimum=1) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or int(value) < minimum:
+        raise ModelError(f"{name}: expected a whole number >= {minimum}, got {value!r}")
+    return int(value)
 
 
 def _nominal_values(nominal: AnalysisResult) -> dict:
@@ -191,14 +74,226 @@ def _nominal_values(nominal: AnalysisResult) -> dict:
     return out
 
 
-#: the first pass' results are kept for the second up to this much memory
-_REUSE_BUDGET_BYTES = 64 * 2**20
+class _Run:
+    """One run's fixed inputs: the nominal analysis, the layout of the deviates, the sizes."""
 
+    def __init__(self, system, settings, harmonic, random, limits, *, keep_samples, isolators, batch_size,
+                 median_samples, memory_budget_bytes):
+        self.started = time.perf_counter()
+        self.system, self.settings, self.harmonic, self.random = system, settings, harmonic, random
+        self.limits = limits or Limits()
+        self.keep, self.isolators = bool(keep_samples), bool(isolators)
+        self.batch_size, self.median_samples, self.budget = batch_size, median_samples, memory_budget_bytes
+        self.nominal = nominal = analyze(system, harmonic, random)
+        self.names, self.points = nominal.point_names, nominal.point_positions_m
+        self.nominal_checks = evaluate_limits(self.limits, nominal.modal, nominal.static, nominal.harmonic,
+                                              nominal.random, self.names, [iso.name for iso in system.isolators])
+        self.arrays = system.arrays()
+        self.layout = _layout(system, self.points)
+        self.tones = 0 if harmonic is None else len(harmonic.tones)
+        self.shapes = quantity_shapes(self.layout.n, self.layout.p, self.tones, random is not None, self.isolators)
+        self.width = row_width(self.shapes, len(self.nominal_checks))
+        self.deviates: dict = {}  # unit deviates of the current blocks (batches share blocks)
+        self.selection: dict = {}  # the reservoir's selection numbers of the current blocks
+        self.plan(0)  # refuse what cannot fit before any sample is computed
 
-def _first_pass_bytes(layout) -> int:
-    """Bytes per sample of the deviated arrays, system matrices and modes of the first pass."""
-    n, p = layout.n, layout.p
-    return 8 * ((10 * n + 3 * p) + (72 + 9 * n + 18 * n) + (6 + 6 + 36 + 36) + 8)
+    @property
+    def samples(self) -> int:
+        return self.settings.samples
+
+    def plan(self, grid_size: int) -> MemoryPlan:
+        return plan_memory(samples=self.samples, width=self.width, isolators=self.layout.n, points=self.layout.p,
+                           tones=self.tones, grid=grid_size, psd_limit=self.limits.psd_envelope is not None,
+                           keep_samples=self.keep, batch_size=self.batch_size, median_samples=self.median_samples,
+                           budget_bytes=self.budget, first_pass_bytes=_first_pass_bytes(self.layout))
+
+    def batches(self, size: int):
+        return [(a, min(a + size, self.samples)) for a in range(0, self.samples, size)]
+
+    def deviate(self, start, stop):
+        return _deviate(self.arrays, self.points, self.settings, self.layout, start, stop, self.deviates)
+
+    # ------------------------------------------------------------------ pass 1: the common grid
+
+    def common_grid(self, progress, cancel, kept: dict):
+        """The random grid from every sample's natural frequencies; ``kept`` receives the
+        first pass' batches {start: (arrays, points, matrices, modal)} when the plan allows."""
+        plan = self.plan(0)
+        reuse = plan.reuse_first_pass and self.samples * _first_pass_bytes(self.layout) <= _REUSE_BUDGET_BYTES
+        f_lo, f_hi, eta_min = np.full(6, np.inf), np.zeros(6), np.inf
+        for a, b in self.batches(plan.batch_size):
+            if cancel is not None and cancel.cancelled:
+                grid = self.nominal_grid()
+                raise Cancelled("Monte Carlo cancelled", self.finish(self.collector(grid, self.plan(grid.size)), False))
+            batched, pts = self.deviate(a, b)
+            matrices = assemble(batched)
+            modal = modal_analysis(matrices.mass, matrices.stiffness)
+            if reuse:
+                kept[a] = (b, batched, pts, matrices, modal)
+            ok = modal.stable & _physical(batched)
+            if np.any(ok):
+                fr = modal.frequencies_hz[ok]
+                f_lo = np.minimum(f_lo, fr.min(axis=0))
+                f_hi = np.maximum(f_hi, fr.max(axis=0))
+                eta_min = min(eta_min, float(np.min(batched.loss_factor[ok])))
+            report_progress(progress, _PASS1_SHARE * b / self.samples, f"natural frequencies {b}/{self.samples}")
+        if not np.isfinite(eta_min):  # not one valid sample
+            return self.nominal_grid()
+        # only each mode's extremes over the samples shape the grid (see resolving_grid)
+        return random_grid(self.random, np.stack([f_lo, f_hi]), eta_min)
+
+    def nominal_grid(self):
+        return random_grid(self.random, self.nominal.modal.frequencies_hz, float(np.min(self.arrays.loss_factor)))
+
+    # ------------------------------------------------------------------ pass 2: the samples
+
+    def collector(self, grid, plan: MemoryPlan) -> _Collector:
+        self.grid, self.memory_plan = grid, plan
+        self.nominal_psd = None if grid is None else _nominal_psd(self.arrays, self.points, self.random, grid)
+        self.quadrature = None if grid is None else _quadrature(self.random, grid)
+        self.work: dict = {}  # work arrays of the random response, reused from batch to batch
+        return _Collector(self.samples, self.shapes, [c.name for c in self.nominal_checks], plan, keep=self.keep,
+                          layout=self.layout, grid=grid, has_random=self.random is not None)
+
+    def model(self, a, b, kept):
+        """The batch's deviated arrays, points and MountModel (from the first pass when kept)."""
+        got = kept.pop(a, None)
+        if got is not None and got[0] == b:
+            _, batched, pts, matrices, modal = got
+            return batched, pts, MountModel(batched, matrices, modal, ModalReceptance.from_matrices(matrices, modal))
+        batched, pts = self.deviate(a, b)
+        return batched, pts, MountModel.build(batched)
+
+    def evaluate(self, model: MountModel, pts):
+        """(values per quantity, |T|² (B, 3P, F) or None, LimitChecks) of one batch."""
+        harmonic, random = self.harmonic, self.random
+        static = model.static()
+        values = {
+            "frequencies_hz": model.modal.frequencies_hz,
+            "static_deflection_m": static.isolator_deflection_m,
+            "static_rotation_rad": static.rotation_rad,
+        }
+        h = r = None
+        li = _isolator_modal(model) if self.isolators and (harmonic is not None or random is not None) else None
+        if harmonic is not None:
+            h = model.harmonic(pts, harmonic, isolators=False)
+            values.update(harmonic_acceleration_g=h.acceleration_g, harmonic_displacement_m=h.displacement_m,
+                          harmonic_acceleration_sum_g=h.acceleration_sum_g,
+                          harmonic_displacement_sum_m=h.displacement_sum_m)
+            if li is not None:
+                defl = _harmonic_deflection(model, li, harmonic)
+                values.update(harmonic_isolator_deflection_m=defl, harmonic_isolator_deflection_sum_m=defl.sum(axis=-3))
+        if random is not None:
+            with np.errstate(all="ignore"):  # invalid samples may overflow; they are masked
+                r = _random(model, pts, random, self.grid, self.quadrature, self.work, li)
+            values.update(random_acceleration_grms=r.acceleration_grms, random_displacement_rms_m=r.displacement_rms_m,
+                          isolation_performance_pct=isolation_performance_pct(
+                              random.psd.grms(), random.mask, r.acceleration_grms))
+            if self.isolators:
+                values.update(random_isolator_deflection_rms_m=r.isolator_deflection_rms_m,
+                              random_isolator_deflection_3sigma_m=3.0 * r.isolator_deflection_rms_m)
+        rr = None if r is None else r.result(with_psd=self.limits.psd_envelope is not None)
+        checks = evaluate_limits(self.limits, model.modal, static, h, rr) if self.nominal_checks else []
+        return values, None if r is None else r.power_kf, checks
+
+    def second_pass(self, collector: _Collector, progress, cancel, kept: dict) -> None:
+        share = _PASS1_SHARE if self.random is not None else 0.0
+        for a, b in self.batches(self.memory_plan.batch_size):
+            if cancel is not None and cancel.cancelled:
+                raise Cancelled("Monte Carlo cancelled", self.finish(collector, False))
+            batched, pts, model = self.model(a, b, kept)
+            valid = model.modal.stable & _physical(batched)
+            values, power, checks = self.evaluate(model, pts)
+            selection = None if self.memory_plan.exact else _selection_uniforms(self.settings, a, b, self.selection)
+            collector.add(a, b, batched, pts, valid, values, power, checks, selection)
+            report_progress(progress, share + (1 - share) * b / self.samples, f"samples {b}/{self.samples}")
+
+    # ------------------------------------------------------------------ the result
+
+    def envelope(self, collector: _Collector):
+        """(PsdEnvelope, kept acceleration PSDs or None) from the collector's |T|² reductions."""
+        f, nominal_psd = self.grid, self.nominal_psd
+        assert f is not None and nominal_psd is not None  # with random excitation
+        level = self.random.psd(f)[:, None, None]
+        to_disp = ((STANDARD_GRAVITY / (2 * np.pi * f) ** 2) ** 2)[:, None, None]
+        power = collector.median_power()
+        kept = None
+        if power is not None and power.shape[0]:
+            # rounding far from resonance can leave |T|² at -1e-17: clip for log plots
+            shape = nominal_psd.shape
+
+            def fpi(a):  # (..., 3P, F) -> (..., F, P, 3)
+                return np.swapaxes(a, -1, -2).reshape(a.shape[:-2] + shape)
+
+            med = fpi(np.maximum(np.median(power, axis=0), 0.0)) * level
+            lo = fpi(np.maximum(collector.psd_min, 0.0)) * level
+            hi = fpi(np.maximum(collector.psd_max, 0.0)) * level
+            if self.keep:
+                kept = fpi(np.maximum(power, 0.0)) * level
+            count = power.shape[0]
+        else:
+            med = lo = hi = np.full(nominal_psd.shape, np.nan)
+            kept = np.zeros((0,) + nominal_psd.shape) if self.keep else None
+            count = 0
+        envelope = PsdEnvelope(
+            frequencies_hz=f,
+            acceleration_min_g2_per_hz=lo,
+            acceleration_median_g2_per_hz=med,
+            acceleration_max_g2_per_hz=hi,
+            displacement_min_m2_per_hz=lo * to_disp,
+            displacement_median_m2_per_hz=med * to_disp,
+            displacement_max_m2_per_hz=hi * to_disp,
+            nominal_acceleration_g2_per_hz=nominal_psd,
+            nominal_displacement_m2_per_hz=nominal_psd * to_disp,
+            median_samples=int(count),
+        )
+        return envelope, kept
+
+    def finish(self, collector: _Collector, complete: bool) -> MonteCarloResult:
+        s = collector.done
+        nominal_limits = {c.name: float(c.value) for c in self.nominal_checks}
+        stats, limit_stats, method, kept_count = collector.statistics(_nominal_values(self.nominal), nominal_limits)
+        index, per_sample, limit_values = collector.kept_samples()
+        if not self.keep:
+            per_sample = {"frequencies_hz": per_sample["frequencies_hz"]}
+        designs = None if collector.designs is None else {k: v[:s] for k, v in collector.designs.items()}
+        envelope = psd_samples = None
+        if self.random is not None:
+            envelope, psd_samples = self.envelope(collector)
+        checks, probability = [], {}
+        for nominal_check in self.nominal_checks:
+            name = nominal_check.name
+            meta = collector.limit_meta.get(name, nominal_check)  # no batch finished: the nominal's labels
+            checks.append(LimitCheck(meta.name, meta.label, meta.unit, meta.scale, meta.sense, meta.limit,
+                                     limit_values[name]))
+            probability[name] = collector.exceed[name] / s if s else float("nan")
+        plan = self.memory_plan
+        return MonteCarloResult(
+            settings=self.settings,
+            samples=s,
+            requested=self.samples,
+            complete=complete,
+            point_names=list(self.names),
+            isolator_names=[iso.name for iso in self.system.isolators],
+            tone_frequencies_hz=None if self.harmonic is None else self.harmonic.frequencies_hz,
+            nominal=self.nominal,
+            valid=collector.valid[:s],
+            per_sample=per_sample,
+            designs=designs,
+            stats=stats,
+            psd_envelope=envelope,
+            psd_samples=psd_samples,
+            limit_checks=checks,
+            exceed_probability=probability,
+            nominal_checks=self.nominal_checks,
+            elapsed_s=time.perf_counter() - self.started,
+            batch_size=plan.batch_size,
+            sample_index=index,
+            limit_stats=limit_stats,
+            percentile_method=method,
+            percentile_samples=kept_count,
+            memory_budget_bytes=plan.budget_bytes,
+        )
 
 
 def run_montecarlo(
@@ -214,8 +309,9 @@ def run_montecarlo(
     batch_size: int = 256,
     median_samples: int = 1000,
     isolators: bool = False,
+    memory_budget_bytes: int = DEFAULT_MEMORY_BUDGET_BYTES,
 ) -> MonteCarloResult:
-    """Monte Carlo tolerance analysis of a mount system.
+    """Monte Carlo tolerance analysis of a mount system, in memory bounded by ``memory_budget_bytes``.
 
     Parameters
     ----------
@@ -227,129 +323,57 @@ def run_montecarlo(
     cancel : CancelToken, optional — checked between batches; on cancel
         :class:`~isolab.core.errors.Cancelled` is raised with ``partial`` = the
         MonteCarloResult of the samples completed so far
-    keep_samples : bool — keep every per-sample array and the deviated designs
-    batch_size : int — samples per vectorised batch (memory ≈ 0.3 MB per sample of
-        batch for a 500-point grid and two points); results do not depend on it
-    median_samples : int — the median PSD envelope is taken over the first this
-        many valid samples (min and max over all)
+    keep_samples : bool — keep every per-sample array and the deviated designs; refused
+        (ModelError, before any sample is computed) when they would not fit the budget
+        (:func:`keep_samples_limit` says how many fit)
+    batch_size : int — samples per vectorised batch at most; cut further so that a
+        batch's work arrays fit a quarter of the budget; results do not depend on it
+    median_samples : int — the median PSD envelope is taken over the first this many
+        valid samples (fewer when their PSDs would not fit an eighth of the budget;
+        min and max are over all)
     isolators : bool — also compute the dynamic isolator deflections
         (:data:`ISOLATOR_QUANTITIES`: relative motion across each isolator, global axes:
         RMS and 3σ under random excitation, amplitude per tone and sum over tones);
-        off by default because they cost about 14 % more time per sample (OH-6A bench,
-        4 isolators, 8 tones, 20 000 samples: 66 instead of 58 µs; about half of it is
-        the percentiles of the 132 more entries); the CLI and the GUI turn them on
+        off by default because they cost about 14 % more time per sample; the CLI and
+        the GUI turn them on
+    memory_budget_bytes : int — what the run may hold besides the nominal analysis
+        (see :mod:`.budget`): statistics are streamed; percentiles are exact while every
+        sample's row fits half of what the envelopes leave, else from a uniform random
+        reservoir of that many samples (``result.percentile_method``)
 
     Raises
     ------
     UnstableLayoutError
         when the nominal design itself has a rigid-body mode.
+    ModelError
+        for bad arguments, and when the run cannot fit the budget (PSD envelopes over
+        too many frequencies x points, or ``keep_samples`` for too many samples).
     """
     if not isinstance(settings, MonteCarloSettings):
         raise ModelError("settings: expected MonteCarloSettings")
-    if isinstance(batch_size, bool) or int(batch_size) < 1:
-        raise ModelError(f"batch_size: expected a whole number >= 1, got {batch_size!r}")
-    batch_size = int(batch_size)
-    median_samples = max(int(median_samples), 1)
-    limits = limits or Limits()
-    started = time.perf_counter()
-    nominal = analyze(system, harmonic, random)
-    names, points = nominal.point_names, nominal.point_positions_m
-    isolator_names = [iso.name for iso in system.isolators]
-    nominal_checks = evaluate_limits(limits, nominal.modal, nominal.static, nominal.harmonic, nominal.random,
-                                     names, isolator_names)
-    arrays = system.arrays()
-    layout = _layout(system, points)
-    s = settings.samples
-    starts = list(range(0, s, batch_size))
-    pass1_share = 0.15 if random is not None else 0.0
+    batch_size = _whole(batch_size, "batch_size")
+    budget = _whole(memory_budget_bytes, "memory_budget_bytes", MIN_MEMORY_BUDGET_BYTES)
+    run = _Run(system, settings, harmonic, random, limits, keep_samples=keep_samples, isolators=isolators,
+               batch_size=batch_size, median_samples=max(int(median_samples), 1), memory_budget_bytes=budget)
     report_progress(progress, 0.0, "Monte Carlo: starting")
+    kept: dict = {}  # first-pass batches kept for the second pass
+    grid = None if random is None else run.common_grid(progress, cancel, kept)
+    plan = run.plan(0 if grid is None else grid.size)
+    collector = run.collector(grid, plan)
+    run.second_pass(collector, progress, cancel, kept)
+    return run.finish(collector, True)
 
-    tones = 0 if harmonic is None else len(harmonic.tones)
 
-    def finish(collector, complete, nominal_psd):
-        return _finish(collector, settings=settings, system=system, nominal=nominal, names=names,
-                       harmonic=harmonic, random=random, limits=limits, nominal_checks=nominal_checks,
-                       nominal_psd=nominal_psd, complete=complete, started=started, batch_size=batch_size)
+def keep_samples_limit(system: MountSystem, harmonic: HarmonicExcitation | None = None,
+                       random: RandomExcitation | None = None, limits: Limits | None = None, *,
+                       isolators: bool = False, memory_budget_bytes: int = DEFAULT_MEMORY_BUDGET_BYTES) -> int:
+    """The most samples ``run_montecarlo(..., keep_samples=True)`` can keep within the budget.
 
-    def collector_for(grid):
-        return _Collector(s, layout, tones, random is not None, [c.name for c in nominal_checks],
-                          grid, median_samples, keep_samples, isolators)
-
-    # pass 1 (random only): the natural frequencies of every sample, for the common grid
-    grid = nominal_psd = quadrature = None
-    blocks: dict = {}  # unit deviates of the current blocks
-    work: dict = {}  # work arrays of the random response, reused from batch to batch
-    # small runs keep the first pass' matrices and modes for the second (the same numbers
-    # MountModel.build would compute again); large runs recompute them to bound the memory
-    reuse = s * _first_pass_bytes(layout) <= _REUSE_BUDGET_BYTES
-    first_pass = {}
-    if random is not None:
-        f_lo, f_hi, eta_min = np.full(6, np.inf), np.zeros(6), np.inf
-        for a in starts:
-            if cancel is not None and cancel.cancelled:
-                grid = random_grid(random, nominal.modal.frequencies_hz, float(np.min(arrays.loss_factor)))
-                psd = _nominal_psd(arrays, points, random, grid)
-                raise Cancelled("Monte Carlo cancelled", finish(collector_for(grid), False, psd))
-            b = min(a + batch_size, s)
-            batched, pts = _deviate(arrays, points, settings, layout, a, b, blocks)
-            matrices = assemble(batched)
-            modal = modal_analysis(matrices.mass, matrices.stiffness)
-            if reuse:
-                first_pass[a] = (batched, pts, matrices, modal)
-            ok = modal.stable & _physical(batched)
-            if np.any(ok):
-                fr = modal.frequencies_hz[ok]
-                f_lo = np.minimum(f_lo, fr.min(axis=0))
-                f_hi = np.maximum(f_hi, fr.max(axis=0))
-                eta_min = min(eta_min, float(np.min(batched.loss_factor[ok])))
-            report_progress(progress, pass1_share * b / s, f"natural frequencies {b}/{s}")
-        if not np.isfinite(eta_min):  # not one valid sample
-            f_lo = f_hi = nominal.modal.frequencies_hz
-            eta_min = float(np.min(arrays.loss_factor))
-        # only each mode's extremes over the samples shape the grid (see resolving_grid)
-        grid = random_grid(random, np.stack([f_lo, f_hi]), eta_min)
-        nominal_psd = _nominal_psd(arrays, points, random, grid)
-        quadrature = _quadrature(random, grid)
-
-    collector = collector_for(grid)
-    for a in starts:
-        if cancel is not None and cancel.cancelled:
-            raise Cancelled("Monte Carlo cancelled", finish(collector, False, nominal_psd))
-        b = min(a + batch_size, s)
-        if a in first_pass:
-            batched, pts, matrices, modal = first_pass.pop(a)
-            model = MountModel(batched, matrices, modal, ModalReceptance.from_matrices(matrices, modal))
-        else:
-            batched, pts = _deviate(arrays, points, settings, layout, a, b, blocks)
-            model = MountModel.build(batched)
-        valid = model.modal.stable & _physical(batched)
-        static = model.static()
-        values = {
-            "frequencies_hz": model.modal.frequencies_hz,
-            "static_deflection_m": static.isolator_deflection_m,
-            "static_rotation_rad": static.rotation_rad,
-        }
-        h = r = None
-        li = _isolator_modal(model) if isolators and (harmonic is not None or random is not None) else None
-        if harmonic is not None:
-            h = model.harmonic(pts, harmonic, isolators=False)
-            values.update(harmonic_acceleration_g=h.acceleration_g, harmonic_displacement_m=h.displacement_m,
-                          harmonic_acceleration_sum_g=h.acceleration_sum_g,
-                          harmonic_displacement_sum_m=h.displacement_sum_m)
-            if li is not None:
-                defl = _harmonic_deflection(model, li, harmonic)
-                values.update(harmonic_isolator_deflection_m=defl, harmonic_isolator_deflection_sum_m=defl.sum(axis=-3))
-        if random is not None:
-            with np.errstate(all="ignore"):  # invalid samples may overflow; they are masked
-                r = _random(model, pts, random, grid, quadrature, work, li)
-            values.update(random_acceleration_grms=r.acceleration_grms, random_displacement_rms_m=r.displacement_rms_m,
-                          isolation_performance_pct=isolation_performance_pct(
-                              random.psd.grms(), random.mask, r.acceleration_grms))
-            if isolators:
-                values.update(random_isolator_deflection_rms_m=r.isolator_deflection_rms_m,
-                              random_isolator_deflection_3sigma_m=3.0 * r.isolator_deflection_rms_m)
-        rr = None if r is None else r.result(with_psd=limits.psd_envelope is not None)
-        checks = evaluate_limits(limits, model.modal, static, h, rr) if nominal_checks else []
-        collector.add(a, b, batched, pts, valid, values, None if r is None else r.power_kf, checks)
-        report_progress(progress, pass1_share + (1 - pass1_share) * b / s, f"samples {b}/{s}")
-    return finish(collector, True, nominal_psd)
+    The PSD envelopes' share is taken on the nominal design's grid; the samples' common
+    grid is a little larger, so near the limit a run may keep a few samples fewer.
+    """
+    budget = _whole(memory_budget_bytes, "memory_budget_bytes", MIN_MEMORY_BUDGET_BYTES)
+    run = _Run(system, MonteCarloSettings(samples=1), harmonic, random, limits, keep_samples=False,
+               isolators=isolators, batch_size=1, median_samples=1, memory_budget_bytes=budget)
+    grid = 0 if run.nominal.random is None else run.nominal.random.frequencies_hz.size
+    return run.plan(grid).keep_samples_max

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["QUANTITIES", "ISOLATOR_QUANTITIES", "QUANTITY_DISPLAY"]
+__all__ = ["QUANTITIES", "ISOLATOR_QUANTITIES", "QUANTITY_DISPLAY", "quantity_shapes"]
 
 #: the per-sample quantities: key -> (description, SI unit)
 QUANTITIES = {
@@ -50,3 +50,27 @@ QUANTITY_DISPLAY = {
     "harmonic_isolator_deflection_m": ("harmonic isolator deflection amplitude per tone", "mm", 1e3),
     "harmonic_isolator_deflection_sum_m": ("harmonic isolator deflection, sum over tones", "mm", 1e3),
 }
+
+
+def quantity_shapes(isolators: int, points: int, tones: int, random: bool, isolator_quantities: bool) -> dict:
+    """key -> per-sample shape of every quantity a run computes (in :data:`QUANTITIES` order).
+
+    Parameters
+    ----------
+    isolators, points : n and P (the reported points, CG included)
+    tones : T, harmonic tones (0 without harmonic excitation)
+    random : with random excitation
+    isolator_quantities : with the dynamic isolator deflections (:data:`ISOLATOR_QUANTITIES`)
+    """
+    n, p = isolators, points
+    shapes = {"frequencies_hz": (6,), "static_deflection_m": (n, 3), "static_rotation_rad": (3,)}
+    if random:
+        shapes.update(random_acceleration_grms=(p, 3), random_displacement_rms_m=(p, 3), isolation_performance_pct=(p,))
+        if isolator_quantities:
+            shapes.update(random_isolator_deflection_rms_m=(n, 3), random_isolator_deflection_3sigma_m=(n, 3))
+    if tones:
+        shapes.update(harmonic_acceleration_g=(tones, p, 3), harmonic_displacement_m=(tones, p, 3),
+                      harmonic_acceleration_sum_g=(p, 3), harmonic_displacement_sum_m=(p, 3))
+        if isolator_quantities:
+            shapes.update(harmonic_isolator_deflection_m=(tones, n, 3), harmonic_isolator_deflection_sum_m=(n, 3))
+    return {key: shapes[key] for key in QUANTITIES if key in shapes}

@@ -1,4 +1,13 @@
-"""Seeded unit deviates in fixed blocks, and the deviated designs they make."""
+"""Seeded unit deviates in fixed blocks, and the deviated designs they make.
+
+Reproducibility contract: the unit deviates come in fixed blocks of
+:data:`BLOCK_SAMPLES` samples, block ``j`` from
+``numpy.random.Generator(PCG64(SeedSequence(seed, spawn_key=(j,))))``, so a sample's
+deviations depend only on the seed and its index: results do not depend on the batch
+size, and the first N samples of a longer run are the same N samples. The reservoir
+of the streamed percentiles draws its selection numbers from a separate stream per
+block (``spawn_key=(j, 1)``), so it never changes the deviates.
+"""
 
 from __future__ import annotations
 
@@ -12,6 +21,9 @@ from ..model import MountSystem
 from .settings import MonteCarloSettings
 
 __all__ = ["BLOCK_SAMPLES", "sample_designs"]
+
+#: the spawn-key suffix of the reservoir's selection stream (the deviates use ``(block,)``)
+_SELECTION_STREAM = 1
 
 #: samples per block of random deviates (fixed: part of the reproducibility contract)
 BLOCK_SAMPLES = 1024
@@ -54,6 +66,23 @@ def _unit_deviates(settings: MonteCarloSettings, columns: int, start: int, stop:
     first, last = start // BLOCK_SAMPLES, (stop - 1) // BLOCK_SAMPLES
     for block in range(first, last + 1):
         u = _block(settings, columns, block, cache)
+        b0 = block * BLOCK_SAMPLES
+        lo, hi = max(start, b0), min(stop, b0 + BLOCK_SAMPLES)
+        out[lo - start: hi - start] = u[lo - b0: hi - b0]
+    return out
+
+
+def _selection_uniforms(settings: MonteCarloSettings, start: int, stop: int, cache: dict) -> np.ndarray:
+    """(stop - start,) uniforms on [0, 1) of samples start..stop-1 for the reservoir, independent of batching."""
+    out = np.empty(stop - start)
+    for block in range(start // BLOCK_SAMPLES, (stop - 1) // BLOCK_SAMPLES + 1):
+        u = cache.get(block)
+        if u is None:
+            seq = np.random.SeedSequence(settings.seed, spawn_key=(block, _SELECTION_STREAM))
+            u = np.random.Generator(np.random.PCG64(seq)).random(BLOCK_SAMPLES)
+            if len(cache) >= 2:
+                cache.pop(min(cache))
+            cache[block] = u
         b0 = block * BLOCK_SAMPLES
         lo, hi = max(start, b0), min(stop, b0 + BLOCK_SAMPLES)
         out[lo - start: hi - start] = u[lo - b0: hi - b0]
