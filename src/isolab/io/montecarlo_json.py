@@ -4,6 +4,7 @@ Layout::
 
     {"isolab_version", "project", "samples", "requested", "complete", "valid_samples",
      "elapsed_s", "settings": {as in the project file},
+     "percentiles": {"method": "exact" | "reservoir", "samples", "note"},
      "points": [CG first], "isolators": [...], "tones_hz": [...] | null,
      "statistics": {quantity: {"unit", "shape", "nominal", "min", "p5", "p50", "p95",
                                "max", "mean", "std"}},
@@ -20,6 +21,13 @@ each isolator, global axes; RMS and 3-sigma under random excitation),
 ``[point][axis]`` RMS values, ``[tone][point][axis]`` harmonic amplitudes,
 ``[tone][isolator][axis]`` harmonic isolator deflections; the PSD envelopes are
 ``[frequency][point][axis]``.
+
+``min``, ``max``, ``mean``, ``std`` and the limits' ``probability_exceeded`` and
+``worst`` are over every valid sample (streamed); ``p5``, ``p50``, ``p95`` are exact
+(``percentiles.method`` = ``"exact"``) or those of a uniform random reservoir of
+``percentiles.samples`` valid samples (``"reservoir"``, when the run is larger than
+its memory budget keeps). ``per_sample`` lists the kept samples; with
+``"reservoir"`` it also gives their ``sample_index``.
 """
 
 from __future__ import annotations
@@ -31,7 +39,7 @@ import numpy as np
 from .. import __version__
 from ..core.montecarlo import QUANTITY_DISPLAY, MonteCarloResult
 
-__all__ = ["montecarlo_to_dict", "FILE_QUANTITIES"]
+__all__ = ["montecarlo_to_dict", "FILE_QUANTITIES", "percentiles_info"]
 
 _FILE_KEYS = {
     "frequencies_hz": "frequencies_hz",
@@ -55,6 +63,17 @@ FILE_QUANTITIES = {key: (_FILE_KEYS[key], unit, scale) for key, (_, unit, scale)
 
 def _list(a, scale=1.0):
     return (np.asarray(a, dtype=float) * scale).tolist()
+
+
+def percentiles_info(result: MonteCarloResult) -> dict:
+    """How the percentiles were computed: ``{"method", "samples", "note"}``."""
+    n = int(result.percentile_samples)
+    if result.percentile_method == "exact":
+        note = f"p5, p50 and p95 exact over all {n} valid samples"
+    else:
+        note = (f"p5, p50 and p95 over a uniform random reservoir of {n} of the {result.valid_count} valid samples "
+                f"(rank error about sqrt(p(1-p)/{n})); min, max, mean, std and the limit probabilities over all")
+    return {"method": result.percentile_method, "samples": n, "note": note}
 
 
 def montecarlo_to_dict(result: MonteCarloResult, project_name: str = "", per_sample: bool = False) -> dict:
@@ -81,6 +100,7 @@ def montecarlo_to_dict(result: MonteCarloResult, project_name: str = "", per_sam
         "points": list(result.point_names),
         "isolators": list(result.isolator_names),
         "tones_hz": None if result.tone_frequencies_hz is None else _list(result.tone_frequencies_hz),
+        "percentiles": percentiles_info(result),
         "statistics": {},
     }
     for key, stats in result.stats.items():
@@ -119,9 +139,9 @@ def montecarlo_to_dict(result: MonteCarloResult, project_name: str = "", per_sam
     nominal = {c.name: c for c in result.nominal_checks}
     out["limits"] = []
     for chk in result.limit_checks:
-        values = chk.value[result.valid] if result.samples else chk.value
-        worst = (np.max(values) if chk.sense == "max" else np.min(values)) if values.size else math.nan
-        p95 = np.percentile(values, 95 if chk.sense == "max" else 5) if values.size else math.nan
+        st = result.limit_stats[chk.name]
+        worst = st.maximum if chk.sense == "max" else st.minimum
+        p95 = st.p95 if chk.sense == "max" else st.p5
         nom = nominal.get(chk.name)
         out["limits"].append({
             "name": chk.name,
@@ -137,7 +157,9 @@ def montecarlo_to_dict(result: MonteCarloResult, project_name: str = "", per_sam
             "standard_error": result.exceed_standard_error(chk.name) if result.samples else None,
         })
     if per_sample:
-        ps = {"valid": result.valid.astype(bool).tolist()}
+        ps = {"valid": result.retained_valid.astype(bool).tolist()}
+        if result.percentile_method != "exact":
+            ps["sample_index"] = np.asarray(result.sample_index).tolist()
         for key, arr in result.per_sample.items():
             name, _, k = FILE_QUANTITIES[key]
             ps[name] = _list(arr, k)

@@ -82,8 +82,18 @@ def _stats_table(mc, key, table_key=None) -> Table | None:
     cols = (Column("item", "", "s"),) + tuple(
         Column(n, unit, fmt) for n in ("nominal", "min", "5 %", "median", "95 %", "max", "mean", "std")
     ) + (Column("min below nominal", "%", ".2f"), Column("max above nominal", "%", ".2f"))
-    note = f"Over {count} valid samples." if count is not None else ""
+    note = "" if count is None else f"Over {count} valid samples." + (
+        "" if getattr(mc, "percentile_method", "exact") == "exact" else f" {percentile_note(mc)[0].upper()}{percentile_note(mc)[1:]}.")
     return Table(table_key or f"montecarlo_{key}", f"Monte Carlo: {title}", cols, rows, note)
+
+
+def percentile_note(mc) -> str:
+    """How the 5 %, median and 95 % columns were computed, in words."""
+    n = getattr(mc, "percentile_samples", None)
+    if getattr(mc, "percentile_method", "exact") == "exact":
+        return "percentiles exact"
+    return (f"min, max, mean and std over all, the 5 %, median and 95 % over a uniform random reservoir of {n} "
+            "samples (the run is larger than its memory budget keeps)")
 
 
 def settings_table(mc) -> Table:
@@ -103,6 +113,10 @@ def settings_table(mc) -> Table:
             ("isolator angle deviation", _scaled(getattr(s, "orientation_rad", None), 180 / math.pi), "+-deg per angle"),
             ("point position deviation", _scaled(getattr(s, "point_m", None), 1e3), "+-mm per coordinate"),
         ]
+    method = getattr(mc, "percentile_method", None)
+    if method is not None:
+        rows.append(("percentiles", method, f"over {getattr(mc, 'percentile_samples', '?')} valid samples"
+                     + ("" if method == "exact" else " (a uniform random reservoir; min/max/mean/std over all)")))
     invalid = getattr(mc, "invalid_count", None)
     if invalid is not None:
         rows.append(("invalid samples (unstable or non-physical)", invalid, "counted as violating every limit"))
@@ -126,9 +140,13 @@ def limits_probability_table(mc) -> Table | None:
     prob = getattr(mc, "exceed_probability", None) or {}
     nominal = {c.name: c for c in (getattr(mc, "nominal_checks", None) or [])}
     rows, hl = [], set()
+    limit_stats = getattr(mc, "limit_stats", None) or {}
     for c in checks:
-        values = np.asarray(c.value, dtype=float) * c.scale
-        finite = values[np.isfinite(values)]
+        st = limit_stats.get(c.name)
+        if st is not None and st.count:
+            lo, med, hi = (float(getattr(st, f)) * c.scale for f in ("minimum", "median", "maximum"))
+        else:
+            lo = med = hi = None
         p = prob.get(c.name)
         try:
             se = mc.exceed_standard_error(c.name) * 100.0
@@ -139,10 +157,7 @@ def limits_probability_table(mc) -> Table | None:
             hl.add((len(rows), 8))
         rows.append((
             c.label, "max" if c.sense == "max" else "min", c.display_limit, c.unit,
-            float(nom.display_value) if nom is not None else None,
-            float(finite.min()) if finite.size else None,
-            float(np.median(finite)) if finite.size else None,
-            float(finite.max()) if finite.size else None,
+            float(nom.display_value) if nom is not None else None, lo, med, hi,
             None if p is None else float(p) * 100.0, se,
         ))
     return Table(
@@ -150,7 +165,8 @@ def limits_probability_table(mc) -> Table | None:
         (Column("limit", "", "s"), Column("sense", "", "s"), Column("limit value", "", ".4g"), Column("unit", "", "s"),
          Column("nominal", "", ".4g"), Column("sample min", "", ".4g"), Column("sample median", "", ".4g"),
          Column("sample max", "", ".4g"), Column("P(violated)", "%", ".1f"), Column("std. error", "%", ".1f")),
-        rows, "Worst value over points, axes, tones and isolators in each sample; invalid samples count as violating.",
+        rows, "Worst value over points, axes, tones and isolators in each sample; invalid samples count as violating"
+        + ("." if getattr(mc, "percentile_method", "exact") == "exact" else f"; {percentile_note(mc)}."),
         frozenset(hl),
     )
 
@@ -176,7 +192,8 @@ def montecarlo_curves(mc) -> dict:
         return {}
     out = {}
     per_sample = getattr(mc, "per_sample", None) or {}
-    valid = getattr(mc, "valid", None)
+    valid = getattr(mc, "retained_valid", None)
+    index = getattr(mc, "sample_index", None)
     for key, values in per_sample.items():
         if key not in QUANTITY_DISPLAY:
             continue
@@ -185,8 +202,9 @@ def montecarlo_curves(mc) -> dict:
         labels = entry_labels(mc, key, v.shape[1:])
         flat = v.reshape(v.shape[0], -1) * scale
         cols = (Column("sample", "", "d"), Column("valid", "", "d")) + tuple(Column(lab, unit) for lab in labels)
-        rows = [(i + 1, int(bool(valid[i])) if valid is not None and i < len(valid) else 1, *map(float, flat[i]))
-                for i in range(flat.shape[0])]
+        number = np.arange(flat.shape[0]) if index is None or len(index) != flat.shape[0] else np.asarray(index)
+        rows = [(int(number[i]) + 1, int(bool(valid[i])) if valid is not None and i < len(valid) else 1,
+                 *map(float, flat[i])) for i in range(flat.shape[0])]
         out[f"montecarlo_samples_{key}"] = Table(f"montecarlo_samples_{key}", f"Monte Carlo samples: {title}",
                                                  cols, rows)
     env = getattr(mc, "psd_envelope", None)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..limits import LimitCheck
-from .statistics import Reservoir, SampleStatistics, SampleStore, StreamingMoments, PERCENTILES
+from .statistics import Reservoir, SampleStatistics, SampleStore, StreamingMoments, percentiles
 
 __all__: list[str] = []
 
@@ -104,12 +104,8 @@ class _Collector:
 
         def stats(cols, shape, nominal):
             nonlocal kept
-            rows = self.store.percentile_rows(s, valid, cols)
-            kept = rows.shape[0]
-            if kept:
-                p5, p50, p95 = (q.reshape(shape) for q in np.percentile(rows, PERCENTILES, axis=0))
-            else:
-                p5 = p50 = p95 = np.full(shape, np.nan)
+            q, kept = percentiles(self.store, s, valid, cols)
+            p5, p50, p95 = (row.reshape(shape) for row in q)
             return SampleStatistics(
                 nominal=np.asarray(nominal, dtype=float), minimum=lo[cols].reshape(shape), p5=p5, median=p50,
                 p95=p95, maximum=hi[cols].reshape(shape), mean=mean[cols].reshape(shape),
@@ -120,12 +116,18 @@ class _Collector:
                   for name, c in self.limit_columns.items()}
         return quantities, limits, method, (kept if self.columns else 0)
 
-    def kept_samples(self):
-        """(sample index (K,), per-quantity arrays (K, ...), per-limit values (K,)) of the kept samples."""
-        index, rows = self.store.kept(self.done, self.valid)
-        k = index.size
-        per_sample = {key: rows[:, cols].reshape((k,) + self.shapes[key]) for key, cols in self.columns.items()}
-        limit_values = {name: rows[:, c] for name, c in self.limit_columns.items()}
+    def kept_samples(self, keys):
+        """(sample index (K,), arrays (K, ...) of the quantities ``keys``, per-limit values (K,)) of the kept samples."""
+        index = np.arange(0)
+        per_sample = {}
+        for key in keys:
+            index, rows = self.store.kept(self.done, self.valid, self.columns[key])
+            per_sample[key] = rows.reshape((index.size,) + self.shapes[key])
+        limit_values = {}
+        for name, c in self.limit_columns.items():
+            index, limit_values[name] = self.store.kept(self.done, self.valid, c)
+        if not keys and not limit_values:
+            index, _ = self.store.kept(self.done, self.valid, slice(0, 0))
         return index, per_sample, limit_values
 
     def median_power(self):

@@ -253,9 +253,7 @@ class _Run:
         s = collector.done
         nominal_limits = {c.name: float(c.value) for c in self.nominal_checks}
         stats, limit_stats, method, kept_count = collector.statistics(_nominal_values(self.nominal), nominal_limits)
-        index, per_sample, limit_values = collector.kept_samples()
-        if not self.keep:
-            per_sample = {"frequencies_hz": per_sample["frequencies_hz"]}
+        index, per_sample, limit_values = collector.kept_samples(list(self.shapes) if self.keep else ["frequencies_hz"])
         designs = None if collector.designs is None else {k: v[:s] for k, v in collector.designs.items()}
         envelope = psd_samples = None
         if self.random is not None:

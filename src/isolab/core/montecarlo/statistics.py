@@ -31,7 +31,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SampleStatistics", "PERCENTILES", "MOMENT_CHUNK", "StreamingMoments", "SampleStore", "Reservoir"]
+__all__ = ["SampleStatistics", "PERCENTILES", "MOMENT_CHUNK", "StreamingMoments", "SampleStore", "Reservoir",
+           "percentiles"]
 
 #: percentiles reported besides min and max
 PERCENTILES = (5.0, 50.0, 95.0)
@@ -168,12 +169,12 @@ class SampleStore:
     def add(self, start: int, rows: np.ndarray, valid: np.ndarray, selection=None) -> None:
         self.rows[start: start + rows.shape[0]] = rows
 
-    def kept(self, done: int, valid: np.ndarray):
-        """(index (K,), rows (K, W)) of the kept samples: here all ``done`` of them, in order."""
-        return np.arange(done), self.rows[:done]
+    def kept(self, done: int, valid: np.ndarray, cols) -> tuple:
+        """(index (K,), rows (K, len(cols))) of the kept samples: here all ``done`` of them, in order."""
+        return np.arange(done), self.rows[:done, cols]
 
     def percentile_rows(self, done: int, valid: np.ndarray, cols: slice) -> np.ndarray:
-        """The valid samples' values in ``cols`` (the rows the percentiles are over)."""
+        """The valid samples' values in ``cols`` (the rows the percentiles are over; a view or a copy of ``cols``)."""
         block = self.rows[:done, cols]
         return block if valid[:done].all() else block[valid[:done]]
 
@@ -213,10 +214,32 @@ class Reservoir:
         self.rows[last_slots] = rows[source]
         self.index[last_slots] = start + source
 
-    def kept(self, done: int, valid: np.ndarray):
+    def kept(self, done: int, valid: np.ndarray, cols) -> tuple:
+        """(index (K,), rows (K, len(cols))) of the reservoir's samples, in sample order (copies ``cols`` only)."""
         filled = min(self.seen, self.size)
         order = np.argsort(self.index[:filled], kind="stable")
-        return self.index[:filled][order], self.rows[:filled][order]
+        return self.index[:filled][order], self.rows[:filled, cols][order]
 
     def percentile_rows(self, done: int, valid: np.ndarray, cols: slice) -> np.ndarray:
         return self.rows[: min(self.seen, self.size), cols]
+
+
+#: numbers per step of the percentile computation (bounds its temporary copies)
+PERCENTILE_STEP_NUMBERS = 2**21
+
+
+def percentiles(store, done: int, valid: np.ndarray, cols: slice):
+    """(p5, p50, p95) flat arrays over the store's rows in ``cols``, a few columns at a time
+    (``numpy.percentile`` copies and partitions what it is given), and the row count."""
+    width = cols.stop - cols.start
+    out = np.full((len(PERCENTILES), width), np.nan)
+    count = 0
+    rows_hint = max(int(np.count_nonzero(valid[:done])), 1)
+    step = max(1, PERCENTILE_STEP_NUMBERS // rows_hint)
+    for a in range(0, width, step):
+        part = slice(cols.start + a, cols.start + min(a + step, width))
+        rows = store.percentile_rows(done, valid, part)
+        count = rows.shape[0]
+        if count:
+            out[:, a: a + part.stop - part.start] = np.percentile(rows, PERCENTILES, axis=0)
+    return out, count
