@@ -145,6 +145,13 @@ def test_failed_save_keeps_the_old_file(tmp_path, monkeypatch):
     assert [p.name for p in tmp_path.iterdir()] == ["design.isoproj"]  # no temporary file left
 
 
-def test_save_into_missing_directory_fails_cleanly(tmp_path):
-    with pytest.raises(OSError):
-        save_project(loads_project(MINIMAL), tmp_path / "nope" / "x.isoproj")
+def test_save_into_missing_directory_creates_it_and_under_a_file_fails_cleanly(tmp_path):
+    from isolab.io.atomic import OutputPathError
+
+    project = loads_project(MINIMAL)
+    save_project(project, tmp_path / "nope" / "x.isoproj")  # the one output rule: folders are made
+    assert load_project(tmp_path / "nope" / "x.isoproj").name == project.name
+    (tmp_path / "file").write_text("keep")
+    with pytest.raises(OutputPathError, match="is a file"):
+        save_project(project, tmp_path / "file" / "x.isoproj")
+    assert (tmp_path / "file").read_text() == "keep"

@@ -15,9 +15,17 @@ def test_analyze_writes_pdf_and_csv(tmp_path, capsys):
     assert (folder / "index.csv").is_file() and (folder / "modal.csv").is_file()
 
 
-def test_report_into_a_missing_folder_fails_cleanly(tmp_path, capsys):
+def test_report_into_a_missing_folder_creates_it(tmp_path, capsys):
+    # one rule for every output (README, --help): missing folders are created
     path = EXAMPLES_DIR / "thesis_ch3_orthogonal.isoproj"
-    assert main(["analyze", str(path), "--report", str(tmp_path / "no" / "r.pdf"), "--quiet"]) == 1
+    assert main(["analyze", str(path), "--report", str(tmp_path / "no" / "r.pdf"), "--quiet"]) == 0
+    assert (tmp_path / "no" / "r.pdf").read_bytes().startswith(b"%PDF")
+
+
+def test_report_under_a_file_fails_cleanly_before_the_work(tmp_path, capsys):
+    path = EXAMPLES_DIR / "thesis_ch3_orthogonal.isoproj"
+    (tmp_path / "file").write_text("keep")
+    assert main(["analyze", str(path), "--report", str(tmp_path / "file" / "r.pdf"), "--quiet"]) == 2
     err = capsys.readouterr().err
-    assert "does not exist" in err and "Traceback" not in err
-    assert not (tmp_path / "no").exists()
+    assert "is a file" in err and str(tmp_path / "file") in err and "Traceback" not in err
+    assert (tmp_path / "file").read_text() == "keep"

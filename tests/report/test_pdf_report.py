@@ -143,13 +143,16 @@ def test_failed_report_keeps_the_previous_file(cases, tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report.pdf"]  # no temporary file left
 
 
-def test_missing_folder_or_folder_target_is_a_clear_error(cases, tmp_path):
+def test_missing_folders_are_made_and_a_folder_target_is_a_clear_error(cases, tmp_path, monkeypatch):
+    from isolab.io.atomic import OutputPathError
+
     case = cases["thesis_ch3_orthogonal"]
-    with pytest.raises(FileNotFoundError, match="does not exist"):
-        write_pdf_report(case.project, case.result, tmp_path / "no" / "such" / "r.pdf")
-    with pytest.raises(IsADirectoryError, match="is a folder"):
+    monkeypatch.setattr(pdf_report, "build_pdf_report", lambda *a, **k: b"%PDF-1.4 new")
+    with pytest.raises(OutputPathError, match="is a folder"):
         write_pdf_report(case.project, case.result, tmp_path)
     assert list(tmp_path.iterdir()) == []
+    write_pdf_report(case.project, case.result, tmp_path / "no" / "such" / "r.pdf")
+    assert (tmp_path / "no" / "such" / "r.pdf").read_bytes() == b"%PDF-1.4 new"
 
 
 def test_write_failure_at_the_file_system_keeps_the_previous_file(cases, tmp_path, monkeypatch):

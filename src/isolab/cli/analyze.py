@@ -9,16 +9,17 @@ import numpy as np
 from ..core.analysis import AnalysisResult, analyze
 from ..io.project import Project, load_project
 from ..io.results_json import analysis_to_dict, to_json_text
-from ._output import write_text
+from ._output import OUTPUT_RULE, check_outputs, output_errors, write_text
 
 __all__ = ["register", "run_analysis", "summary_text"]
 
 
 def register(sub) -> None:
-    p = sub.add_parser("analyze", help="modal, static, harmonic and random analysis of a project")
+    p = sub.add_parser("analyze", help="modal, static, harmonic and random analysis of a project",
+                       epilog=f"Output files: {OUTPUT_RULE}.")
     p.add_argument("project", help="the .isoproj project file")
     p.add_argument("--json", metavar="OUT", help="write the results as JSON to OUT ('-' = stdout)")
-    p.add_argument("--csv", metavar="DIR", help="write one CSV file per table and plot into DIR")
+    p.add_argument("--csv", metavar="DIR", help="write one CSV file per table and plot into DIR (created if missing)")
     p.add_argument("--report", metavar="OUT.pdf", help="write a PDF report")
     p.add_argument("--quiet", action="store_true", help="no summary on the terminal")
     p.set_defaults(func=_cmd_analyze)
@@ -44,19 +45,22 @@ def _cmd_validate(args) -> int:
 
 
 def _cmd_analyze(args) -> int:
+    check_outputs((args.json, "--json", "stdout"), (args.csv, "--csv", "folder"), (args.report, "--report", "file"))
     project = load_project(args.project)
     result = run_analysis(project)
     to_stdout = args.json == "-"
-    if args.json:
-        write_text(args.json, to_json_text(analysis_to_dict(result)))
-    if args.csv:
+    if args.json is not None:
+        write_text(args.json, to_json_text(analysis_to_dict(result)), "--json")
+    if args.csv is not None:
         from ..report.csv_report import write_csv_report
 
-        write_csv_report(project, result, args.csv)
-    if args.report:
+        with output_errors():
+            write_csv_report(project, result, args.csv)
+    if args.report is not None:
         from ..report.pdf_report import write_pdf_report
 
-        write_pdf_report(project, result, args.report)
+        with output_errors():
+            write_pdf_report(project, result, args.report)
     if not args.quiet:
         stream = sys.stderr if to_stdout else sys.stdout
         stream.write(summary_text(project, result))

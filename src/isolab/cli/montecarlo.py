@@ -12,7 +12,7 @@ from ..core.montecarlo import MonteCarloResult, run_montecarlo
 from ..io.montecarlo_json import montecarlo_to_dict
 from ..io.project import Project, load_project
 from ..io.results_json import to_json_text
-from ._output import Progress, write_text
+from ._output import OUTPUT_RULE, Progress, check_outputs, output_errors, write_text
 
 __all__ = ["register", "run", "summary_text"]
 
@@ -22,14 +22,19 @@ def register(sub) -> None:
         "montecarlo",
         help="Monte Carlo tolerance analysis (scatter of frequencies, sag, responses; limit probabilities)",
         description="Deviate isolator stiffness, loss factor, position and angles (and point positions) "
-        "as the project's montecarlo section says, and report the scatter of the results.",
+        "as the project's montecarlo section says, and report the scatter of the results. Memory stays bounded: "
+        "the statistics are streamed; percentiles are exact while the run fits the memory budget, else over a "
+        "uniform random reservoir of samples (the JSON's 'percentiles' says which).",
+        epilog=f"Output files: {OUTPUT_RULE}.",
     )
     p.add_argument("project", help="the .isoproj project file")
-    p.add_argument("--samples", type=int, metavar="N", help="number of samples (default: the project's)")
+    p.add_argument("--samples", type=int, metavar="N",
+                   help="number of samples, at most 10000000 (default: the project's)")
     p.add_argument("--seed", type=int, metavar="S", help="random seed (default: the project's)")
     p.add_argument("--json", metavar="OUT", help="write the statistics as JSON to OUT ('-' = stdout)")
     p.add_argument("--samples-json", action="store_true",
-                   help="include every sample's values and deviated design in the JSON")
+                   help="include every sample's values and deviated design in the JSON (refused when they would "
+                        "not fit the memory budget)")
     p.add_argument("--report", metavar="OUT.pdf", help="write a PDF report with the Monte Carlo results")
     p.add_argument("--quiet", action="store_true", help="no summary on the terminal")
     p.set_defaults(func=_cmd_montecarlo)
@@ -44,6 +49,7 @@ def run(project: Project, samples=None, seed=None, *, progress=None, cancel=None
 
 
 def _cmd_montecarlo(args) -> int:
+    check_outputs((args.json, "--json", "stdout"), (args.report, "--report", "file"))
     project = load_project(args.project)
     project.montecarlo_settings(samples=args.samples, seed=args.seed)  # bad values: ModelError, exit 2
     progress = Progress("Monte Carlo")
@@ -52,14 +58,16 @@ def _cmd_montecarlo(args) -> int:
                      keep_samples=args.samples_json)
     finally:
         progress.done()
-    if args.json:
-        write_text(args.json, to_json_text(montecarlo_to_dict(result, project.name, per_sample=args.samples_json)))
-    if args.report:
+    if args.json is not None:
+        write_text(args.json, to_json_text(montecarlo_to_dict(result, project.name, per_sample=args.samples_json)),
+                   "--json")
+    if args.report is not None:
         try:
             from ..report.pdf_report import write_pdf_report
         except ImportError as exc:
             raise IsolabError(f"--report: PDF reports are not available in this build ({exc})") from None
-        write_pdf_report(project, result.nominal, args.report, montecarlo=result)
+        with output_errors():
+            write_pdf_report(project, result.nominal, args.report, montecarlo=result)
     if not args.quiet:
         stream = sys.stderr if args.json == "-" else sys.stdout
         stream.write(summary_text(project, result))
@@ -99,6 +107,9 @@ def summary_text(project: Project, result: MonteCarloResult) -> str:
         f"angles ±{math.degrees(st.orientation_rad):g} deg, points ±{st.point_m * 1e3:g} mm"
     )
     out.append(f"  {result.invalid_count} unstable or unphysical samples; {result.elapsed_s:.2f} s")
+    if result.percentile_method != "exact":
+        out.append(f"  percentiles (p5, median, p95) over a uniform random reservoir of {result.percentile_samples} "
+                   "samples; min, max and the limit probabilities over all")
     out.append("")
     f = result.stats["frequencies_hz"]
     below, above = f.deviation_pct
@@ -151,8 +162,8 @@ def summary_text(project: Project, result: MonteCarloResult) -> str:
         out.append(_row(("limit", "limit", "nominal", "worst", "unit", "P(exceed)"), w))
         nominal = {c.name: c for c in result.nominal_checks}
         for chk in result.limit_checks:
-            values = chk.value[result.valid]
-            worst = (values.max() if chk.sense == "max" else values.min()) if values.size else math.nan
+            st = result.limit_stats[chk.name]
+            worst = float(st.maximum if chk.sense == "max" else st.minimum)
             nom = nominal.get(chk.name)
             p = result.exceed_probability[chk.name]
             se = result.exceed_standard_error(chk.name)

@@ -7,7 +7,7 @@ import sys
 from ..core.errors import ModelError
 from ..io.project import load_project, save_project
 from ..io.results_json import to_json_text
-from ._output import Progress, write_text
+from ._output import OUTPUT_RULE, Progress, check_outputs, output_errors, write_text
 
 __all__ = ["register", "summary_text"]
 
@@ -16,6 +16,7 @@ def register(sub) -> None:
     p = sub.add_parser(
         "optimize",
         help="optimise isolator stiffness, orientation and location (the project's optimization section)",
+        epilog=f"Output files: {OUTPUT_RULE}.",
     )
     p.add_argument("project", help="the .isoproj project file (with an optimization: section)")
     p.add_argument("--seed", type=int, metavar="S", help="random seed (overrides optimization.settings.seed)")
@@ -36,6 +37,7 @@ def _cmd_optimize(args) -> int:
         raise ModelError(f"--seed: expected a non-negative integer, got {args.seed}")
     if args.time_limit is not None and not args.time_limit > 0:
         raise ModelError(f"--time-limit: expected a positive number of seconds, got {args.time_limit:g}")
+    check_outputs((args.json, "--json", "stdout"), (args.save, "--save", "file"), (args.report, "--report", "file"))
     project = load_project(args.project)
     problem = OptimizationProblem.from_project(project)
     settings = SolverSettings.from_model(project.model.optimization.settings, seed=args.seed,
@@ -45,15 +47,17 @@ def _cmd_optimize(args) -> int:
         result = optimize(problem, settings, progress=progress)
     finally:
         progress.done()
-    if args.json:
-        write_text(args.json, to_json_text(result.to_dict()))
-    if args.save:
-        save_project(result.apply_to(project.model), args.save)
-    if args.report:
+    if args.json is not None:
+        write_text(args.json, to_json_text(result.to_dict()), "--json")
+    if args.save is not None:
+        with output_errors():
+            save_project(result.apply_to(project.model), args.save, what="--save")
+    if args.report is not None:
         from ..report.pdf_report import write_pdf_report
         from .analyze import run_analysis
 
-        write_pdf_report(project, run_analysis(project), args.report, optimization=result)
+        with output_errors():
+            write_pdf_report(project, run_analysis(project), args.report, optimization=result)
     if not args.quiet:
         stream = sys.stderr if args.json == "-" else sys.stdout
         stream.write(summary_text(project, result))

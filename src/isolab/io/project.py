@@ -9,6 +9,8 @@ never destroys the previous file.
 from __future__ import annotations
 
 import math
+import os
+import unicodedata
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -21,7 +23,7 @@ from ..core.limits import Limits
 from ..core.excitation import HarmonicExcitation, RandomExcitation, Tone
 from ..core.model import Isolator, MountSystem, PointOfInterest, RigidBody
 from ..core.psd import AccelerationPsd
-from .atomic import write_text_atomically
+from .atomic import check_output_path, write_text_atomically
 from .schema import FORMAT, ProjectModel
 
 __all__ = [
@@ -141,6 +143,42 @@ def _format_errors(exc: ValidationError) -> list[str]:
     return problems
 
 
+#: text keys that may hold several lines (tabs and line breaks allowed)
+_MULTILINE_KEYS = ("description", "note")
+
+
+def _bad_character(text: str, multiline: bool):
+    """The first control character (Unicode category Cc/Cs) in ``text``, or None."""
+    for i, ch in enumerate(text):
+        if multiline and ch in "\t\n\r":
+            continue
+        if unicodedata.category(ch) in ("Cc", "Cs"):
+            return i, ch
+    return None
+
+
+def _text_problems(data, where="") -> list[str]:
+    """Every name or text of the project holding a control character (a NUL cannot be saved,
+    shown or written to a report): ``"key.path: ..."``."""
+    problems = []
+    if isinstance(data, dict):
+        for key, value in data.items():
+            path = f"{where}.{key}" if where else str(key)
+            if isinstance(key, str) and _bad_character(key, False):
+                problems.append(f"{path}: the key has a control character")
+            problems += _text_problems(value, path)
+    elif isinstance(data, list):
+        for i, value in enumerate(data):
+            problems += _text_problems(value, f"{where}[{i}]")
+    elif isinstance(data, str):
+        bad = _bad_character(data, where.rsplit(".", 1)[-1] in _MULTILINE_KEYS)
+        if bad is not None:
+            i, ch = bad
+            problems.append(f"{where}: expected text without control characters, got {data!r} "
+                            f"(U+{ord(ch):04X} at position {i + 1})")
+    return problems
+
+
 def parse_project(data, source=None) -> "Project":
     """Validate a decoded YAML mapping and build a :class:`Project` (all or nothing)."""
     if not isinstance(data, dict):
@@ -157,6 +195,9 @@ def parse_project(data, source=None) -> "Project":
         model = ProjectModel.model_validate(data)
     except ValidationError as exc:
         raise ProjectError(_format_errors(exc), source) from None
+    problems = _text_problems(model.model_dump(mode="python"))
+    if problems:
+        raise ProjectError(problems, source)
     project = Project(model, Path(source) if source else None)
     try:
         project.system()
@@ -182,12 +223,17 @@ def loads_project(text: str, source=None) -> "Project":
 
 def load_project(path) -> "Project":
     """Read and validate a project file."""
+    shown = os.fsdecode(path) if isinstance(path, (str, bytes, os.PathLike)) else str(path)
+    if "\x00" in shown or shown == "":
+        raise ProjectError([f"(file) {shown!r}: not a file name (empty or with a NUL character)"], repr(shown))
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ProjectError([f"(file) {path}: no such file"], str(path)) from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except IsADirectoryError:
+        raise ProjectError([f"(file) {path}: is a folder, expected a project file"], str(path)) from None
+    except (OSError, UnicodeError, ValueError) as exc:
         raise ProjectError([f"(file) {path}: cannot be read ({exc})"], str(path)) from None
     return loads_project(text, str(path))
 
@@ -228,15 +274,16 @@ def dumps_project(model: ProjectModel) -> str:
     return header + yaml.dump(data, Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=100)
 
 
-def save_project(model, path) -> Path:
-    """Write atomically: a temporary file in the same folder, then rename over ``path``."""
+def save_project(model, path, what: str = "project file") -> Path:
+    """Write atomically (the rule of :mod:`isolab.io.atomic`): a temporary file in the same folder, then
+    rename over ``path``; a symbolic link's target is written, missing folders are created."""
     if isinstance(model, Project):
         model = model.model
-    path = Path(path)
+    path = check_output_path(path, what)
     text = dumps_project(model)
     # refuse to write what cannot be read back
     loads_project(text, str(path))
-    write_text_atomically(path, text)
+    write_text_atomically(path, text, what)
     return path
 
 
@@ -326,7 +373,7 @@ class Project:
         from .schema import MonteCarloModel
 
         mc = self.model.montecarlo or MonteCarloModel()
-        return MonteCarloSettings(
+        settings = MonteCarloSettings(
             samples=mc.samples if samples is None else samples,
             seed=mc.seed if seed is None else seed,
             stiffness_pct=mc.stiffness_pct,
@@ -336,6 +383,13 @@ class Project:
             point_m=mc.point_mm * MM,
             distribution=mc.distribution,
         )
+        if samples is not None or seed is not None:
+            # an override obeys the file's rules too (e.g. the schema's cap on samples)
+            try:
+                MonteCarloModel.model_validate({**mc.model_dump(), "samples": settings.samples, "seed": settings.seed})
+            except ValidationError as exc:
+                raise ModelError("; ".join(f"montecarlo.{p}" for p in _format_errors(exc))) from None
+        return settings
 
     def with_model(self, model: ProjectModel) -> "Project":
         """A new validated project with ``model`` (raises ProjectError)."""

@@ -44,7 +44,7 @@ def csv_tables(project, result: AnalysisResult, *, montecarlo=None, optimization
 
 
 def write_csv_report(project, result: AnalysisResult, directory, *, montecarlo=None, optimization=None) -> list[Path]:
-    """Write the report's tables and curves as CSV files into ``directory`` (created if missing).
+    """Write the report's tables and curves as CSV files into ``directory`` (created with its missing parents).
 
     Returns
     -------
@@ -70,5 +70,4 @@ def write_csv_report(project, result: AnalysisResult, directory, *, montecarlo=N
     contents = {directory / "index.csv": index_text.getvalue().encode("utf-8")}
     for t in tables:
         contents[directory / f"{t.key}.csv"] = table_to_csv(t).encode("utf-8")
-    directory.mkdir(parents=True, exist_ok=True)
-    return write_files_atomically(contents)
+    return write_files_atomically(contents, "CSV report")

@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import __version__
 from ..core.analysis import AnalysisResult
-from ..io.atomic import require_folder, write_files_atomically
+from ..io.atomic import check_output_path, write_files_atomically
 from .curves import excited_axes, transmissibility
 from .figures import STYLE, psd_figures, transmissibility_figures
 from .layout import layout_figure
@@ -44,20 +44,21 @@ def write_pdf_report(project, result: AnalysisResult, path, *, montecarlo=None, 
     ----------
     project : isolab.io.Project — the analysed project
     result : AnalysisResult — its nominal analysis
-    path : str or Path — the PDF file; its folder must exist
+    path : str or Path — the PDF file; missing folders are created (:mod:`isolab.io.atomic`)
     montecarlo : MonteCarloResult, optional — adds the Monte Carlo section
     optimization : OptimizationResult, optional — adds the optimization section
 
     Raises
     ------
-    FileNotFoundError / IsADirectoryError / OSError
-        when the folder does not exist, ``path`` is a folder or the file cannot be
-        written; any previous file at ``path`` is left as it was.
+    OutputPathError
+        when ``path`` cannot be a file (empty, a NUL character, a folder, under a file),
+        checked before the report is built;
+    OSError
+        when the file cannot be written; any previous file at ``path`` is left as it was.
     """
-    path = Path(path)
-    require_folder(path, "PDF report")
+    path = check_output_path(path, "PDF report")
     data = build_pdf_report(project, result, montecarlo=montecarlo, optimization=optimization)
-    write_files_atomically({path: data})
+    write_files_atomically({path: data}, "PDF report")
     return path
 
 
