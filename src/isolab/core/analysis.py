@@ -14,7 +14,8 @@ import numpy as np
 from .assembly import SystemMatrices, assemble
 from .excitation import HarmonicExcitation, RandomExcitation
 from .frequency_response import ModalReceptance
-from .grid import resolving_grid
+from .errors import ModelError
+from .grid import RESOLVED_LOSS_FACTOR_MIN, resolving_grid
 from .harmonic import HarmonicResult, harmonic_response
 from .modal import ModalResult, modal_analysis
 from .model import MountArrays, MountSystem
@@ -42,13 +43,37 @@ def response_points(system: MountSystem):
     return names, np.array(positions)
 
 
+#: an undamped resonance this close to the PSD's range (relative) is refused too
+_UNDAMPED_MARGIN = 0.2
+
+
 def random_grid(excitation: RandomExcitation, natural_hz, loss_factor_min, density=1.0):
     """The random-analysis grid: the PSD's range, its breakpoints, resolved resonances.
 
     ``density`` scales the number of points (2.0 halves every step), for convergence
-    checks.
+    checks. Peaks are resolved for loss factors down to
+    :data:`~isolab.core.grid.RESOLVED_LOSS_FACTOR_MIN` (1e-4: RMS values then change by
+    less than 0.1 % when the density is raised 8-fold). Below it (in particular
+    undamped isolators, η = 0) a natural frequency within 20 % of the PSD's range is
+    refused: the RMS response would depend on the grid, not on the design (undamped,
+    it is unbounded); further away the response is smooth and is computed.
+
+    Raises
+    ------
+    ModelError
+        for a loss factor below 1e-4 with a natural frequency in or near the PSD's range.
     """
     psd = excitation.psd
+    if float(loss_factor_min) < RESOLVED_LOSS_FACTOR_MIN:
+        nat = np.asarray(natural_hz, dtype=float).reshape(-1)
+        nat = nat[np.isfinite(nat) & (nat > 0)]
+        near = nat[(nat >= psd.f_min / (1 + _UNDAMPED_MARGIN)) & (nat <= psd.f_max * (1 + _UNDAMPED_MARGIN))]
+        if near.size:
+            raise ModelError(
+                f"random excitation: the smallest isolator loss factor is {float(loss_factor_min):g}, below "
+                f"{RESOLVED_LOSS_FACTOR_MIN:g}, and a natural frequency ({float(near.min()):.4g} Hz) lies in or near "
+                f"the PSD's range {psd.f_min:g}-{psd.f_max:g} Hz: the resonance cannot be resolved (undamped it "
+                "is unbounded); give every isolator a loss factor of at least 1e-4 (elastomers: about 0.05-0.3)")
     return resolving_grid(
         psd.f_min,
         psd.f_max,

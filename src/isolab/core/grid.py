@@ -12,7 +12,13 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["resolving_grid", "log_grid"]
+__all__ = ["resolving_grid", "log_grid", "RESOLVED_LOSS_FACTOR_MIN"]
+
+#: the smallest loss factor whose peaks the grid resolves (below it, see random_grid's refusal)
+RESOLVED_LOSS_FACTOR_MIN = 1e-4
+
+#: the dense bands reach at least this far in loss factors (their edge meets the base grid's step)
+_BAND_LOSS_FACTOR = 2e-3
 
 
 def log_grid(f_lo, f_hi, step):
@@ -38,15 +44,18 @@ def resolving_grid(
     ----------
     f_lo, f_hi : float — range [Hz], 0 < f_lo < f_hi
     natural_hz : array (..., modes) — natural frequencies [Hz]; zeros are ignored
-    loss_factor : float — smallest loss factor of the system [-]
+    loss_factor : float — smallest loss factor of the system [-]; peaks are resolved down to
+        :data:`RESOLVED_LOSS_FACTOR_MIN` (a smaller one is treated as that)
     breakpoints : iterable of float — frequencies that must be grid points [Hz]
     base_step : float — d(ln f) of the base grid
     points_per_bandwidth : int — samples per half-power bandwidth η f_r
     band_halfwidths : float — half width of each dense band, in bandwidths
     """
-    eta = max(float(loss_factor), 2e-3)
+    eta = max(float(loss_factor), RESOLVED_LOSS_FACTOR_MIN)
     fine = min(base_step, eta / points_per_bandwidth)
-    widen = 1.0 + band_halfwidths * eta
+    # the band spans ±band_halfwidths bandwidths, and at least as far as the base grid's
+    # step matches the fine one's, so that the peak's skirts are resolved too
+    widen = 1.0 + band_halfwidths * max(eta, _BAND_LOSS_FACTOR)
     bands = []
     nat = np.asarray(natural_hz, dtype=float)
     if nat.size:
@@ -78,6 +87,6 @@ def resolving_grid(
         parts.append(bp[(bp >= f_lo) & (bp <= f_hi)])
     grid = np.unique(np.concatenate(parts))
     # drop near-duplicates where segments meet or a breakpoint lands next to a sample
-    keep = np.concatenate(([True], np.diff(np.log(grid)) > 1e-6))
+    keep = np.concatenate(([True], np.diff(np.log(grid)) > min(1e-6, 0.25 * fine)))
     keep[-1] = True
     return grid[keep]

@@ -129,14 +129,15 @@ class Isolator:
     name : str
     position_m : (3,) — attachment point relative to the CG [m]
     stiffness_n_per_m : (3,) — kp, kq, kr along the isolator's own axes [N/m]
-    loss_factor : float — hysteretic loss factor eta [-]
+    loss_factor : float — hysteretic loss factor eta [-] (required: 0 is undamped, which a
+        random analysis refuses near the PSD's range, see :func:`~isolab.core.analysis.random_grid`)
     orientation_rad : (3,) — angles (rx, ry, rz), R = Rx Ry Rz [rad]
     """
 
     name: str
     position_m: np.ndarray
     stiffness_n_per_m: np.ndarray
-    loss_factor: float = 0.0
+    loss_factor: float
     orientation_rad: np.ndarray = field(default_factory=lambda: np.zeros(3))
     where: str = field(default="isolator", compare=False, repr=False)
 

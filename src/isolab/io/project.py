@@ -120,6 +120,9 @@ def _message(err) -> str:
     if kind == "extra_forbidden":
         return "unknown key (check the spelling; see the project file reference)"
     if kind == "missing":
+        if tuple(err.get("loc", ()))[-1:] == ("loss_factor",):
+            return ("required key is missing: the isolator's hysteretic loss factor eta (elastomers about "
+                    "0.05-0.3; 0 = undamped)")
         return "required key is missing"
     if kind == "string_too_short":
         return "expected a non-empty text"

@@ -162,7 +162,7 @@ class IsolatorModel(_Strict):
     name: str = Field(min_length=1)
     position_mm: Vector3
     stiffness_n_per_m: PositiveVector3
-    loss_factor: Annotated[Number, Field(ge=0, le=2)] = 0.0
+    loss_factor: Annotated[Number, Field(ge=0, le=2)]  # required: damping is a design input, never assumed
     orientation_deg: Vector3 = [0.0, 0.0, 0.0]
 
 
