@@ -72,15 +72,17 @@ class Progress:
         self.label = label
         self.stream = stream or sys.stderr
         self.enabled = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.shown = False
 
     def __call__(self, fraction: float, message: str = "") -> None:
         if not self.enabled:
             return
+        self.shown = True
         pct = max(0.0, min(1.0, float(fraction))) * 100
         self.stream.write(f"\r{self.label}: {pct:5.1f}% {message}".ljust(79)[:79])
         self.stream.flush()
 
     def done(self) -> None:
-        if self.enabled:
+        if self.enabled and self.shown:
             self.stream.write("\n")
             self.stream.flush()

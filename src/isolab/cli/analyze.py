@@ -9,7 +9,7 @@ import numpy as np
 from ..core.analysis import AnalysisResult, analyze
 from ..io.project import Project, load_project
 from ..io.results_json import analysis_to_dict, to_json_text
-from ._output import OUTPUT_RULE, check_outputs, output_errors, write_text
+from ._output import OUTPUT_RULE, Progress, check_outputs, output_errors, write_text
 
 __all__ = ["register", "run_analysis", "summary_text"]
 
@@ -29,8 +29,8 @@ def register(sub) -> None:
     v.set_defaults(func=_cmd_validate)
 
 
-def run_analysis(project: Project) -> AnalysisResult:
-    return analyze(project.system(), project.harmonic(), project.random())
+def run_analysis(project: Project, progress=None) -> AnalysisResult:
+    return analyze(project.system(), project.harmonic(), project.random(), progress=progress)
 
 
 def _cmd_validate(args) -> int:
@@ -47,7 +47,11 @@ def _cmd_validate(args) -> int:
 def _cmd_analyze(args) -> int:
     check_outputs((args.json, "--json", "stdout"), (args.csv, "--csv", "folder"), (args.report, "--report", "file"))
     project = load_project(args.project)
-    result = run_analysis(project)
+    progress = Progress("analyze")
+    try:
+        result = run_analysis(project, progress if progress.enabled else None)
+    finally:
+        progress.done()
     to_stdout = args.json == "-"
     if args.json is not None:
         write_text(args.json, to_json_text(analysis_to_dict(result)), "--json")

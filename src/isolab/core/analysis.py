@@ -116,11 +116,11 @@ class MountModel:
         extra = self._isolator_args() if isolators else {}
         return harmonic_response(self.receptance, points_m, excitation, **extra)
 
-    def random(self, points_m, excitation: RandomExcitation, grid=None, isolators=True) -> RandomResult:
+    def random(self, points_m, excitation: RandomExcitation, grid=None, isolators=True, progress=None) -> RandomResult:
         if grid is None:
             grid = random_grid(excitation, self.modal.frequencies_hz, float(np.min(self.arrays.loss_factor)))
         extra = self._isolator_args() if isolators else {}
-        return random_response(self.receptance, points_m, excitation, grid, **extra)
+        return random_response(self.receptance, points_m, excitation, grid, progress=progress, **extra)
 
     def transmissibility(self, points_m, frequencies_hz) -> np.ndarray:
         """(…, F, P, 3, 3) complex transmissibility."""
@@ -165,8 +165,11 @@ class AnalysisResult:
 
 
 def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
-            random: RandomExcitation | None = None) -> AnalysisResult:
+            random: RandomExcitation | None = None, *, progress=None) -> AnalysisResult:
     """Modal, static, harmonic and random analysis of one mount system.
+
+    ``progress(fraction, message)`` is called while a large random analysis runs (per
+    chunk of its frequency grid).
 
     Raises
     ------
@@ -183,6 +186,6 @@ def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
         modal=model.modal,
         static=model.static(),
         harmonic=model.harmonic(positions, harmonic) if harmonic is not None else None,
-        random=model.random(positions, random) if random is not None else None,
+        random=model.random(positions, random, progress=progress) if random is not None else None,
         model=model,
     )

@@ -18,12 +18,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assembly import rotation_matrix
+from .cancel import report_progress
+from .errors import ModelError
 from .excitation import RandomExcitation
 from .frequency_response import ModalReceptance
 from .model import STANDARD_GRAVITY
 from .psd import quadrature_weights
 
-__all__ = ["RandomResult", "random_response", "isolation_performance_pct"]
+__all__ = ["RandomResult", "random_response", "isolation_performance_pct", "RESPONSE_PSD_MAX_NUMBERS"]
+
+#: the most numbers one stored response PSD may hold (batch x F x P x 3): 512 MB each for the
+#: acceleration and the displacement PSD; larger analyses are refused with the sizes named
+RESPONSE_PSD_MAX_NUMBERS = 2**26
+
+#: complex numbers of modal sums per frequency chunk (bounds the work arrays: ~ 6 x 16 bytes each)
+_CHUNK_NUMBERS = 2**20
 
 
 @dataclass(frozen=True)
@@ -111,6 +120,7 @@ def random_response(
     isolator_stiffness=None,
     loss_factor=None,
     orientation_rad=None,
+    progress=None,
 ) -> RandomResult:
     """Response PSDs and RMS values on the given frequency grid.
 
@@ -122,36 +132,70 @@ def random_response(
     frequencies_hz : (F,) grid covering the PSD's range; see :func:`resolving_grid` [Hz]
     isolator_positions_m, isolator_stiffness, loss_factor, orientation_rad :
         as in :func:`harmonic_response`, for the isolator deflections and forces
+    progress : callable ``progress(fraction, message)``, optional — called per chunk
+
+    The work runs in chunks of the grid so that its temporary arrays stay bounded
+    (about 100 MB); the stored response PSDs are limited to
+    :data:`RESPONSE_PSD_MAX_NUMBERS` numbers each.
+
+    Raises
+    ------
+    ModelError
+        when the response PSDs (frequencies x points x 3) would exceed that limit.
     """
     f = np.asarray(frequencies_hz, dtype=float)
     s = excitation.psd(f)
     mask = excitation.mask
     w2 = (2 * np.pi * f) ** 2
     to_disp = (STANDARD_GRAVITY / w2) ** 2  # g²/Hz -> m²/Hz
-    g = receptance.modal_factor(f)
     lp = receptance.point_modal(points_m)
-    power, _ = _output_power(lp, g, receptance.modal_right, mask, excitation.correlation)
-    acc_psd = power * s[:, None, None]
-    disp_psd = acc_psd * to_disp[:, None, None]
+    batch = np.broadcast_shapes(lp.shape[:-3], receptance.poles.shape[:-1])
+    p = lp.shape[-3]
+    numbers = int(np.prod(batch, dtype=np.int64)) * f.size * p * 3
+    if numbers > RESPONSE_PSD_MAX_NUMBERS:
+        raise ModelError(
+            f"random response: {f.size} frequencies x {p} points{' x ' + str(batch) + ' designs' if batch else ''} "
+            f"make response PSDs of {numbers:.3g} numbers ({2 * 8 * numbers / 2**30:.1f} GB for acceleration and "
+            f"displacement), more than the {RESPONSE_PSD_MAX_NUMBERS:.3g} allowed: use fewer points, or a PSD with "
+            "fewer breakpoints (e.g. a measured spectrum averaged into 1/24-octave bands)")
     # exact for the power-law input times |T|² linear between grid points
     w_acc = quadrature_weights(f, s)
     w_disp = quadrature_weights(f, s, extra_power=-4.0) * (STANDARD_GRAVITY / (2 * np.pi) ** 2) ** 2
-    acc_rms = np.sqrt(np.einsum("...fpi,f->...pi", power, w_acc))
-    disp_rms = np.sqrt(np.einsum("...fpi,f->...pi", power, w_disp))
-    n_shape = acc_rms.shape[:-2] + (0, 3)
-    defl = defl_local = force = np.zeros(n_shape)
-    if isolator_positions_m is not None:
+    acc_psd = np.empty(batch + (f.size, p, 3))
+    isolators = isolator_positions_m is not None
+    if isolators:
         li = receptance.point_modal(isolator_positions_m)
-        _, y = _output_power(li, g, receptance.modal_right, mask, excitation.correlation, subtract_identity=True)
         rot = rotation_matrix(orientation_rad)
         kc = isolator_stiffness * (1 + 1j * np.asarray(loss_factor))[..., None, None]
-        y_local = np.einsum("...nik,...fnkj->...fnij", rot, y)
-        y_force = np.einsum("...nik,...fnkj->...fnij", kc, y)
-
-        def rms(cols):
-            return np.sqrt(np.einsum("...fni,f->...ni", _power(cols).sum(axis=-1), w_disp))
-
-        defl, defl_local, force = rms(y), rms(y_local), rms(y_force)
+        n = li.shape[-3]
+        iso_ms = np.zeros((3,) + np.broadcast_shapes(batch, li.shape[:-3]) + (n, 3))
+    else:
+        n = 0
+    per_frequency = max(int(np.prod(batch, dtype=np.int64)), 1) * (p + n) * 9
+    chunk = max(1, _CHUNK_NUMBERS // per_frequency)
+    ms_acc = ms_disp = 0.0
+    for a in range(0, f.size, chunk):
+        c = slice(a, min(a + chunk, f.size))
+        g = receptance.modal_factor(f[c])
+        power, _ = _output_power(lp, g, receptance.modal_right, mask, excitation.correlation)
+        acc_psd[..., c, :, :] = power * s[c, None, None]
+        ms_acc = ms_acc + np.einsum("...fpi,f->...pi", power, w_acc[c])
+        ms_disp = ms_disp + np.einsum("...fpi,f->...pi", power, w_disp[c])
+        if isolators:
+            _, y = _output_power(li, g, receptance.modal_right, mask, excitation.correlation, subtract_identity=True)
+            y_local = np.einsum("...nik,...fnkj->...fnij", rot, y)
+            y_force = np.einsum("...nik,...fnkj->...fnij", kc, y)
+            for k, cols in enumerate((y, y_local, y_force)):
+                iso_ms[k] += np.einsum("...fni,f->...ni", _power(cols).sum(axis=-1), w_disp[c])
+        if f.size > chunk:
+            report_progress(progress, c.stop / f.size, f"random response: frequencies {c.stop}/{f.size}")
+    disp_psd = acc_psd * to_disp[:, None, None]
+    acc_rms = np.sqrt(ms_acc)
+    disp_rms = np.sqrt(ms_disp)
+    if isolators:
+        defl, defl_local, force = np.sqrt(iso_ms)
+    else:
+        defl = defl_local = force = np.zeros(acc_rms.shape[:-2] + (0, 3))
     return RandomResult(
         frequencies_hz=f,
         input_psd_g2_per_hz=s,

@@ -12,6 +12,7 @@ import numpy as np
 
 from ..core.analysis import AnalysisResult
 from ..core.excitation import AXES
+from ..core.grid import resolving_grid
 from .tables import Column, Table
 
 __all__ = ["Transmissibility", "transmissibility", "frequency_range", "excited_axes", "curve_tables"]
@@ -39,10 +40,17 @@ def frequency_range(project) -> tuple:
     return tuple(project.model.analysis.frequency_range_hz)
 
 
-def transmissibility(project, result: AnalysisResult) -> Transmissibility:
-    """Over the project's ``analysis.frequency_range_hz``, on a grid that resolves the peaks."""
-    f, t = result.transmissibility(range_hz=frequency_range(project))
-    return Transmissibility(f, np.abs(t), list(result.point_names))
+def transmissibility(project, result: AnalysisResult, points=None) -> Transmissibility:
+    """Over the project's ``analysis.frequency_range_hz``, on a grid that resolves the peaks;
+    at the reported points, or at those with the indices ``points`` (in that order)."""
+    if points is None:
+        f, t = result.transmissibility(range_hz=frequency_range(project))
+        return Transmissibility(f, np.abs(t), list(result.point_names))
+    idx = list(points)
+    lo, hi = frequency_range(project)
+    f = resolving_grid(lo, hi, result.modal.frequencies_hz, float(np.min(result.model.arrays.loss_factor)))
+    t = result.model.transmissibility(result.point_positions_m[idx], f)
+    return Transmissibility(f, np.abs(t), [result.point_names[i] for i in idx])
 
 
 def excited_axes(project) -> list:

@@ -149,15 +149,17 @@ def _positive_floor(values, top, decades):
 
 
 def transmissibility_figures(trans: Transmissibility, natural_hz, input_axes, tones_hz=(), width_in=6.8,
-                             max_rows=3) -> list:
+                             max_rows=3, points=None) -> list:
     """|T_ij| per point and excited input axis, natural frequencies marked.
 
     Three or two input axes: one row per point, one column per input; a single input
-    axis: the points side by side, two per row.
+    axis: the points side by side, two per row. ``points``: indices of the points to
+    draw (default all).
     """
     f = trans.frequencies_hz
-    n_points = len(trans.point_names)
-    panels = [(p, j) for p in range(n_points) for j in input_axes]
+    chosen = list(range(len(trans.point_names)) if points is None else points)
+    n_points = len(chosen)
+    panels = [(p, j) for p in chosen for j in input_axes]
     ncols = len(input_axes) if len(input_axes) > 1 else min(2, n_points)
     out = []
     for rows in chunks(int(np.ceil(len(panels) / ncols)), max_rows):
@@ -198,19 +200,21 @@ def transmissibility_figures(trans: Transmissibility, natural_hz, input_axes, to
     return out
 
 
-def psd_figures(result, width_in=6.8, max_rows=1, envelope=None) -> list:
+def psd_figures(result, width_in=6.8, max_rows=1, envelope=None, points=None) -> list:
     """Response acceleration and displacement PSDs per point, with the input PSD.
 
     ``envelope`` (an AccelerationPsd, the limit of thesis Eq. 73) is drawn on the
-    acceleration PSDs when given.
+    acceleration PSDs when given; ``points``: indices of the points to draw (default all).
     """
     r = result.random
     if r is None:
         return []
     f = r.frequencies_hz
     natural = result.modal.frequencies_hz
+    chosen = list(range(len(result.point_names)) if points is None else points)
     out = []
-    for rows in chunks(len(result.point_names), max_rows):
+    for part in chunks(len(chosen), max_rows):
+        rows = [chosen[i] for i in part]
         fig, axs = grid_figure(width_in, len(rows), 2, 1.6, wgap=0.7, legend=True, bottom=0.56, hgap=0.8)
         for k, p in enumerate(rows):
             name = result.point_names[p]

@@ -69,10 +69,14 @@ def _gravity_axis(mc):
     return int(np.argmax(nominal.sum(axis=0)))
 
 
-def montecarlo_figures(mc, width_in=6.8) -> list:
-    """[(Figure, caption)]: frequencies and sag, responses, PSD envelopes."""
+def montecarlo_figures(mc, width_in=6.8, max_points=None) -> list:
+    """[(Figure, caption)]: frequencies and sag, responses, PSD envelopes (of the first
+    ``max_points`` reported points when given)."""
     if mc is None:
         return []
+    n_points = len(getattr(mc, "point_names", None) or [])
+    shown = n_points if max_points is None else min(n_points, int(max_points))
+    per_point = None if shown >= n_points else list(range(3 * shown))
     n = getattr(mc, "samples", "?")
     out = []
     stats = getattr(mc, "stats", None) or {}
@@ -98,7 +102,7 @@ def montecarlo_figures(mc, width_in=6.8) -> list:
         axs = fig.subplots(len(rows), 2, squeeze=False)
         for r, keys in enumerate(rows):
             for c, key in enumerate(keys):
-                if not _panel(axs[r, c], mc, key):
+                if not _panel(axs[r, c], mc, key, select=per_point):
                     axs[r, c].set_visible(False)
         out.append((fig, f"Monte Carlo, {n} samples: response at each point and axis "
                          "(random RMS; harmonic amplitudes summed over the tones); symbols as above."))
@@ -115,7 +119,7 @@ def montecarlo_figures(mc, width_in=6.8) -> list:
                          "amplitudes summed over the tones); symbols as above."))
     env = getattr(mc, "psd_envelope", None)
     if env is not None:
-        out.extend(_envelope_figures(mc, env, width_in))
+        out.extend(_envelope_figures(mc, env, width_in, shown))
     return out
 
 
@@ -132,7 +136,7 @@ def _resample_loglog(f_from, s_from, f_to):
     return out
 
 
-def _envelope_figures(mc, env, width_in):
+def _envelope_figures(mc, env, width_in, shown=None):
     f = np.asarray(env.frequencies_hz, dtype=float)
     lo = np.asarray(env.acceleration_min_g2_per_hz)
     med = np.asarray(env.acceleration_median_g2_per_hz)
@@ -145,7 +149,7 @@ def _envelope_figures(mc, env, width_in):
     if nominal is not None and nominal.random is not None:
         input_psd = _resample_loglog(nominal.random.frequencies_hz, nominal.random.input_psd_g2_per_hz, f)
     out = []
-    for rows in chunks(len(names), 3):
+    for rows in chunks(len(names) if shown is None else min(shown, len(names)), 3):
         fig, axs = grid_figure(width_in, len(rows), 3, 1.5, legend=True)
         for r, p in enumerate(rows):
             for i, a in enumerate(AXES):

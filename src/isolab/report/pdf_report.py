@@ -34,7 +34,11 @@ from .pdf_story import Story
 from .pdf_style import register_fonts
 from .tables import analysis_tables, limit_checks
 
-__all__ = ["write_pdf_report", "build_pdf_report"]
+__all__ = ["write_pdf_report", "build_pdf_report", "PDF_FIGURE_POINTS"]
+
+#: per-point plots are drawn for at most this many reported points (CG first); the CSV
+#: report holds every curve
+PDF_FIGURE_POINTS = 6
 
 
 def write_pdf_report(project, result: AnalysisResult, path, *, montecarlo=None, optimization=None) -> Path:
@@ -144,8 +148,9 @@ def _results(story, project, result, tables, checks):
     story.table(tables["energy_distribution"])
     story.checks(checks, ("alignment_min_hz", "stability_min_hz"))
     tones = result.harmonic.frequencies_hz if result.harmonic is not None else ()
-    story.figures(transmissibility_figures(transmissibility(project, result), result.modal.frequencies_hz,
-                                           excited_axes(project), tones))
+    _points_note(story, result)
+    story.figures(transmissibility_figures(transmissibility(project, result, points=_shown(result)),
+                                           result.modal.frequencies_hz, excited_axes(project), tones))
     story.heading("2.2 Static deflection under gravity", 2)
     for key in ("static_body", "static_isolators", "static_isolator_forces"):
         story.table(tables[key])
@@ -162,8 +167,21 @@ def _results(story, project, result, tables, checks):
         story.heading(f"2.{section} Random response", 2)
         story.table(tables["random_points"])
         story.checks(checks, ("random_acceleration_grms", "random_displacement_mm_rms", "psd_envelope_g2_per_hz"))
-        story.figures(psd_figures(result, envelope=project.limits().psd_envelope))
+        story.figures(psd_figures(result, envelope=project.limits().psd_envelope, points=_shown(result)))
         story.table(tables["random_isolators"])
+
+
+def _shown(result) -> range:
+    """The reported points whose curves the PDF draws."""
+    return range(min(len(result.point_names), PDF_FIGURE_POINTS))
+
+
+def _points_note(story, result):
+    n = len(result.point_names)
+    if n > PDF_FIGURE_POINTS:
+        story.text(f"The plots show the first {PDF_FIGURE_POINTS} of the {n} reported points "
+                   f"({', '.join(result.point_names[:PDF_FIGURE_POINTS])}); the CSV report holds the curves of "
+                   "every point.")
 
 
 def _montecarlo(story, mc, number):
@@ -172,7 +190,7 @@ def _montecarlo(story, mc, number):
         per_tone = t.key.startswith("montecarlo_harmonic_") and not t.key.endswith(("_sum_g", "_sum_m"))
         if not per_tone:  # the per-tone statistics are in the CSV files
             story.table(t)
-    story.figures(montecarlo_figures(mc))
+    story.figures(montecarlo_figures(mc, max_points=PDF_FIGURE_POINTS))
 
 
 def _optimization(story, project, result, opt, number):

@@ -15,9 +15,12 @@ from ._text import pretty
 from .pdf_page import FRAME_HEIGHT, FRAME_WIDTH
 from .pdf_style import para, styles, table_flowables
 from .pdf_vector import FigureSheet
-from .tables import Table
+from .tables import Table, summarised
 
-__all__ = ["Story"]
+__all__ = ["Story", "PDF_TABLE_MAX_ROWS"]
+
+#: a longer table is summarised in the PDF (the CSV report holds every row)
+PDF_TABLE_MAX_ROWS = 60
 
 
 class Story:
@@ -40,7 +43,7 @@ class Story:
 
     def table(self, table: Table | None, title: bool = True):
         if table is not None:
-            self._keep(table_flowables(table, self.st, FRAME_WIDTH, title))
+            self._keep(table_flowables(summarised(table, PDF_TABLE_MAX_ROWS), self.st, FRAME_WIDTH, title))
 
     def figures(self, figures_and_captions):
         for fig, caption in figures_and_captions:

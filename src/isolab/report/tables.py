@@ -18,7 +18,7 @@ from ..core.psd import loglog_segment_integral
 
 __all__ = [
     "Column", "Table", "limit_checks", "design_tables", "modal_tables", "static_tables",
-    "harmonic_tables", "random_tables", "limits_table", "analysis_tables", "LIMIT_SETTINGS",
+    "harmonic_tables", "random_tables", "limits_table", "analysis_tables", "LIMIT_SETTINGS", "summarised",
 ]
 
 MM = 1e3  # m -> mm
@@ -75,6 +75,26 @@ class Table:
             if name in (c.header, c.name):
                 return [row[i] for row in self.rows]
         raise KeyError(f"{self.key}: no column {name!r} (columns: {', '.join(self.headers)})")
+
+
+def summarised(table: Table, max_rows: int) -> Table:
+    """``table`` itself when it has at most ``max_rows`` rows; else the first rows and the rows
+    with a cell beyond a limit (up to ``max_rows`` in all, in table order), with a note that
+    the full table is in its CSV file (``<key>.csv``)."""
+    n = len(table.rows)
+    if n <= max_rows:
+        return table
+    beyond = sorted({i for i, _ in table.highlight})
+    flagged = beyond[: max_rows // 2]
+    first = [i for i in range(max_rows) if i not in set(flagged)][: max_rows - len(flagged)]
+    keep = sorted(set(first) | set(flagged))
+    index = {old: new for new, old in enumerate(keep)}
+    what = "the first rows" + (" and those beyond a limit" if flagged else "")
+    more = f" ({len(beyond)} rows beyond a limit in all)" if len(beyond) > len(flagged) else ""
+    note = (f"{table.note} " if table.note else "") + (
+        f"Shown: {len(keep)} of {n} rows ({what}){more}; every row is in {table.key}.csv of the CSV report.")
+    return Table(table.key, table.title, table.columns, [table.rows[i] for i in keep], note,
+                 frozenset((index[i], j) for i, j in table.highlight if i in index))
 
 
 def _cols(*specs) -> tuple:
