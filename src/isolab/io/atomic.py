@@ -127,7 +127,7 @@ def remove_stale_temps(target: Path, age_s: float = STALE_TEMP_AGE_S) -> list[Pa
     """Remove our own temporary files for ``target`` (``.NAME.XXXXXXXX.tmp``, regular, ours, older than ``age_s``)."""
     folder = target.parent if str(target.parent) else Path(".")
     prefix = f".{target.name}."
-    removed = []
+    removed: list[Path] = []
     now = time.time()
     try:
         entries = list(os.scandir(folder))

@@ -79,7 +79,7 @@ def percentiles_info(result: MonteCarloResult) -> dict:
 def montecarlo_to_dict(result: MonteCarloResult, project_name: str = "", per_sample: bool = False) -> dict:
     """The JSON document of a Monte Carlo run (see the module docstring)."""
     st = result.settings
-    out = {
+    out: dict = {
         "isolab_version": __version__,
         "project": project_name,
         "samples": result.samples,

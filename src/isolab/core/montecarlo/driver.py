@@ -95,7 +95,9 @@ class _Run:
         self.width = row_width(self.shapes, len(self.nominal_checks))
         self.deviates: dict = {}  # unit deviates of the current blocks (batches share blocks)
         self.selection: dict = {}  # the reservoir's selection numbers of the current blocks
-        self.plan(0)  # refuse what cannot fit before any sample is computed
+        # refuse what cannot fit before any sample is computed (the samples' grid is at
+        # least about the nominal one)
+        self.plan(0 if nominal.random is None else nominal.random.frequencies_hz.size)
 
     @property
     def samples(self) -> int:
