@@ -185,3 +185,25 @@ def test_several_files_are_all_or_nothing(tmp_path, monkeypatch):
     with pytest.raises(OSError, match=r"cannot write '.*b\.csv': Permission denied"):
         write_files_atomically({a: b"new a", b: b"new b"}, "CSV report")
     assert a.read_text() == "old a" and b.read_text() == "old b" and _names(tmp_path) == ["a.csv", "b.csv"]
+
+
+def test_streamed_json_reads_back_as_the_plain_writer_writes(tmp_path):
+    import json
+
+    import numpy as np
+
+    from isolab.io.json_stream import iter_json, write_json
+    from isolab.io.results_json import to_json_text
+
+    rng = np.random.default_rng(1)
+    doc = {"a": rng.normal(size=(4, 3, 2)), "b": [1, 2.5, float("nan"), None, True, "x\u00e9\"q"],
+           "c": {"d": np.array([np.inf, -0.0, 1e-300]), "e": np.array([True, False]), "f": np.arange(3)},
+           "g": np.zeros((0, 3)), "h": np.float64(2.0), "i": {}, "j": [], "long": rng.normal(size=70000)}
+    plain = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in doc.items()}
+    plain["c"] = {k: v.tolist() for k, v in doc["c"].items()}
+    plain["h"] = 2.0
+    expected = json.loads(to_json_text(plain))
+    assert json.loads("".join(iter_json(doc))) == expected
+    write_json(tmp_path / "x.json", doc)
+    assert json.loads((tmp_path / "x.json").read_text()) == expected
+    assert json.loads("".join(iter_json(doc)))["long"] == doc["long"].tolist()  # exact round trip

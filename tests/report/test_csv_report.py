@@ -134,15 +134,15 @@ def test_csv_failure_keeps_previous_files(cases, tmp_path, monkeypatch):
     files = write_csv_report(c.project, c.result, folder)
     before = {f: f.read_bytes() for f in files}
     calls = {"n": 0}
-    original = csv_report.table_to_csv
+    original = csv_report._write_rows  # each file is streamed: fail while writing the sixth
 
-    def fails_late(table):
+    def fails_late(stream, table):
         calls["n"] += 1
         if calls["n"] == 6:
             raise RuntimeError("table failed")
-        return original(table)
+        return original(stream, table)
 
-    monkeypatch.setattr(csv_report, "table_to_csv", fails_late)
+    monkeypatch.setattr(csv_report, "_write_rows", fails_late)
     with pytest.raises(RuntimeError, match="table failed"):
         write_csv_report(c.project, c.result, folder)
     assert {f: f.read_bytes() for f in folder.iterdir()} == before

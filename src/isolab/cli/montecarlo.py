@@ -11,8 +11,8 @@ from ..core.errors import IsolabError
 from ..core.montecarlo import MonteCarloResult, run_montecarlo
 from ..io.montecarlo_json import montecarlo_to_dict
 from ..io.project import Project, load_project
-from ..io.results_json import to_json_text
-from ._output import OUTPUT_RULE, Progress, check_outputs, output_errors, write_text
+from ..io.json_stream import write_json
+from ._output import OUTPUT_RULE, Progress, check_outputs, output_errors
 
 __all__ = ["register", "run", "summary_text"]
 
@@ -58,9 +58,10 @@ def _cmd_montecarlo(args) -> int:
                      keep_samples=args.samples_json)
     finally:
         progress.done()
-    if args.json is not None:
-        write_text(args.json, to_json_text(montecarlo_to_dict(result, project.name, per_sample=args.samples_json)),
-                   "--json")
+    if args.json is not None:  # streamed: the PSD envelopes of many points are large
+        with output_errors():
+            write_json(args.json, montecarlo_to_dict(result, project.name, per_sample=args.samples_json, arrays=True),
+                       "--json")
     if args.report is not None:
         try:
             from ..report.pdf_report import write_pdf_report

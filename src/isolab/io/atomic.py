@@ -27,12 +27,13 @@ import re
 import stat
 import tempfile
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 from ..core.errors import IsolabError
 
 __all__ = ["OutputPathError", "check_output_path", "write_files_atomically", "write_text_atomically",
-           "require_folder", "STALE_TEMP_AGE_S"]
+           "require_folder", "STALE_TEMP_AGE_S", "AtomicFiles", "open_atomically"]
 
 #: a temporary file of ours older than this is a leftover of a killed save [s]
 STALE_TEMP_AGE_S = 15 * 60
@@ -163,10 +164,108 @@ def _is_special(path: Path) -> bool:
     return not stat.S_ISREG(mode) and not stat.S_ISDIR(mode)
 
 
-def _write_direct(path: Path, data: bytes) -> None:
-    with open(path, "wb") as fh:  # a device or FIFO: no temporary, no rename, no truncation games
-        fh.write(data)
-        fh.flush()
+class AtomicFiles:
+    """Several output files written as one transaction, each streamed to its own temporary file.
+
+    ``open(path)`` returns a binary file to write; ``commit()`` fsyncs and closes every
+    temporary file, renames each over its target and fsyncs the folders; ``abort()``
+    (or an exception inside ``with``) removes the temporary files and leaves every
+    target as it was. A special file (device, FIFO) is written directly as it is
+    opened. Errors name the user's path.
+    """
+
+    def __init__(self, what: str = "output"):
+        self.what = what
+        self.given: list[Path] = []
+        self._temps: list = []  # (file, temporary path, target, given)
+        self._direct: list = []  # (file, given)
+        self._current = None
+
+    def __enter__(self) -> "AtomicFiles":
+        return self
+
+    def __exit__(self, kind, exc, tb):
+        if kind is None:
+            self.commit()
+        else:
+            self.abort()
+        return False
+
+    def open(self, path):
+        given = check_output_path(path, self.what)
+        target = _resolve(given)
+        self.given.append(given)
+        with self._naming(given):
+            if _is_special(target):
+                fh = open(target, "wb")  # a device or FIFO: no temporary, no rename
+                self._direct.append((fh, given))
+                return fh
+            folder = target.parent if str(target.parent) else Path(".")
+            _make_folder(folder, self.what, given)
+            remove_stale_temps(target)
+            fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=_TEMP_SUFFIX, dir=folder)
+            fh = os.fdopen(fd, "wb")
+            self._temps.append((fh, tmp, target, given))
+            return fh
+
+    def write(self, path, data: bytes) -> None:
+        fh = self.open(path)
+        with self._naming(self.given[-1]):
+            fh.write(data)
+
+    def commit(self) -> list[Path]:
+        try:
+            for fh, tmp, target, given in self._temps:
+                with self._naming(given):
+                    fh.flush()
+                    os.fsync(fh.fileno())
+                    fh.close()
+                    if target.exists():
+                        os.chmod(tmp, target.stat().st_mode & 0o777)
+                    else:
+                        os.chmod(tmp, 0o644)  # mkstemp makes 0600; a report is for sharing
+            folders = set()
+            for fh, tmp, target, given in self._temps:
+                with self._naming(given):
+                    os.replace(tmp, target)
+                folders.add(target.parent if str(target.parent) else Path("."))
+            for folder in folders:
+                _fsync_folder(folder)
+            for fh, given in self._direct:
+                with self._naming(given):
+                    fh.close()
+        except BaseException:
+            self.abort()
+            raise
+        self._temps, self._direct = [], []
+        return list(self.given)
+
+    def abort(self) -> None:
+        for fh, tmp, _, _ in self._temps:
+            for step in (fh.close, lambda: os.unlink(tmp)):
+                try:
+                    step()
+                except OSError:
+                    pass
+        for fh, _ in self._direct:
+            try:
+                fh.close()
+            except OSError:
+                pass
+        self._temps, self._direct = [], []
+
+    @contextmanager
+    def _naming(self, given):
+        """Re-raise an OSError with the user's path (never the temporary file's)."""
+        try:
+            yield
+        except OutputPathError:
+            raise
+        except OSError as exc:
+            shown = str(given)
+            if exc.errno == errno.EISDIR:
+                raise OutputPathError(f"{self.what}: {shown!r} is a folder, expected a file name") from None
+            raise OSError(exc.errno, f"{self.what}: cannot write {shown!r}: {exc.strerror or exc}") from None
 
 
 def write_files_atomically(contents: dict, what: str = "output") -> list[Path]:
@@ -175,63 +274,19 @@ def write_files_atomically(contents: dict, what: str = "output") -> list[Path]:
     Returns the paths as given. Raises :class:`OutputPathError` for a path that
     cannot be written as asked, OSError (naming the user's path) when writing fails.
     """
-    plan = []  # (given path, file to write, special?)
-    for path, data in contents.items():
-        given = check_output_path(path, what)
-        target = _resolve(given)
-        plan.append((given, target, _is_special(target), data))
-    temps = []  # (temporary file, target, given)
-    current = None
-    try:
-        for given, target, special, data in plan:
-            if special:
-                continue
-            current = given
-            folder = target.parent if str(target.parent) else Path(".")
-            _make_folder(folder, what, given)
-            remove_stale_temps(target)
-            fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=_TEMP_SUFFIX, dir=folder)
-            temps.append((tmp, target, given))
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(data)
-                fh.flush()
-                os.fsync(fh.fileno())
-            if target.exists():
-                os.chmod(tmp, target.stat().st_mode & 0o777)
-            else:
-                os.chmod(tmp, 0o644)  # mkstemp makes 0600; a report is for sharing
-        folders = set()
-        for tmp, target, given in temps:
-            current = given
-            os.replace(tmp, target)
-            folders.add(target.parent if str(target.parent) else Path("."))
-        for folder in folders:
-            _fsync_folder(folder)
-        for given, target, special, data in plan:
-            if special:
-                current = given
-                _write_direct(target, data)
-    except OSError as exc:
-        _discard(temps)
-        shown = str(current) if current is not None else "the output"
-        reason = exc.strerror or str(exc)
-        if exc.errno == errno.EISDIR:
-            raise OutputPathError(f"{what}: {shown!r} is a folder, expected a file name") from None
-        raise OSError(exc.errno, f"{what}: cannot write {shown!r}: {reason}") from None
-    except BaseException:
-        _discard(temps)
-        raise
-    return [given for given, *_ in plan]
+    for path in contents:  # every path is checked before anything is written
+        check_output_path(path, what)
+    with AtomicFiles(what) as files:
+        for path, data in contents.items():
+            files.write(path, data)
+    return files.given
 
 
-def _discard(temps) -> None:
-    for tmp, _, _ in temps:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        except OSError:
-            pass
+@contextmanager
+def open_atomically(path, what: str = "output"):
+    """A binary file to stream one output into; it replaces ``path`` only when the block ends without error."""
+    with AtomicFiles(what) as files:
+        yield files.open(path)
 
 
 def write_text_atomically(path, text: str, what: str = "output") -> Path:

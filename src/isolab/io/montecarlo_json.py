@@ -61,8 +61,12 @@ _FILE_KEYS = {
 FILE_QUANTITIES = {key: (_FILE_KEYS[key], unit, scale) for key, (_, unit, scale) in QUANTITY_DISPLAY.items()}
 
 
-def _list(a, scale=1.0):
+def _as_list(a, scale=1.0):
     return (np.asarray(a, dtype=float) * scale).tolist()
+
+
+def _array(a, scale=1.0):
+    return np.asarray(a, dtype=float) * scale
 
 
 def percentiles_info(result: MonteCarloResult) -> dict:
@@ -76,8 +80,14 @@ def percentiles_info(result: MonteCarloResult) -> dict:
     return {"method": result.percentile_method, "samples": n, "note": note}
 
 
-def montecarlo_to_dict(result: MonteCarloResult, project_name: str = "", per_sample: bool = False) -> dict:
-    """The JSON document of a Monte Carlo run (see the module docstring)."""
+def montecarlo_to_dict(result: MonteCarloResult, project_name: str = "", per_sample: bool = False,
+                       arrays: bool = False) -> dict:
+    """The JSON document of a Monte Carlo run (see the module docstring).
+
+    With ``arrays=True`` the numeric arrays stay numpy arrays (for
+    :func:`isolab.io.json_stream.write_json`, which writes them without Python lists).
+    """
+    _list = _array if arrays else _as_list
     st = result.settings
     out: dict = {
         "isolab_version": __version__,

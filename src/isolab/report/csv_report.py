@@ -13,7 +13,7 @@ import io
 from pathlib import Path
 
 from ..core.analysis import AnalysisResult
-from ..io.atomic import write_files_atomically
+from ..io.atomic import AtomicFiles, check_output_path
 from ._text import csv_number
 from .curves import curve_tables, transmissibility
 from .montecarlo_tables import montecarlo_curves, montecarlo_tables
@@ -23,12 +23,16 @@ from .tables import Table, analysis_tables
 __all__ = ["write_csv_report", "csv_tables", "table_to_csv"]
 
 
-def table_to_csv(table: Table) -> str:
-    buf = io.StringIO()
-    writer = csv.writer(buf)
+def _write_rows(stream, table: Table) -> None:
+    writer = csv.writer(stream)
     writer.writerow(table.headers)
     for row in table.rows:
         writer.writerow([csv_number(v) for v in row])
+
+
+def table_to_csv(table: Table) -> str:
+    buf = io.StringIO()
+    _write_rows(buf, table)
     return buf.getvalue()
 
 
@@ -58,6 +62,7 @@ def write_csv_report(project, result: AnalysisResult, directory, *, montecarlo=N
     directory = Path(directory)
     if directory.exists() and not directory.is_dir():
         raise NotADirectoryError(f"CSV report: {str(directory)!r} is a file, expected a folder")
+    check_output_path(directory, "CSV report", folder=True)
     tables = csv_tables(project, result, montecarlo=montecarlo, optimization=optimization)
     keys = [t.key for t in tables]
     if len(set(keys)) != len(keys):
@@ -67,7 +72,14 @@ def write_csv_report(project, result: AnalysisResult, directory, *, montecarlo=N
     w.writerow(["file", "title", "rows", "note"])
     for t in tables:
         w.writerow([f"{t.key}.csv", t.title, len(t.rows), t.note])
-    contents = {directory / "index.csv": index_text.getvalue().encode("utf-8")}
-    for t in tables:
-        contents[directory / f"{t.key}.csv"] = table_to_csv(t).encode("utf-8")
-    return write_files_atomically(contents, "CSV report")
+    # each file is streamed to its temporary file (no whole-report text in memory); all
+    # are renamed together at the end, or none
+    with AtomicFiles("CSV report") as files:
+        files.write(directory / "index.csv", index_text.getvalue().encode("utf-8"))
+        for t in tables:
+            fh = files.open(directory / f"{t.key}.csv")
+            stream = io.TextIOWrapper(fh, encoding="utf-8", newline="", write_through=False)
+            _write_rows(stream, t)
+            stream.flush()
+            stream.detach()  # the transaction closes the file
+    return files.given

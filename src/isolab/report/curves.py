@@ -64,7 +64,8 @@ def excited_axes(project) -> list:
 
 
 def curve_tables(project, result: AnalysisResult, trans: Transmissibility | None = None) -> dict:
-    """``{key: Table}`` of the plotted curves: transmissibility, response PSDs."""
+    """``{key: Table}`` of the plotted curves: transmissibility, response PSDs (rows as one float array,
+    frequency first: these tables can be long and wide)."""
     trans = trans or transmissibility(project, result)
     out = {}
     cols = [Column("frequency", "Hz", ".6g")]
@@ -76,7 +77,7 @@ def curve_tables(project, result: AnalysisResult, trans: Transmissibility | None
                 data.append(trans.magnitude[:, p, i, j])
     out["transmissibility"] = Table(
         "transmissibility", "Transmissibility magnitude",
-        tuple(cols), [tuple(float(v) for v in row) for row in np.column_stack(data)],
+        tuple(cols), np.column_stack(data),
         "|T_ij|: amplitude of the point's motion along i per unit base motion along j (displacement or acceleration).",
     )
     r = result.random
@@ -92,10 +93,8 @@ def curve_tables(project, result: AnalysisResult, trans: Transmissibility | None
                 dcols.append(Column(f"{name} {a}", "mm^2/Hz"))
                 ddata.append(r.displacement_psd_m2_per_hz[:, p, i] * MM**2)
         out["response_acceleration_psd"] = Table(
-            "response_acceleration_psd", "Response acceleration PSD", tuple(cols),
-            [tuple(float(v) for v in row) for row in np.column_stack(data)],
+            "response_acceleration_psd", "Response acceleration PSD", tuple(cols), np.column_stack(data),
             "Input level per excited axis and the response PSD at each point and axis.")
         out["response_displacement_psd"] = Table(
-            "response_displacement_psd", "Response displacement PSD", tuple(dcols),
-            [tuple(float(v) for v in row) for row in np.column_stack(ddata)])
+            "response_displacement_psd", "Response displacement PSD", tuple(dcols), np.column_stack(ddata))
     return out

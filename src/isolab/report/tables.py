@@ -53,7 +53,8 @@ class Table:
     key : str — file stem of its CSV (``modal`` -> ``modal.csv``)
     title : str
     columns : tuple of Column
-    rows : list of tuples — numbers in the columns' units, or text
+    rows : list of tuples — numbers in the columns' units, or text (or a 2-D float array
+        for the long all-numeric curve tables)
     note : str — a sentence printed under the table
     highlight : frozenset of (row, column) — cells beyond a limit
     """

@@ -5,8 +5,9 @@ and every limit value). Memory does not grow with the number of samples:
 
 - count, minimum and maximum are exact;
 - mean and standard deviation are exact up to rounding: the rows are merged in fixed
-  chunks of :data:`MOMENT_CHUNK` samples (by sample index, so the rounding does not
-  depend on the batch size) with Chan, Golub and LeVeque's pairwise update of the
+  chunks of samples (by sample index: :data:`MOMENT_CHUNK`, fewer for wide rows so
+  that a chunk holds at most :data:`MOMENT_CHUNK_NUMBERS` numbers; the rounding does
+  not depend on the batch size) with Chan, Golub and LeVeque's pairwise update of the
   mean and the sum of squared deviations ``M2``:
 
   .. math::
@@ -39,6 +40,9 @@ PERCENTILES = (5.0, 50.0, 95.0)
 
 #: samples per chunk of the streamed mean and variance (fixed: the merge order does not depend on batching)
 MOMENT_CHUNK = 256
+
+#: numbers a chunk holds at most (wide rows make shorter chunks; 16 MB)
+MOMENT_CHUNK_NUMBERS = 2**21
 
 
 @dataclass(frozen=True)
@@ -108,6 +112,7 @@ class StreamingMoments:
     """Exact count, min and max and the chunk-merged mean and M2 of rows of ``width`` numbers."""
 
     def __init__(self, width: int):
+        self.chunk = int(min(MOMENT_CHUNK, max(1, MOMENT_CHUNK_NUMBERS // max(width, 1))))
         self.n = 0
         self.mean = np.zeros(width)
         self.m2 = np.zeros(width)
@@ -124,11 +129,12 @@ class StreamingMoments:
             np.maximum(self.maximum, good.max(axis=0), out=self.maximum)
         stop = start + rows.shape[0]
         a = start
+        size = self.chunk
         while a < stop:  # one step per chunk boundary the batch crosses
-            end = min(stop, (a // MOMENT_CHUNK + 1) * MOMENT_CHUNK)
+            end = min(stop, (a // size + 1) * size)
             part = slice(a - start, end - start)
             self._pending.append(rows[part][valid[part]])
-            if end % MOMENT_CHUNK == 0:
+            if end % size == 0:
                 self.n, self.mean, self.m2 = self._merged()
                 self._pending = []
             a = end
