@@ -50,6 +50,27 @@ def test_streamed_moments_match_numpy_and_do_not_depend_on_batching():
     for other in results[1:]:  # bit-identical whatever the batches
         for a, b in zip(results[0], other):
             assert np.array_equal(a, b)
+    # wide rows merge in shorter chunks (bounded memory), still independent of the batches
+    import isolab.core.montecarlo.statistics as statistics
+
+    assert StreamingMoments(2**20).chunk == 2 and StreamingMoments(5).chunk == MOMENT_CHUNK
+    old = statistics.MOMENT_CHUNK_NUMBERS
+    statistics.MOMENT_CHUNK_NUMBERS = 40  # 8 rows of 5
+    try:
+        short = []
+        for sizes in ((n,), (3,) * (n // 3) + (n % 3,)):
+            m = StreamingMoments(w)
+            assert m.chunk == 8
+            start = 0
+            for size in sizes:
+                m.add(start, rows[start:start + size], valid[start:start + size])
+                start += size
+            short.append(m.result())
+    finally:
+        statistics.MOMENT_CHUNK_NUMBERS = old
+    for a, b in zip(*short):
+        assert np.array_equal(a, b)
+    np.testing.assert_allclose(short[0][3], good.mean(axis=0), rtol=1e-14)
     # a constant column has zero spread
     m = StreamingMoments(1)
     m.add(0, np.full((600, 1), 0.1), np.ones(600, bool))
