@@ -7,19 +7,23 @@ the optimizer use, so that their nominal results are identical.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from .assembly import SystemMatrices, assemble
+from .direct_response import DirectReceptance
+from .dynamic_modal import self_consistent_modal
 from .excitation import HarmonicExcitation, RandomExcitation
 from .frequency_response import ModalReceptance
 from .errors import ModelError
 from .grid import RESOLVED_LOSS_FACTOR_MIN, resolving_grid
 from .harmonic import HarmonicResult, harmonic_response
+from .limits import LimitCheck, Limits, evaluate_limits
 from .modal import ModalResult, modal_analysis
 from .model import MountArrays, MountSystem
 from .random_response import RandomResult, random_response
+from .shock import ShockExcitation, ShockResult, shock_response
 from .static import StaticResult, static_deflection
 
 __all__ = ["AnalysisResult", "analyze", "response_points", "random_grid", "MountModel"]
@@ -87,19 +91,44 @@ def random_grid(excitation: RandomExcitation, natural_hz, loss_factor_min, densi
 
 @dataclass(frozen=True)
 class MountModel:
-    """A (batched) mount system, its matrices, modes and receptance, computed once."""
+    """A (batched) mount system, its matrices, modes and receptance, computed once.
+
+    Constant isolators use the modal receptance. When the arrays carry frequency
+    dependence (SPEC §8) ``receptance`` is None, ``direct`` solves per frequency, and
+    ``modal`` is a :class:`~isolab.core.dynamic_modal.DynamicModalResult` (self-consistent
+    frequencies, static-stiffness ones beside them).
+    """
 
     arrays: MountArrays
     matrices: SystemMatrices
     modal: ModalResult
-    receptance: ModalReceptance
+    receptance: ModalReceptance | None
+    direct: DirectReceptance | None = None
 
     @classmethod
     def build(cls, arrays: MountArrays) -> "MountModel":
         matrices = assemble(arrays)
         modal = modal_analysis(matrices.mass, matrices.stiffness)
+        if arrays.frequency_dependence is not None:
+            direct = DirectReceptance.from_arrays(arrays, matrices, modal)
+            dynamic = self_consistent_modal(matrices.mass, direct.isolator_matrices, arrays.frequency_dependence,
+                                            arrays.loss_factor, modal)
+            return cls(arrays, matrices, dynamic, None, direct)
         receptance = ModalReceptance.from_matrices(matrices, modal)
         return cls(arrays, matrices, modal, receptance)
+
+    @property
+    def loss_factor_min(self) -> float:
+        """The smallest isolator loss factor [-]: what sets the frequency grid's resolution.
+
+        With frequency-dependent isolators, the smallest loss factor any isolator has at
+        any natural frequency: a peak's half-power bandwidth is about ``η_r f_r`` with the
+        modal loss factor ``η_r``, which is never below the isolators' smallest at f_r.
+        """
+        dep = self.arrays.frequency_dependence
+        if dep is None:
+            return float(np.min(self.arrays.loss_factor))
+        return dep.min_loss_factor(self.arrays.loss_factor, self.modal.frequencies_hz)
 
     def static(self) -> StaticResult:
         return static_deflection(self.arrays, self.matrices)
@@ -113,17 +142,28 @@ class MountModel:
         )
 
     def harmonic(self, points_m, excitation: HarmonicExcitation, isolators=True) -> HarmonicResult:
+        if self.direct is not None:
+            return self.direct.harmonic(points_m, excitation, isolators=isolators)
         extra = self._isolator_args() if isolators else {}
         return harmonic_response(self.receptance, points_m, excitation, **extra)
 
     def random(self, points_m, excitation: RandomExcitation, grid=None, isolators=True, progress=None) -> RandomResult:
         if grid is None:
-            grid = random_grid(excitation, self.modal.frequencies_hz, float(np.min(self.arrays.loss_factor)))
+            grid = random_grid(excitation, self.modal.frequencies_hz, self.loss_factor_min)
+        if self.direct is not None:
+            return self.direct.random(points_m, excitation, grid, isolators=isolators)
         extra = self._isolator_args() if isolators else {}
         return random_response(self.receptance, points_m, excitation, grid, progress=progress, **extra)
 
+    def shock(self, points_m, excitation: ShockExcitation, corners_m=None) -> ShockResult:
+        """Peak shock responses of the (batched) model; ``corners_m`` default: the isolator points."""
+        return shock_response(self, excitation.cases, points_m, corners_m, srs_frequencies_hz=excitation.srs_frequencies_hz,
+                              q=excitation.q, history_samples=excitation.history_samples)
+
     def transmissibility(self, points_m, frequencies_hz) -> np.ndarray:
         """(…, F, P, 3, 3) complex transmissibility."""
+        if self.direct is not None:
+            return self.direct.transmissibility(points_m, frequencies_hz)
         return self.receptance.transmissibility(points_m, frequencies_hz)
 
 
@@ -139,7 +179,10 @@ class AnalysisResult:
     modal, static : ModalResult, StaticResult
     harmonic : HarmonicResult or None
     random : RandomResult or None
+    shock : ShockResult or None — the shock load cases (names of points and isolators filled in)
     model : MountModel — for further transmissibility evaluations
+    checks : list of LimitCheck — every limit given to :func:`analyze` that these
+        results can check (empty without limits)
     """
 
     system: MountSystem
@@ -150,6 +193,17 @@ class AnalysisResult:
     harmonic: HarmonicResult | None
     random: RandomResult | None
     model: MountModel
+    checks: list[LimitCheck] = field(default_factory=list)
+    shock: ShockResult | None = None
+
+    @property
+    def isolator_names(self) -> list[str]:
+        return [iso.name for iso in self.system.isolators]
+
+    def check(self, limits: Limits) -> list[LimitCheck]:
+        """Every limit of ``limits`` that these results can check (named worst entries)."""
+        return evaluate_limits(limits, self.modal, self.static, self.harmonic, self.random, self.point_names,
+                               self.isolator_names, shock=self.shock)
 
     def transmissibility(self, frequencies_hz=None, range_hz=(1.0, 2000.0)):
         """(F,) grid and (F, P, 3, 3) complex transmissibility at the reported points.
@@ -158,15 +212,19 @@ class AnalysisResult:
         """
         if frequencies_hz is None:
             frequencies_hz = resolving_grid(
-                range_hz[0], range_hz[1], self.modal.frequencies_hz, float(np.min(self.model.arrays.loss_factor))
+                range_hz[0], range_hz[1], self.modal.frequencies_hz, self.model.loss_factor_min
             )
         f = np.asarray(frequencies_hz, dtype=float)
         return f, self.model.transmissibility(self.point_positions_m, f)
 
 
 def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
-            random: RandomExcitation | None = None, *, progress=None) -> AnalysisResult:
-    """Modal, static, harmonic and random analysis of one mount system.
+            random: RandomExcitation | None = None, limits: Limits | None = None,
+            shock: ShockExcitation | None = None, *, progress=None) -> AnalysisResult:
+    """Modal, static, harmonic, random and shock analysis of one mount system, and its limit checks.
+
+    This is the one analysis entry point: the command line, the GUI, the reports, the
+    optimizer's final check and Monte Carlo's nominal design all call it.
 
     ``progress(fraction, message)`` is called while a large random analysis runs (per
     chunk of its frequency grid).
@@ -179,13 +237,24 @@ def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
     model = MountModel.build(system.arrays())
     model.modal.require_stable()
     names, positions = response_points(system)
-    return AnalysisResult(
+    static = model.static()
+    harmonic_result = model.harmonic(positions, harmonic) if harmonic is not None else None
+    random_result = model.random(positions, random, progress=progress) if random is not None else None
+    shock_result = None
+    if shock is not None:
+        shock_result = replace(model.shock(positions, shock, system.corners_m), point_names=tuple(names),
+                               isolator_names=tuple(iso.name for iso in system.isolators))
+    result = AnalysisResult(
         system=system,
         point_names=names,
         point_positions_m=positions,
         modal=model.modal,
-        static=model.static(),
-        harmonic=model.harmonic(positions, harmonic) if harmonic is not None else None,
-        random=model.random(positions, random, progress=progress) if random is not None else None,
+        static=static,
+        harmonic=harmonic_result,
+        random=random_result,
         model=model,
+        shock=shock_result,
     )
+    if limits is None or limits.is_empty():
+        return result
+    return replace(result, checks=result.check(limits))

@@ -22,7 +22,7 @@ from .cancel import report_progress
 from .errors import ModelError
 from .excitation import RandomExcitation
 from .frequency_response import ModalReceptance
-from .model import STANDARD_GRAVITY
+from .units import STANDARD_GRAVITY
 from .psd import quadrature_weights
 
 __all__ = ["RandomResult", "random_response", "isolation_performance_pct", "RESPONSE_PSD_MAX_NUMBERS"]

@@ -18,13 +18,19 @@ import numpy as np
 import yaml
 from pydantic import ValidationError
 
+from ..core.analysis import analyze
 from ..core.errors import IsolabError, ModelError
 from ..core.limits import Limits
 from ..core.excitation import HarmonicExcitation, RandomExcitation, Tone
-from ..core.model import Isolator, MountSystem, PointOfInterest, RigidBody
+from ..core.model import MountSystem, PointOfInterest, RigidBody
 from ..core.psd import AccelerationPsd
 from .atomic import check_output_path, write_text_atomically
+from .records import isolator_from_record
 from .schema import FORMAT, ProjectModel
+from ..core.pulses import ShockPulse, shock_cases
+from ..core.shock import ShockExcitation, box_corners
+from ..core.srs import srs_frequencies_hz
+from ..core.units import M_PER_MM, S_PER_MS
 
 __all__ = [
     "ProjectError",
@@ -38,8 +44,6 @@ __all__ = [
     "EXAMPLES_DIR",
     "example_paths",
 ]
-
-MM = 1e-3
 
 def _examples_dir() -> Path:
     here = Path(__file__).resolve()
@@ -206,6 +210,7 @@ def parse_project(data, source=None) -> "Project":
         project.system()
         project.harmonic()
         project.random()
+        project.shock()
         project.limits()
     except ModelError as exc:
         raise ProjectError([str(exc)], source) from None
@@ -309,22 +314,16 @@ class Project:
         m = self.model
         inertia = m.body.inertia_kgm2
         body = RigidBody(m.body.mass_kg, inertia.xx, inertia.yy, inertia.zz, inertia.xy, inertia.xz, inertia.yz)
-        isolators = tuple(
-            Isolator(
-                name=iso.name,
-                position_m=np.array(iso.position_mm) * MM,
-                stiffness_n_per_m=np.array(iso.stiffness_n_per_m),
-                loss_factor=iso.loss_factor,
-                orientation_rad=np.radians(iso.orientation_deg),
-                where=f"isolators[{i}]",
-            )
-            for i, iso in enumerate(m.isolators)
-        )
+        isolators = tuple(isolator_from_record(iso, f"isolators[{i}]") for i, iso in enumerate(m.isolators))
         points = tuple(
-            PointOfInterest(p.name, np.array(p.position_mm) * MM, where=f"points[{i}]")
+            PointOfInterest(p.name, np.array(p.position_mm) * M_PER_MM, where=f"points[{i}]")
             for i, p in enumerate(m.points)
         )
-        return MountSystem(body, isolators, np.array(m.gravity_ms2), points)
+        corners = None
+        if m.body.dimensions_mm is not None:
+            centre = m.body.box_center_mm if m.body.box_center_mm is not None else [0.0, 0.0, 0.0]
+            corners = box_corners(np.array(m.body.dimensions_mm) * M_PER_MM, np.array(centre) * M_PER_MM)
+        return MountSystem(body, isolators, np.array(m.gravity_ms2), points, corners)
 
     def harmonic(self) -> HarmonicExcitation | None:
         h = self.model.excitation.harmonic
@@ -333,7 +332,7 @@ class Project:
         tones = tuple(
             Tone(t.frequency_hz, t.acceleration_g)
             if t.acceleration_g is not None
-            else Tone.from_displacement(t.frequency_hz, t.displacement_mm * MM)
+            else Tone.from_displacement(t.frequency_hz, t.displacement_mm * M_PER_MM)
             for t in h.tones
         )
         return HarmonicExcitation(tones, tuple(h.axes))
@@ -345,30 +344,40 @@ class Project:
         psd = AccelerationPsd.from_pairs(r.psd_g2_per_hz, "excitation.random.psd_g2_per_hz")
         return RandomExcitation(psd, tuple(r.axes), r.correlation)
 
+    def shock(self) -> ShockExcitation | None:
+        """``excitation.shock`` as load cases (each pulse on each axis and polarity), with the spectra
+        on ``analysis.frequency_range_hz`` (6 per octave) at Q = ``analysis.srs_q``."""
+        pulses = self.model.excitation.shock
+        if pulses is None:
+            return None
+        cases = []
+        for i, rec in enumerate(pulses):
+            where = f"excitation.shock[{i}]"
+            pulse = ShockPulse(
+                name=rec.name, kind=rec.pulse, peak_g=rec.peak_g,
+                duration_s=None if rec.duration_ms is None else rec.duration_ms * S_PER_MS,
+                rise_s=None if rec.rise_ms is None else rec.rise_ms * S_PER_MS,
+                fall_s=None if rec.fall_ms is None else rec.fall_ms * S_PER_MS,
+                time_history=rec.time_history, where=where,
+            )
+            cases += shock_cases(pulse, tuple(rec.axes), rec.polarity)
+        names = [c.name for c in cases]
+        for i, name in enumerate(names):
+            if names.index(name) != i:
+                raise ModelError(f"excitation.shock: two pulses give the load case {name!r}; give them different names")
+        lo, hi = self.model.analysis.frequency_range_hz
+        return ShockExcitation(tuple(cases), q=self.model.analysis.srs_q, srs_frequencies_hz=srs_frequencies_hz(lo, hi))
+
     def limits(self) -> Limits:
         """The project's limits (``optimization.limits``) in SI; empty when none are set."""
         opt = self.model.optimization
         if opt is None:
             return Limits()
-        lim = opt.limits
+        return Limits.from_file(opt.limits.model_dump())
 
-        def scaled(v, k):
-            return None if v is None else v * k
-
-        envelope = None
-        if lim.psd_envelope_g2_per_hz is not None:
-            envelope = AccelerationPsd.from_pairs(lim.psd_envelope_g2_per_hz, "optimization.limits.psd_envelope_g2_per_hz")
-        return Limits(
-            random_acceleration_grms=lim.random_acceleration_grms,
-            random_displacement_m_rms=scaled(lim.random_displacement_mm_rms, MM),
-            harmonic_acceleration_g=lim.harmonic_acceleration_g,
-            harmonic_displacement_m=scaled(lim.harmonic_displacement_mm, MM),
-            static_deflection_m=scaled(lim.static_deflection_mm, MM),
-            static_rotation_rad=scaled(lim.static_rotation_deg, np.pi / 180),
-            alignment_min_hz=lim.alignment_min_hz,
-            stability_min_hz=lim.stability_min_hz,
-            psd_envelope=envelope,
-        )
+    def analyze(self, progress=None):
+        """:func:`isolab.core.analyze` of the project with its excitation and limits (``progress``: see there)."""
+        return analyze(self.system(), self.harmonic(), self.random(), self.limits(), self.shock(), progress=progress)
 
     def montecarlo_settings(self, samples=None, seed=None):
         """The ``montecarlo`` section as core settings in SI (mm -> m, deg -> rad).
@@ -385,9 +394,9 @@ class Project:
             seed=mc.seed if seed is None else seed,
             stiffness_pct=mc.stiffness_pct,
             loss_factor_pct=mc.loss_factor_pct,
-            position_m=mc.position_mm * MM,
+            position_m=mc.position_mm * M_PER_MM,
             orientation_rad=math.radians(mc.orientation_deg),
-            point_m=mc.point_mm * MM,
+            point_m=mc.point_mm * M_PER_MM,
             distribution=mc.distribution,
         )
         if samples is not None or seed is not None:

@@ -34,22 +34,18 @@ from scipy.stats import qmc
 from ..core.analysis import analyze
 from ..core.cancel import report_progress
 from ..core.errors import ModelError
-from ..core.limits import evaluate_limits
-from ..core.model import Isolator
 from .objective import Evaluator
 from .problem import OptimizationProblem
 from .result import BestSoFar, OptimizationResult, limit_status
 
 __all__ = ["SolverSettings", "optimize", "optimize_project", "objective_of"]
 
-MM = 1e-3
 #: share of the time limit for the global search when a polish follows
 _GLOBAL_SHARE = 0.7
 #: SLSQP keeps each limit entry this far inside (relative); random-response limits
 #: a little more, for the difference between the polish grid and analyze's
 _CONSTRAINT_MARGIN = 1e-7
 _RANDOM_CONSTRAINT_MARGIN = 5e-4
-_RANDOM_LIMITS = ("random_acceleration_grms", "random_displacement_mm_rms", "psd_envelope_g2_per_hz")
 #: progress reports and best-so-far snapshots: at most one per this interval [s] within
 #: a phase (a GUI redraws on each); the end of a phase always reports
 _REPORT_INTERVAL_S = 0.1
@@ -357,7 +353,7 @@ class _Polisher:
             f = ev.objective / f_scale
             margins = []
             for c in ev.checks:
-                eps = _RANDOM_CONSTRAINT_MARGIN if c.name in _RANDOM_LIMITS else _CONSTRAINT_MARGIN
+                eps = _RANDOM_CONSTRAINT_MARGIN if c.spec.needs == "random" else _CONSTRAINT_MARGIN
                 margins.append(c.entry_margins - eps)
             cons = np.concatenate(margins, axis=1) if margins else np.zeros((Z.shape[0], 0))
             bad = ~ev.stable
@@ -584,21 +580,13 @@ def _local_phase(tracker, problem, evaluator, settings, seeds, state):
 
 def objective_of(problem: OptimizationProblem, result) -> float:
     """Eq. 70/71 from an :class:`~isolab.core.analysis.AnalysisResult` (CG first)."""
-    if problem.excitation == "random":
-        r = result.random.acceleration_grms if problem.quantity == "acceleration" else result.random.displacement_rms_m / MM
-    else:
-        h = result.harmonic
-        r = h.acceleration_sum_g if problem.quantity == "acceleration" else h.displacement_sum_m / MM
-    return float(np.einsum("pi,p->", r, problem.weights))
+    return float(problem.objective(result.random, result.harmonic, result.shock))
 
 
 def _system_from_design(problem, design):
-    isolators = [
-        Isolator(d["name"], np.array(d["position_mm"]) * MM, np.array(d["stiffness_n_per_m"]), d["loss_factor"],
-                 np.radians(d["orientation_deg"]))
-        for d in design
-    ]
-    return problem.system.with_isolators(isolators)
+    from ..io.records import isolator_from_record
+
+    return problem.system.with_isolators([isolator_from_record(d, f"design[{i}]") for i, d in enumerate(design)])
 
 
 def _seed_designs(problem, initial):
@@ -675,7 +663,7 @@ def _finish(problem, tracker, evaluator, x, settings, t0) -> OptimizationResult:
     design = problem.isolator_dicts(x)
     system = _system_from_design(problem, design)
     try:
-        analysis = analyze(system, problem.harmonic, problem.random)
+        analysis = analyze(system, problem.harmonic, problem.random, problem.limits, problem.shock)
     except ModelError:
         analysis = None
     if analysis is None:
@@ -683,9 +671,7 @@ def _finish(problem, tracker, evaluator, x, settings, t0) -> OptimizationResult:
         feasible = False
     else:
         objective = objective_of(problem, analysis)
-        checks = evaluate_limits(problem.limits, analysis.modal, analysis.static, analysis.harmonic,
-                                 analysis.random, analysis.point_names, [iso.name for iso in system.isolators])
-        limits = [limit_status(c) for c in checks]
+        limits = [limit_status(c) for c in analysis.checks]
         feasible = all(not s["violated"] for s in limits)
     violations = [s for s in limits if s["violated"]]
     active = [s["name"] for s in limits if s["active"]]

@@ -7,7 +7,7 @@ a failed report leaves any previous file untouched.
 Contents: title block and summary (the pass/fail of every limit); 1 design (body,
 isolators, points, layout views, excitation, limits); 2 results (modes and kinetic
 energy, transmissibility, static deflection, harmonic and random response,
-isolation performance, dynamic isolator deflection); 3 Monte Carlo and
+isolation performance, dynamic isolator deflection, shock); 3 Monte Carlo and
 4 optimization when those results are given.
 """
 
@@ -22,6 +22,7 @@ import numpy as np
 from .. import __version__
 from ..core.analysis import AnalysisResult
 from ..io.atomic import check_output_path, write_files_atomically
+from ..core.units import MM_PER_M
 from .curves import excited_axes, transmissibility
 from .figures import STYLE, psd_figures, transmissibility_figures
 from .layout import layout_figure
@@ -32,6 +33,7 @@ from .optimization_tables import objective_before, optimization_tables, optimize
 from .pdf_page import build_document
 from .pdf_story import Story
 from .pdf_style import register_fonts
+from .shock_figures import shock_figures
 from .tables import analysis_tables, limit_checks
 
 __all__ = ["write_pdf_report", "build_pdf_report", "PDF_FIGURE_POINTS"]
@@ -169,6 +171,21 @@ def _results(story, project, result, tables, checks):
         story.checks(checks, ("random_acceleration_grms", "random_displacement_mm_rms", "psd_envelope_g2_per_hz"))
         story.figures(psd_figures(result, envelope=project.limits().psd_envelope, points=_shown(result)))
         story.table(tables["random_isolators"])
+        section += 1
+    if result.shock is not None:
+        story.heading(f"2.{section} Shock", 2)
+        story.text("Modal superposition in coordinates relative to the base, exact for the pulse shapes; each mode "
+                   "damped with the viscous equivalent of its modal loss factor (zeta = eta / 2) at its own "
+                   "frequency. Peaks are the largest magnitudes over the pulse and a free tail long enough that "
+                   "no later peak is possible.")
+        story.table(tables["shock_pulses"])
+        story.figures(shock_figures(result))
+        story.table(tables["shock_points"])
+        story.checks(checks, ("shock_acceleration_g",))
+        story.table(tables["shock_isolators"])
+        story.checks(checks, ("shock_isolator_deflection_mm",))
+        story.table(tables["shock_clearance"])
+        story.checks(checks, ("shock_clearance_mm",))
 
 
 def _shown(result) -> range:
@@ -210,7 +227,7 @@ def _optimization(story, project, result, opt, number):
 def _key_results(result: AnalysisResult) -> list:
     lines = ["Natural frequencies: " + ", ".join(f"{x:.4f}" for x in result.modal.frequencies_hz) + " Hz"]
     st = result.static
-    defl = np.abs(st.isolator_deflection_m) * 1e3
+    defl = np.abs(st.isolator_deflection_m) * MM_PER_M
     i, a = np.unravel_index(int(np.argmax(defl)), defl.shape)
     names = [iso.name for iso in result.system.isolators]
     lines.append(f"Largest static isolator deflection: {defl[i, a]:.5g} mm ({names[i]}, {'xyz'[a]}); "
