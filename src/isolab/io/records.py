@@ -33,7 +33,7 @@ def isolator_from_record(record: Any, where: str = "isolator") -> Isolator:
         name=_get(record, "name"),
         position_m=np.asarray(_get(record, "position_mm"), dtype=float) * M_PER_MM,
         stiffness_n_per_m=np.asarray(_get(record, "stiffness_n_per_m"), dtype=float),
-        loss_factor=_get(record, "loss_factor", 0.0),
+        loss_factor=_get(record, "loss_factor"),  # required, as in the file: never assumed
         orientation_rad=np.radians(np.asarray(_get(record, "orientation_deg", [0.0, 0.0, 0.0]), dtype=float)),
         where=where,
     )

@@ -80,6 +80,10 @@ class _Run:
     def __init__(self, system, settings, harmonic, random, limits, *, keep_samples, isolators, batch_size,
                  median_samples, memory_budget_bytes):
         self.started = time.perf_counter()
+        if getattr(system.arrays(), "frequency_dependence", None) is not None:
+            # the batched engine uses the modal receptance of constant isolators
+            raise ModelError("Monte Carlo: frequency-dependent isolators are not supported by the Monte Carlo "
+                             "engine yet; run it with their constant (nominal) stiffness and loss factor")
         self.system, self.settings, self.harmonic, self.random = system, settings, harmonic, random
         self.limits = limits or Limits()
         self.keep, self.isolators = bool(keep_samples), bool(isolators)
