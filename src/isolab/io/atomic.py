@@ -33,7 +33,7 @@ from pathlib import Path
 from ..core.errors import IsolabError
 
 __all__ = ["OutputPathError", "check_output_path", "write_files_atomically", "write_text_atomically",
-           "require_folder", "STALE_TEMP_AGE_S", "AtomicFiles", "open_atomically"]
+           "require_folder", "remove_stale_temps", "STALE_TEMP_AGE_S", "AtomicFiles", "open_atomically"]
 
 #: a temporary file of ours older than this is a leftover of a killed save [s]
 STALE_TEMP_AGE_S = 15 * 60
