@@ -16,7 +16,8 @@ from .direct_response import DirectReceptance
 from .dynamic_modal import self_consistent_modal
 from .excitation import HarmonicExcitation, RandomExcitation
 from .frequency_response import ModalReceptance
-from .grid import resolving_grid
+from .errors import ModelError
+from .grid import RESOLVED_LOSS_FACTOR_MIN, resolving_grid
 from .harmonic import HarmonicResult, harmonic_response
 from .limits import LimitCheck, Limits, evaluate_limits, worst_over_temperatures
 from .modal import ModalResult, modal_analysis
@@ -46,13 +47,37 @@ def response_points(system: MountSystem):
     return names, np.array(positions)
 
 
+#: an undamped resonance this close to the PSD's range (relative) is refused too
+_UNDAMPED_MARGIN = 0.2
+
+
 def random_grid(excitation: RandomExcitation, natural_hz, loss_factor_min, density=1.0):
     """The random-analysis grid: the PSD's range, its breakpoints, resolved resonances.
 
     ``density`` scales the number of points (2.0 halves every step), for convergence
-    checks.
+    checks. Peaks are resolved for loss factors down to
+    :data:`~isolab.core.grid.RESOLVED_LOSS_FACTOR_MIN` (1e-4: RMS values then change by
+    less than 0.1 % when the density is raised 8-fold). Below it (in particular
+    undamped isolators, η = 0) a natural frequency within 20 % of the PSD's range is
+    refused: the RMS response would depend on the grid, not on the design (undamped,
+    it is unbounded); further away the response is smooth and is computed.
+
+    Raises
+    ------
+    ModelError
+        for a loss factor below 1e-4 with a natural frequency in or near the PSD's range.
     """
     psd = excitation.psd
+    if float(loss_factor_min) < RESOLVED_LOSS_FACTOR_MIN:
+        nat = np.asarray(natural_hz, dtype=float).reshape(-1)
+        nat = nat[np.isfinite(nat) & (nat > 0)]
+        near = nat[(nat >= psd.f_min / (1 + _UNDAMPED_MARGIN)) & (nat <= psd.f_max * (1 + _UNDAMPED_MARGIN))]
+        if near.size:
+            raise ModelError(
+                f"random excitation: the smallest isolator loss factor is {float(loss_factor_min):g}, below "
+                f"{RESOLVED_LOSS_FACTOR_MIN:g}, and a natural frequency ({float(near.min()):.4g} Hz) lies in or near "
+                f"the PSD's range {psd.f_min:g}-{psd.f_max:g} Hz: the resonance cannot be resolved (undamped it "
+                "is unbounded); give every isolator a loss factor of at least 1e-4 (elastomers: about 0.05-0.3)")
     return resolving_grid(
         psd.f_min,
         psd.f_max,
@@ -122,13 +147,13 @@ class MountModel:
         extra = self._isolator_args() if isolators else {}
         return harmonic_response(self.receptance, points_m, excitation, **extra)
 
-    def random(self, points_m, excitation: RandomExcitation, grid=None, isolators=True) -> RandomResult:
+    def random(self, points_m, excitation: RandomExcitation, grid=None, isolators=True, progress=None) -> RandomResult:
         if grid is None:
             grid = random_grid(excitation, self.modal.frequencies_hz, self.loss_factor_min)
         if self.direct is not None:
             return self.direct.random(points_m, excitation, grid, isolators=isolators)
         extra = self._isolator_args() if isolators else {}
-        return random_response(self.receptance, points_m, excitation, grid, **extra)
+        return random_response(self.receptance, points_m, excitation, grid, progress=progress, **extra)
 
     def shock(self, points_m, excitation: ShockExcitation, corners_m=None) -> ShockResult:
         """Peak shock responses of the (batched) model; ``corners_m`` default: the isolator points."""
@@ -206,7 +231,7 @@ class AnalysisResult:
 
 def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
             random: RandomExcitation | None = None, limits: Limits | None = None,
-            shock: ShockExcitation | None = None, temperatures_c=None) -> AnalysisResult:
+            shock: ShockExcitation | None = None, temperatures_c=None, *, progress=None) -> AnalysisResult:
     """Modal, static, harmonic, random and shock analysis of one mount system, and its limit checks.
 
     This is the one analysis entry point: the command line, the GUI, the reports, the
@@ -221,6 +246,8 @@ def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
         analysis runs at each (isolator types change with temperature, SPEC §8); the
         result holds the first and ``by_temperature`` all of them, and the checks are
         the worst over all. None: the system's own temperature.
+    progress : callable ``progress(fraction, message)``, optional — called while a large random
+        analysis runs (per chunk of its frequency grid)
 
     Raises
     ------
@@ -229,22 +256,22 @@ def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
     """
     temps = None if temperatures_c is None else [float(t) for t in temperatures_c]
     if not temps:
-        return _analyze_at(system, harmonic, random, limits, shock)
-    results = tuple(_analyze_at(system.at_temperature(t), harmonic, random, None, shock) for t in temps)
+        return _analyze_at(system, harmonic, random, limits, shock, progress)
+    results = tuple(_analyze_at(system.at_temperature(t), harmonic, random, None, shock, progress) for t in temps)
     result = replace(results[0], by_temperature=results)
     if limits is None:
         return result
     return replace(result, checks=result.check(limits))
 
 
-def _analyze_at(system, harmonic, random, limits, shock) -> AnalysisResult:
+def _analyze_at(system, harmonic, random, limits, shock, progress=None) -> AnalysisResult:
     """:func:`analyze` at the system's own temperature."""
     model = MountModel.build(system.arrays())
     model.modal.require_stable()
     names, positions = response_points(system)
     static = model.static()
     harmonic_result = model.harmonic(positions, harmonic) if harmonic is not None else None
-    random_result = model.random(positions, random) if random is not None else None
+    random_result = model.random(positions, random, progress=progress) if random is not None else None
     shock_result = None
     if shock is not None:
         shock_result = replace(model.shock(positions, shock, system.corners_m), point_names=tuple(names),

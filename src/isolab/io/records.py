@@ -44,7 +44,7 @@ def isolator_from_record(record: Any, where: str = "isolator", types: Mapping | 
             name=_get(record, "name"),
             position_m=position,
             stiffness_n_per_m=np.asarray(_get(record, "stiffness_n_per_m"), dtype=float),
-            loss_factor=_get(record, "loss_factor", 0.0),
+            loss_factor=_get(record, "loss_factor"),  # required, as in the file: never assumed
             orientation_rad=orientation,
             where=where,
         )

@@ -255,16 +255,21 @@ class IsolatorModel(_Strict):
     #: loss_factor are optional and, when given, replace the type's static stiffness (at
     #: its reference temperature) and scale its loss factors
     type: Optional[str] = Field(default=None, min_length=1)
-    stiffness_n_per_m: Optional[PositiveVector3] = None
-    loss_factor: Optional[LossFactor] = None
+    stiffness_n_per_m: Optional[PositiveVector3] = Field(default=None, validate_default=True)
+    #: required without a type: damping is a design input, never assumed
+    loss_factor: Optional[LossFactor] = Field(default=None, validate_default=True)
     orientation_deg: Vector3 = [0.0, 0.0, 0.0]
 
-    @model_validator(mode="after")
-    def _stiffness_or_type(self):
-        if self.type is None and self.stiffness_n_per_m is None:
-            raise ValueError("give stiffness_n_per_m (and loss_factor), or the type of one of the project's "
-                             "isolator_types")
-        return self
+    @field_validator("stiffness_n_per_m", "loss_factor")
+    @classmethod
+    def _required_without_type(cls, v, info):
+        if v is None and info.data.get("type") is None and "type" not in info.data.get("_errors", ()):
+            if info.field_name == "loss_factor":
+                raise ValueError("required key is missing: the isolator's hysteretic loss factor eta (elastomers "
+                                 "about 0.05-0.3; 0 = undamped), or give the type of one of the project's "
+                                 "isolator_types")
+            raise ValueError("required key is missing (or give the type of one of the project's isolator_types)")
+        return v
 
 
 class PointModel(_Strict):

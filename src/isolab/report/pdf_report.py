@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import __version__
 from ..core.analysis import AnalysisResult
-from ..io.atomic import require_folder, write_files_atomically
+from ..io.atomic import check_output_path, write_files_atomically
 from ..core.units import MM_PER_M
 from .curves import excited_axes, transmissibility
 from .figures import STYLE, psd_figures, transmissibility_figures
@@ -37,7 +37,11 @@ from .pdf_style import register_fonts
 from .shock_figures import shock_figures
 from .tables import analysis_tables, limit_checks
 
-__all__ = ["write_pdf_report", "build_pdf_report"]
+__all__ = ["write_pdf_report", "build_pdf_report", "PDF_FIGURE_POINTS"]
+
+#: per-point plots are drawn for at most this many reported points (CG first); the CSV
+#: report holds every curve
+PDF_FIGURE_POINTS = 6
 
 
 def write_pdf_report(project, result: AnalysisResult, path, *, montecarlo=None, optimization=None) -> Path:
@@ -47,20 +51,21 @@ def write_pdf_report(project, result: AnalysisResult, path, *, montecarlo=None, 
     ----------
     project : isolab.io.Project — the analysed project
     result : AnalysisResult — its nominal analysis
-    path : str or Path — the PDF file; its folder must exist
+    path : str or Path — the PDF file; missing folders are created (:mod:`isolab.io.atomic`)
     montecarlo : MonteCarloResult, optional — adds the Monte Carlo section
     optimization : OptimizationResult, optional — adds the optimization section
 
     Raises
     ------
-    FileNotFoundError / IsADirectoryError / OSError
-        when the folder does not exist, ``path`` is a folder or the file cannot be
-        written; any previous file at ``path`` is left as it was.
+    OutputPathError
+        when ``path`` cannot be a file (empty, a NUL character, a folder, under a file),
+        checked before the report is built;
+    OSError
+        when the file cannot be written; any previous file at ``path`` is left as it was.
     """
-    path = Path(path)
-    require_folder(path, "PDF report")
+    path = check_output_path(path, "PDF report")
     data = build_pdf_report(project, result, montecarlo=montecarlo, optimization=optimization)
-    write_files_atomically({path: data})
+    write_files_atomically({path: data}, "PDF report")
     return path
 
 
@@ -153,8 +158,9 @@ def _results(story, project, result, tables, checks):
     story.table(tables.get("modal_frequency_dependence"))
     story.checks(checks, ("alignment_min_hz", "stability_min_hz"))
     tones = result.harmonic.frequencies_hz if result.harmonic is not None else ()
-    story.figures(transmissibility_figures(transmissibility(project, result), result.modal.frequencies_hz,
-                                           excited_axes(project), tones))
+    _points_note(story, result)
+    story.figures(transmissibility_figures(transmissibility(project, result, points=_shown(result)),
+                                           result.modal.frequencies_hz, excited_axes(project), tones))
     story.heading("2.2 Static deflection under gravity", 2)
     for key in ("static_body", "static_isolators", "static_isolator_forces"):
         story.table(tables[key])
@@ -172,7 +178,7 @@ def _results(story, project, result, tables, checks):
         story.heading(f"2.{section} Random response", 2)
         story.table(tables["random_points"])
         story.checks(checks, ("random_acceleration_grms", "random_displacement_mm_rms", "psd_envelope_g2_per_hz"))
-        story.figures(psd_figures(result, envelope=project.limits().psd_envelope))
+        story.figures(psd_figures(result, envelope=project.limits().psd_envelope, points=_shown(result)))
         story.table(tables["random_isolators"])
         section += 1
     if result.shock is not None:
@@ -191,13 +197,26 @@ def _results(story, project, result, tables, checks):
         story.checks(checks, ("shock_clearance_mm",))
 
 
+def _shown(result) -> range:
+    """The reported points whose curves the PDF draws."""
+    return range(min(len(result.point_names), PDF_FIGURE_POINTS))
+
+
+def _points_note(story, result):
+    n = len(result.point_names)
+    if n > PDF_FIGURE_POINTS:
+        story.text(f"The plots show the first {PDF_FIGURE_POINTS} of the {n} reported points "
+                   f"({', '.join(result.point_names[:PDF_FIGURE_POINTS])}); the CSV report holds the curves of "
+                   "every point.")
+
+
 def _montecarlo(story, mc, number):
     story.heading(f"{number} Monte Carlo tolerance analysis")
     for t in montecarlo_tables(mc):
         per_tone = t.key.startswith("montecarlo_harmonic_") and not t.key.endswith(("_sum_g", "_sum_m"))
         if not per_tone:  # the per-tone statistics are in the CSV files
             story.table(t)
-    story.figures(montecarlo_figures(mc))
+    story.figures(montecarlo_figures(mc, max_points=PDF_FIGURE_POINTS))
 
 
 def _optimization(story, project, result, opt, number):

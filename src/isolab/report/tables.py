@@ -20,7 +20,7 @@ from ._text import ZERO_BELOW, format_number
 
 __all__ = [
     "Column", "Table", "limit_checks", "design_tables", "modal_tables", "static_tables",
-    "harmonic_tables", "random_tables", "limits_table", "analysis_tables", "beyond",
+    "harmonic_tables", "random_tables", "limits_table", "analysis_tables", "beyond", "summarised",
 ]
 
 XYZ = ("x", "y", "z")
@@ -72,7 +72,8 @@ class Table:
     key : str — file stem of its CSV (``modal`` -> ``modal.csv``)
     title : str
     columns : tuple of Column
-    rows : list of tuples — numbers in the columns' units, or text
+    rows : list of tuples — numbers in the columns' units, or text (or a 2-D float array
+        for the long all-numeric curve tables)
     note : str — a sentence printed under the table
     highlight : frozenset of (row, column) — cells beyond a limit
     """
@@ -98,6 +99,26 @@ class Table:
             if name in (c.header, c.name):
                 return [row[i] for row in self.rows]
         raise KeyError(f"{self.key}: no column {name!r} (columns: {', '.join(self.headers)})")
+
+
+def summarised(table: Table, max_rows: int) -> Table:
+    """``table`` itself when it has at most ``max_rows`` rows; else the first rows and the rows
+    with a cell beyond a limit (up to ``max_rows`` in all, in table order), with a note that
+    the full table is in its CSV file (``<key>.csv``)."""
+    n = len(table.rows)
+    if n <= max_rows:
+        return table
+    beyond = sorted({i for i, _ in table.highlight})
+    flagged = beyond[: max_rows // 2]
+    first = [i for i in range(max_rows) if i not in set(flagged)][: max_rows - len(flagged)]
+    keep = sorted(set(first) | set(flagged))
+    index = {old: new for new, old in enumerate(keep)}
+    what = "the first rows" + (" and those beyond a limit" if flagged else "")
+    more = f" ({len(beyond)} rows beyond a limit in all)" if len(beyond) > len(flagged) else ""
+    note = (f"{table.note} " if table.note else "") + (
+        f"Shown: {len(keep)} of {n} rows ({what}){more}; every row is in {table.key}.csv of the CSV report.")
+    return Table(table.key, table.title, table.columns, [table.rows[i] for i in keep], note,
+                 frozenset((index[i], j) for i, j in table.highlight if i in index))
 
 
 def _cols(*specs) -> tuple:
