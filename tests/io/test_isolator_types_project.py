@@ -143,3 +143,21 @@ def test_a_temperature_outside_the_wlf_range_is_named():
         "temperatures_c: [-40.0, 23.0, 71.0]", "temperatures_c: [-30.0, 23.0, 71.0]")
     with pytest.raises(ProjectError, match=r"analysis\.temperatures_c\[0\]"):
         loads_project(text)
+
+
+def test_shock_with_frequency_dependent_types_uses_each_modes_own_stiffness():
+    from isolab.core.analysis import MountModel
+    from isolab.core.shock import ShockModes
+
+    shock = load_project(EXAMPLES_DIR / "oh6a_shock.isoproj").shock().peaks_only()
+    project = load_project(RATED)
+    result = analyze(project.system().at_temperature(23.0), None, None, None, shock)
+    model = result.model
+    modes = ShockModes.from_loss_factors(model.modal.frequencies_hz, model.modal.loss_factor, model.modal.shapes,
+                                         model.matrices.mass, model.modal.stable)
+    np.testing.assert_allclose(modes.frequencies_hz, result.modal.frequencies_hz)
+    np.testing.assert_allclose(modes.damping_ratio, 0.5 * result.modal.loss_factor)
+    # a stiffer mount (dynamic ratio > 1) travels less than one with the static stiffness alone
+    static_only = analyze(load_project(EXAMPLES_DIR / "oh6a_shock.isoproj").system(), None, None, None, shock)
+    assert result.shock.clearance_m.max() < static_only.shock.clearance_m.max()
+    assert isinstance(model, MountModel) and model.direct is not None

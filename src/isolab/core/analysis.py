@@ -23,7 +23,7 @@ from .limits import LimitCheck, Limits, evaluate_limits, worst_over_temperatures
 from .modal import ModalResult, modal_analysis
 from .model import MountArrays, MountSystem
 from .random_response import RandomResult, random_response
-from .shock import ShockExcitation, ShockResult, shock_response
+from .shock import ShockExcitation, ShockModes, ShockResult, shock_response
 from .static import StaticResult, static_deflection
 
 __all__ = ["AnalysisResult", "analyze", "response_points", "random_grid", "MountModel"]
@@ -156,9 +156,18 @@ class MountModel:
         return random_response(self.receptance, points_m, excitation, grid, progress=progress, **extra)
 
     def shock(self, points_m, excitation: ShockExcitation, corners_m=None) -> ShockResult:
-        """Peak shock responses of the (batched) model; ``corners_m`` default: the isolator points."""
-        return shock_response(self, excitation.cases, points_m, corners_m, srs_frequencies_hz=excitation.srs_frequencies_hz,
-                              q=excitation.q, history_samples=excitation.history_samples)
+        """Peak shock responses of the (batched) model; ``corners_m`` default: the isolator points.
+
+        With frequency-dependent isolators each mode has the stiffness and loss factor of
+        its own (self-consistent) frequency (:meth:`ShockModes.from_loss_factors`).
+        """
+        modes = None
+        if self.direct is not None:
+            m = self.modal
+            modes = ShockModes.from_loss_factors(m.frequencies_hz, m.loss_factor, m.shapes, self.matrices.mass, m.stable)
+        return shock_response(self, excitation.cases, points_m, corners_m, modes=modes,
+                              srs_frequencies_hz=excitation.srs_frequencies_hz, q=excitation.q,
+                              history_samples=excitation.history_samples)
 
     def transmissibility(self, points_m, frequencies_hz) -> np.ndarray:
         """(…, F, P, 3, 3) complex transmissibility."""
