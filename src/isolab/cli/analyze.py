@@ -9,16 +9,17 @@ import numpy as np
 from ..core.analysis import AnalysisResult
 from ..io.project import Project, load_project
 from ..io.results_json import analysis_to_dict, to_json_text
-from ._output import write_text
+from ._output import OUTPUT_RULE, Progress, check_outputs, output_errors, write_text
 
 __all__ = ["register", "run_analysis", "summary_text", "SUMMARY_TABLES"]
 
 
 def register(sub) -> None:
-    p = sub.add_parser("analyze", help="modal, static, harmonic and random analysis of a project")
+    p = sub.add_parser("analyze", help="modal, static, harmonic and random analysis of a project",
+                       epilog=f"Output files: {OUTPUT_RULE}.")
     p.add_argument("project", help="the .isoproj project file")
     p.add_argument("--json", metavar="OUT", help="write the results as JSON to OUT ('-' = stdout)")
-    p.add_argument("--csv", metavar="DIR", help="write one CSV file per table and plot into DIR")
+    p.add_argument("--csv", metavar="DIR", help="write one CSV file per table and plot into DIR (created if missing)")
     p.add_argument("--report", metavar="OUT.pdf", help="write a PDF report")
     p.add_argument("--quiet", action="store_true", help="no summary on the terminal")
     p.set_defaults(func=_cmd_analyze)
@@ -28,9 +29,9 @@ def register(sub) -> None:
     v.set_defaults(func=_cmd_validate)
 
 
-def run_analysis(project: Project) -> AnalysisResult:
+def run_analysis(project: Project, progress=None) -> AnalysisResult:
     """The project's analysis with its limit checks (:meth:`isolab.io.Project.analyze`)."""
-    return project.analyze()
+    return project.analyze(progress=progress)
 
 
 def _cmd_validate(args) -> int:
@@ -45,19 +46,26 @@ def _cmd_validate(args) -> int:
 
 
 def _cmd_analyze(args) -> int:
+    check_outputs((args.json, "--json", "stdout"), (args.csv, "--csv", "folder"), (args.report, "--report", "file"))
     project = load_project(args.project)
-    result = run_analysis(project)
+    progress = Progress("analyze")
+    try:
+        result = run_analysis(project, progress if progress.enabled else None)
+    finally:
+        progress.done()
     to_stdout = args.json == "-"
-    if args.json:
-        write_text(args.json, to_json_text(analysis_to_dict(result)))
-    if args.csv:
+    if args.json is not None:
+        write_text(args.json, to_json_text(analysis_to_dict(result)), "--json")
+    if args.csv is not None:
         from ..report.csv_report import write_csv_report
 
-        write_csv_report(project, result, args.csv)
-    if args.report:
+        with output_errors():
+            write_csv_report(project, result, args.csv)
+    if args.report is not None:
         from ..report.pdf_report import write_pdf_report
 
-        write_pdf_report(project, result, args.report)
+        with output_errors():
+            write_pdf_report(project, result, args.report)
     if not args.quiet:
         stream = sys.stderr if to_stdout else sys.stdout
         stream.write(summary_text(project, result))
@@ -65,8 +73,9 @@ def _cmd_analyze(args) -> int:
 
 
 #: the report tables the terminal summary shows, in order (all of them go to --csv and --report)
-SUMMARY_TABLES = ("energy_distribution", "static_body", "static_isolators", "static_isolator_forces",
-                  "harmonic_points", "harmonic_sum", "random_points", "random_isolators", "limits")
+SUMMARY_TABLES = ("temperatures", "energy_distribution", "static_body", "static_isolators", "static_isolator_forces",
+                  "harmonic_points", "harmonic_sum", "random_points", "random_isolators", "shock_points",
+                  "shock_isolators", "shock_clearance", "limits")
 
 
 def summary_text(project: Project, result: AnalysisResult) -> str:
@@ -80,6 +89,10 @@ def summary_text(project: Project, result: AnalysisResult) -> str:
            f"gravity {np.round(system.gravity_ms2, 5).tolist()} m/s²"]
     if result.random is not None:
         out.append(f"  random response on {result.random.frequencies_hz.size} frequencies")
+    if len(result.by_temperature) > 1:
+        temps = ", ".join(f"{r.temperature_c:g}" for r in result.by_temperature)
+        out.append(f"  operating temperatures {temps} °C: the tables below are at {result.temperature_c:g} °C, "
+                   "the limits the worst over all of them")
     tables = analysis_tables(project, result)
     for key in SUMMARY_TABLES:
         table = tables.get(key)

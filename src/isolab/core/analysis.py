@@ -12,14 +12,18 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .assembly import SystemMatrices, assemble
+from .direct_response import DirectReceptance
+from .dynamic_modal import self_consistent_modal
 from .excitation import HarmonicExcitation, RandomExcitation
 from .frequency_response import ModalReceptance
-from .grid import resolving_grid
+from .errors import ModelError
+from .grid import RESOLVED_LOSS_FACTOR_MIN, resolving_grid
 from .harmonic import HarmonicResult, harmonic_response
-from .limits import LimitCheck, Limits, evaluate_limits
+from .limits import LimitCheck, Limits, evaluate_limits, worst_over_temperatures
 from .modal import ModalResult, modal_analysis
 from .model import MountArrays, MountSystem
 from .random_response import RandomResult, random_response
+from .shock import ShockExcitation, ShockModes, ShockResult, shock_response
 from .static import StaticResult, static_deflection
 
 __all__ = ["AnalysisResult", "analyze", "response_points", "random_grid", "MountModel"]
@@ -43,13 +47,37 @@ def response_points(system: MountSystem):
     return names, np.array(positions)
 
 
+#: an undamped resonance this close to the PSD's range (relative) is refused too
+_UNDAMPED_MARGIN = 0.2
+
+
 def random_grid(excitation: RandomExcitation, natural_hz, loss_factor_min, density=1.0):
     """The random-analysis grid: the PSD's range, its breakpoints, resolved resonances.
 
     ``density`` scales the number of points (2.0 halves every step), for convergence
-    checks.
+    checks. Peaks are resolved for loss factors down to
+    :data:`~isolab.core.grid.RESOLVED_LOSS_FACTOR_MIN` (1e-4: RMS values then change by
+    less than 0.1 % when the density is raised 8-fold). Below it (in particular
+    undamped isolators, η = 0) a natural frequency within 20 % of the PSD's range is
+    refused: the RMS response would depend on the grid, not on the design (undamped,
+    it is unbounded); further away the response is smooth and is computed.
+
+    Raises
+    ------
+    ModelError
+        for a loss factor below 1e-4 with a natural frequency in or near the PSD's range.
     """
     psd = excitation.psd
+    if float(loss_factor_min) < RESOLVED_LOSS_FACTOR_MIN:
+        nat = np.asarray(natural_hz, dtype=float).reshape(-1)
+        nat = nat[np.isfinite(nat) & (nat > 0)]
+        near = nat[(nat >= psd.f_min / (1 + _UNDAMPED_MARGIN)) & (nat <= psd.f_max * (1 + _UNDAMPED_MARGIN))]
+        if near.size:
+            raise ModelError(
+                f"random excitation: the smallest isolator loss factor is {float(loss_factor_min):g}, below "
+                f"{RESOLVED_LOSS_FACTOR_MIN:g}, and a natural frequency ({float(near.min()):.4g} Hz) lies in or near "
+                f"the PSD's range {psd.f_min:g}-{psd.f_max:g} Hz: the resonance cannot be resolved (undamped it "
+                "is unbounded); give every isolator a loss factor of at least 1e-4 (elastomers: about 0.05-0.3)")
     return resolving_grid(
         psd.f_min,
         psd.f_max,
@@ -63,19 +91,44 @@ def random_grid(excitation: RandomExcitation, natural_hz, loss_factor_min, densi
 
 @dataclass(frozen=True)
 class MountModel:
-    """A (batched) mount system, its matrices, modes and receptance, computed once."""
+    """A (batched) mount system, its matrices, modes and receptance, computed once.
+
+    Constant isolators use the modal receptance. When the arrays carry frequency
+    dependence (SPEC §8) ``receptance`` is None, ``direct`` solves per frequency, and
+    ``modal`` is a :class:`~isolab.core.dynamic_modal.DynamicModalResult` (self-consistent
+    frequencies, static-stiffness ones beside them).
+    """
 
     arrays: MountArrays
     matrices: SystemMatrices
     modal: ModalResult
-    receptance: ModalReceptance
+    receptance: ModalReceptance | None
+    direct: DirectReceptance | None = None
 
     @classmethod
     def build(cls, arrays: MountArrays) -> "MountModel":
         matrices = assemble(arrays)
         modal = modal_analysis(matrices.mass, matrices.stiffness)
+        if arrays.frequency_dependence is not None:
+            direct = DirectReceptance.from_arrays(arrays, matrices, modal)
+            dynamic = self_consistent_modal(matrices.mass, direct.isolator_matrices, arrays.frequency_dependence,
+                                            arrays.loss_factor, modal)
+            return cls(arrays, matrices, dynamic, None, direct)
         receptance = ModalReceptance.from_matrices(matrices, modal)
         return cls(arrays, matrices, modal, receptance)
+
+    @property
+    def loss_factor_min(self) -> float:
+        """The smallest isolator loss factor [-]: what sets the frequency grid's resolution.
+
+        With frequency-dependent isolators, the smallest loss factor any isolator has at
+        any natural frequency: a peak's half-power bandwidth is about ``η_r f_r`` with the
+        modal loss factor ``η_r``, which is never below the isolators' smallest at f_r.
+        """
+        dep = self.arrays.frequency_dependence
+        if dep is None:
+            return float(np.min(self.arrays.loss_factor))
+        return dep.min_loss_factor(self.arrays.loss_factor, self.modal.frequencies_hz)
 
     def static(self) -> StaticResult:
         return static_deflection(self.arrays, self.matrices)
@@ -89,17 +142,37 @@ class MountModel:
         )
 
     def harmonic(self, points_m, excitation: HarmonicExcitation, isolators=True) -> HarmonicResult:
+        if self.direct is not None:
+            return self.direct.harmonic(points_m, excitation, isolators=isolators)
         extra = self._isolator_args() if isolators else {}
         return harmonic_response(self.receptance, points_m, excitation, **extra)
 
-    def random(self, points_m, excitation: RandomExcitation, grid=None, isolators=True) -> RandomResult:
+    def random(self, points_m, excitation: RandomExcitation, grid=None, isolators=True, progress=None) -> RandomResult:
         if grid is None:
-            grid = random_grid(excitation, self.modal.frequencies_hz, float(np.min(self.arrays.loss_factor)))
+            grid = random_grid(excitation, self.modal.frequencies_hz, self.loss_factor_min)
+        if self.direct is not None:
+            return self.direct.random(points_m, excitation, grid, isolators=isolators)
         extra = self._isolator_args() if isolators else {}
-        return random_response(self.receptance, points_m, excitation, grid, **extra)
+        return random_response(self.receptance, points_m, excitation, grid, progress=progress, **extra)
+
+    def shock(self, points_m, excitation: ShockExcitation, corners_m=None) -> ShockResult:
+        """Peak shock responses of the (batched) model; ``corners_m`` default: the isolator points.
+
+        With frequency-dependent isolators each mode has the stiffness and loss factor of
+        its own (self-consistent) frequency (:meth:`ShockModes.from_loss_factors`).
+        """
+        modes = None
+        if self.direct is not None:
+            m = self.modal
+            modes = ShockModes.from_loss_factors(m.frequencies_hz, m.loss_factor, m.shapes, self.matrices.mass, m.stable)
+        return shock_response(self, excitation.cases, points_m, corners_m, modes=modes,
+                              srs_frequencies_hz=excitation.srs_frequencies_hz, q=excitation.q,
+                              history_samples=excitation.history_samples)
 
     def transmissibility(self, points_m, frequencies_hz) -> np.ndarray:
         """(…, F, P, 3, 3) complex transmissibility."""
+        if self.direct is not None:
+            return self.direct.transmissibility(points_m, frequencies_hz)
         return self.receptance.transmissibility(points_m, frequencies_hz)
 
 
@@ -115,9 +188,15 @@ class AnalysisResult:
     modal, static : ModalResult, StaticResult
     harmonic : HarmonicResult or None
     random : RandomResult or None
+    shock : ShockResult or None — the shock load cases (names of points and isolators filled in)
     model : MountModel — for further transmissibility evaluations
     checks : list of LimitCheck — every limit given to :func:`analyze` that these
-        results can check (empty without limits)
+        results can check (empty without limits); with several operating temperatures
+        the worst over all of them, ``where`` naming the temperature
+    temperature_c : float or None — the operating temperature of these results [°C]
+        (None: every isolator type at its reference temperature)
+    by_temperature : tuple of AnalysisResult — one per operating temperature when
+        :func:`analyze` was given several (the first is these results), else empty
     """
 
     system: MountSystem
@@ -129,6 +208,9 @@ class AnalysisResult:
     random: RandomResult | None
     model: MountModel
     checks: list[LimitCheck] = field(default_factory=list)
+    shock: ShockResult | None = None
+    temperature_c: float | None = None
+    by_temperature: tuple = ()
 
     @property
     def isolator_names(self) -> list[str]:
@@ -136,8 +218,12 @@ class AnalysisResult:
 
     def check(self, limits: Limits) -> list[LimitCheck]:
         """Every limit of ``limits`` that these results can check (named worst entries)."""
+        if len(self.by_temperature) > 1:
+            return worst_over_temperatures([r.check(limits) for r in self.by_temperature],
+                                           [r.temperature_c for r in self.by_temperature])
         return evaluate_limits(limits, self.modal, self.static, self.harmonic, self.random, self.point_names,
-                               self.isolator_names)
+                               self.isolator_names, shock=self.shock, ratings=self.model.arrays.ratings,
+                               temperature_c=self.temperature_c)
 
     def transmissibility(self, frequencies_hz=None, range_hz=(1.0, 2000.0)):
         """(F,) grid and (F, P, 3, 3) complex transmissibility at the reported points.
@@ -146,30 +232,59 @@ class AnalysisResult:
         """
         if frequencies_hz is None:
             frequencies_hz = resolving_grid(
-                range_hz[0], range_hz[1], self.modal.frequencies_hz, float(np.min(self.model.arrays.loss_factor))
+                range_hz[0], range_hz[1], self.modal.frequencies_hz, self.model.loss_factor_min
             )
         f = np.asarray(frequencies_hz, dtype=float)
         return f, self.model.transmissibility(self.point_positions_m, f)
 
 
 def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
-            random: RandomExcitation | None = None, limits: Limits | None = None) -> AnalysisResult:
-    """Modal, static, harmonic and random analysis of one mount system, and its limit checks.
+            random: RandomExcitation | None = None, limits: Limits | None = None,
+            shock: ShockExcitation | None = None, temperatures_c=None, *, progress=None) -> AnalysisResult:
+    """Modal, static, harmonic, random and shock analysis of one mount system, and its limit checks.
 
     This is the one analysis entry point: the command line, the GUI, the reports, the
     optimizer's final check and Monte Carlo's nominal design all call it.
+
+    Parameters
+    ----------
+    system : MountSystem
+    harmonic, random, shock : the excitation (each optional)
+    limits : Limits, optional — checked on the results (``result.checks``)
+    temperatures_c : sequence of float, optional — operating temperatures [°C]: the
+        analysis runs at each (isolator types change with temperature, SPEC §8); the
+        result holds the first and ``by_temperature`` all of them, and the checks are
+        the worst over all. None: the system's own temperature.
+    progress : callable ``progress(fraction, message)``, optional — called while a large random
+        analysis runs (per chunk of its frequency grid)
 
     Raises
     ------
     UnstableLayoutError
         when the isolators leave a rigid-body mode (singular stiffness matrix).
     """
+    temps = None if temperatures_c is None else [float(t) for t in temperatures_c]
+    if not temps:
+        return _analyze_at(system, harmonic, random, limits, shock, progress)
+    results = tuple(_analyze_at(system.at_temperature(t), harmonic, random, None, shock, progress) for t in temps)
+    result = replace(results[0], by_temperature=results)
+    if limits is None:
+        return result
+    return replace(result, checks=result.check(limits))
+
+
+def _analyze_at(system, harmonic, random, limits, shock, progress=None) -> AnalysisResult:
+    """:func:`analyze` at the system's own temperature."""
     model = MountModel.build(system.arrays())
     model.modal.require_stable()
     names, positions = response_points(system)
     static = model.static()
     harmonic_result = model.harmonic(positions, harmonic) if harmonic is not None else None
-    random_result = model.random(positions, random) if random is not None else None
+    random_result = model.random(positions, random, progress=progress) if random is not None else None
+    shock_result = None
+    if shock is not None:
+        shock_result = replace(model.shock(positions, shock, system.corners_m), point_names=tuple(names),
+                               isolator_names=tuple(iso.name for iso in system.isolators))
     result = AnalysisResult(
         system=system,
         point_names=names,
@@ -179,7 +294,9 @@ def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
         harmonic=harmonic_result,
         random=random_result,
         model=model,
+        shock=shock_result,
+        temperature_c=system.temperature_c,
     )
-    if limits is None or limits.is_empty():
+    if limits is None:
         return result
     return replace(result, checks=result.check(limits))

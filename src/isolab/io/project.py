@@ -9,6 +9,8 @@ never destroys the previous file.
 from __future__ import annotations
 
 import math
+import os
+import unicodedata
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,10 +24,13 @@ from ..core.limits import Limits
 from ..core.excitation import HarmonicExcitation, RandomExcitation, Tone
 from ..core.model import MountSystem, PointOfInterest, RigidBody
 from ..core.psd import AccelerationPsd
-from .atomic import write_text_atomically
-from .records import isolator_from_record
+from .atomic import check_output_path, write_text_atomically
+from .records import isolator_from_record, isolator_type_from_record
 from .schema import FORMAT, ProjectModel
-from ..core.units import M_PER_MM
+from ..core.pulses import ShockPulse, shock_cases
+from ..core.shock import ShockExcitation, box_corners
+from ..core.srs import srs_frequencies_hz
+from ..core.units import M_PER_MM, S_PER_MS
 
 __all__ = [
     "ProjectError",
@@ -119,6 +124,9 @@ def _message(err) -> str:
     if kind == "extra_forbidden":
         return "unknown key (check the spelling; see the project file reference)"
     if kind == "missing":
+        if tuple(err.get("loc", ()))[-1:] == ("loss_factor",):
+            return ("required key is missing: the isolator's hysteretic loss factor eta (elastomers about "
+                    "0.05-0.3; 0 = undamped)")
         return "required key is missing"
     if kind == "string_too_short":
         return "expected a non-empty text"
@@ -142,6 +150,42 @@ def _format_errors(exc: ValidationError) -> list[str]:
     return problems
 
 
+#: text keys that may hold several lines (tabs and line breaks allowed)
+_MULTILINE_KEYS = ("description", "note")
+
+
+def _bad_character(text: str, multiline: bool):
+    """The first control character (Unicode category Cc/Cs) in ``text``, or None."""
+    for i, ch in enumerate(text):
+        if multiline and ch in "\t\n\r":
+            continue
+        if unicodedata.category(ch) in ("Cc", "Cs"):
+            return i, ch
+    return None
+
+
+def _text_problems(data, where="") -> list[str]:
+    """Every name or text of the project holding a control character (a NUL cannot be saved,
+    shown or written to a report): ``"key.path: ..."``."""
+    problems = []
+    if isinstance(data, dict):
+        for key, value in data.items():
+            path = f"{where}.{key}" if where else str(key)
+            if isinstance(key, str) and _bad_character(key, False):
+                problems.append(f"{path}: the key has a control character")
+            problems += _text_problems(value, path)
+    elif isinstance(data, list):
+        for i, value in enumerate(data):
+            problems += _text_problems(value, f"{where}[{i}]")
+    elif isinstance(data, str):
+        bad = _bad_character(data, where.rsplit(".", 1)[-1] in _MULTILINE_KEYS)
+        if bad is not None:
+            i, ch = bad
+            problems.append(f"{where}: expected text without control characters, got {data!r} "
+                            f"(U+{ord(ch):04X} at position {i + 1})")
+    return problems
+
+
 def parse_project(data, source=None) -> "Project":
     """Validate a decoded YAML mapping and build a :class:`Project` (all or nothing)."""
     if not isinstance(data, dict):
@@ -158,43 +202,66 @@ def parse_project(data, source=None) -> "Project":
         model = ProjectModel.model_validate(data)
     except ValidationError as exc:
         raise ProjectError(_format_errors(exc), source) from None
+    problems = _text_problems(model.model_dump(mode="python"))
+    if problems:
+        raise ProjectError(problems, source)
     project = Project(model, Path(source) if source else None)
     try:
-        project.system()
+        system = project.system()
+        for k, temp in enumerate(project.temperatures_c or ()):
+            for iso in system.isolators:
+                if iso.isolator_type is not None:
+                    iso.isolator_type.check_temperature(temp, f"analysis.temperatures_c[{k}]")
         project.harmonic()
         project.random()
+        project.shock()
         project.limits()
     except ModelError as exc:
         raise ProjectError([str(exc)], source) from None
     return project
 
 
-def loads_project(text: str, source=None) -> "Project":
-    """Parse YAML text (safe loader only)."""
+def load_yaml_text(text: str, source=None):
+    """Decoded YAML (safe loader only: libyaml's when available, ~30x faster on long PSD tables);
+    a syntax error is a ProjectError naming line and column."""
     try:
-        data = yaml.safe_load(text)
+        return yaml.load(text, Loader=_SAFE_LOADER)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown position"
         problem = getattr(exc, "problem", None) or str(exc)
         raise ProjectError([f"(YAML syntax) {where}: {problem}"], source) from None
-    return parse_project(data, source)
+
+
+def loads_project(text: str, source=None) -> "Project":
+    """Parse YAML text (safe loader only)."""
+    return parse_project(load_yaml_text(text, source), source)
 
 
 def load_project(path) -> "Project":
     """Read and validate a project file."""
+    shown = os.fsdecode(path) if isinstance(path, (str, bytes, os.PathLike)) else str(path)
+    if "\x00" in shown or shown == "":
+        raise ProjectError([f"(file) {shown!r}: not a file name (empty or with a NUL character)"], repr(shown))
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ProjectError([f"(file) {path}: no such file"], str(path)) from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except IsADirectoryError:
+        raise ProjectError([f"(file) {path}: is a folder, expected a project file"], str(path)) from None
+    except (OSError, UnicodeError, ValueError) as exc:
         raise ProjectError([f"(file) {path}: cannot be read ({exc})"], str(path)) from None
     return loads_project(text, str(path))
 
 
+#: the safe loader: the same constructor and resolver (YAML 1.1 rules) in C when PyYAML has libyaml
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 class _Dumper(yaml.SafeDumper):
-    pass
+    def ignore_aliases(self, data):  # never write anchors: every value in place, as a person writes it
+        return True
 
 
 def _represent_float(dumper, value):
@@ -222,22 +289,28 @@ def _flow_short_lists(dumper, value):
 _Dumper.add_representer(list, _flow_short_lists)
 
 
+def dump_yaml(data) -> str:
+    """YAML text of plain data as isolab writes it (floats that read back, short lists in flow style)."""
+    return yaml.dump(data, Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=100)
+
+
 def dumps_project(model: ProjectModel) -> str:
     """YAML text of a project (keys in schema order, defaults left out where unset)."""
     data = model.model_dump(mode="python", exclude_none=True)
     header = f"# isolab project — {model.name}\n"
-    return header + yaml.dump(data, Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=100)
+    return header + dump_yaml(data)
 
 
-def save_project(model, path) -> Path:
-    """Write atomically: a temporary file in the same folder, then rename over ``path``."""
+def save_project(model, path, what: str = "project file") -> Path:
+    """Write atomically (the rule of :mod:`isolab.io.atomic`): a temporary file in the same folder, then
+    rename over ``path``; a symbolic link's target is written, missing folders are created."""
     if isinstance(model, Project):
         model = model.model
-    path = Path(path)
+    path = check_output_path(path, what)
     text = dumps_project(model)
     # refuse to write what cannot be read back
     loads_project(text, str(path))
-    write_text_atomically(path, text)
+    write_text_atomically(path, text, what)
     return path
 
 
@@ -256,12 +329,28 @@ class Project:
         m = self.model
         inertia = m.body.inertia_kgm2
         body = RigidBody(m.body.mass_kg, inertia.xx, inertia.yy, inertia.zz, inertia.xy, inertia.xz, inertia.yz)
-        isolators = tuple(isolator_from_record(iso, f"isolators[{i}]") for i, iso in enumerate(m.isolators))
+        types = self.isolator_types()
+        isolators = tuple(isolator_from_record(iso, f"isolators[{i}]", types) for i, iso in enumerate(m.isolators))
         points = tuple(
             PointOfInterest(p.name, np.array(p.position_mm) * M_PER_MM, where=f"points[{i}]")
             for i, p in enumerate(m.points)
         )
-        return MountSystem(body, isolators, np.array(m.gravity_ms2), points)
+        corners = None
+        if m.body.dimensions_mm is not None:
+            centre = m.body.box_center_mm if m.body.box_center_mm is not None else [0.0, 0.0, 0.0]
+            corners = box_corners(np.array(m.body.dimensions_mm) * M_PER_MM, np.array(centre) * M_PER_MM)
+        return MountSystem(body, isolators, np.array(m.gravity_ms2), points, corners)
+
+    def isolator_types(self) -> dict:
+        """The project's ``isolator_types`` as core :class:`IsolatorType` objects, by name."""
+        return {rec.name: isolator_type_from_record(rec, f"isolator_types[{j}]")
+                for j, rec in enumerate(self.model.isolator_types)}
+
+    @property
+    def temperatures_c(self) -> list | None:
+        """``analysis.temperatures_c`` (None: each isolator type at its reference temperature)."""
+        temps = self.model.analysis.temperatures_c
+        return None if temps is None else list(temps)
 
     def harmonic(self) -> HarmonicExcitation | None:
         h = self.model.excitation.harmonic
@@ -282,28 +371,58 @@ class Project:
         psd = AccelerationPsd.from_pairs(r.psd_g2_per_hz, "excitation.random.psd_g2_per_hz")
         return RandomExcitation(psd, tuple(r.axes), r.correlation)
 
-    def limits(self) -> Limits:
-        """The project's limits (``optimization.limits``) in SI; empty when none are set."""
-        opt = self.model.optimization
-        if opt is None:
-            return Limits()
-        return Limits.from_file(opt.limits.model_dump())
+    def shock(self) -> ShockExcitation | None:
+        """``excitation.shock`` as load cases (each pulse on each axis and polarity), with the spectra
+        on ``analysis.frequency_range_hz`` (6 per octave) at Q = ``analysis.srs_q``."""
+        pulses = self.model.excitation.shock
+        if pulses is None:
+            return None
+        cases = []
+        for i, rec in enumerate(pulses):
+            where = f"excitation.shock[{i}]"
+            pulse = ShockPulse(
+                name=rec.name, kind=rec.pulse, peak_g=rec.peak_g,
+                duration_s=None if rec.duration_ms is None else rec.duration_ms * S_PER_MS,
+                rise_s=None if rec.rise_ms is None else rec.rise_ms * S_PER_MS,
+                fall_s=None if rec.fall_ms is None else rec.fall_ms * S_PER_MS,
+                time_history=rec.time_history, where=where,
+            )
+            cases += shock_cases(pulse, tuple(rec.axes), rec.polarity)
+        names = [c.name for c in cases]
+        for i, name in enumerate(names):
+            if names.index(name) != i:
+                raise ModelError(f"excitation.shock: two pulses give the load case {name!r}; give them different names")
+        lo, hi = self.model.analysis.frequency_range_hz
+        return ShockExcitation(tuple(cases), q=self.model.analysis.srs_q, srs_frequencies_hz=srs_frequencies_hz(lo, hi))
 
-    def analyze(self):
-        """:func:`isolab.core.analyze` of the project with its excitation and limits."""
-        return analyze(self.system(), self.harmonic(), self.random(), self.limits())
+    def limits(self) -> Limits:
+        """The project's limits (``optimization.limits``) in SI; with rated isolator types also the
+        rating checks, which are on unless the file turns them off."""
+        opt = self.model.optimization
+        rated = self.system().arrays().ratings is not None
+        return Limits.from_file({} if opt is None else opt.limits.model_dump(), defaults=rated)
+
+    def analyze(self, progress=None):
+        """:func:`isolab.core.analyze` of the project with its excitation, limits and operating temperatures
+        (``progress``: see there)."""
+        return analyze(self.system(), self.harmonic(), self.random(), self.limits(), self.shock(),
+                       temperatures_c=self.temperatures_c, progress=progress)
 
     def montecarlo_settings(self, samples=None, seed=None):
         """The ``montecarlo`` section as core settings in SI (mm -> m, deg -> rad).
 
         Without a section the schema's defaults apply; ``samples`` / ``seed`` override
-        the file (e.g. from the command line).
+        the file (e.g. from the command line). The samples run at ``montecarlo.temperature_c``,
+        by default the first of ``analysis.temperatures_c``.
         """
         from ..core.montecarlo import MonteCarloSettings
         from .schema import MonteCarloModel
 
         mc = self.model.montecarlo or MonteCarloModel()
-        return MonteCarloSettings(
+        temperature = mc.temperature_c
+        if temperature is None and self.temperatures_c:
+            temperature = self.temperatures_c[0]
+        settings = MonteCarloSettings(
             samples=mc.samples if samples is None else samples,
             seed=mc.seed if seed is None else seed,
             stiffness_pct=mc.stiffness_pct,
@@ -312,7 +431,15 @@ class Project:
             orientation_rad=math.radians(mc.orientation_deg),
             point_m=mc.point_mm * M_PER_MM,
             distribution=mc.distribution,
+            temperature_c=temperature,
         )
+        if samples is not None or seed is not None:
+            # an override obeys the file's rules too (e.g. the schema's cap on samples)
+            try:
+                MonteCarloModel.model_validate({**mc.model_dump(), "samples": settings.samples, "seed": settings.seed})
+            except ValidationError as exc:
+                raise ModelError("; ".join(f"montecarlo.{p}" for p in _format_errors(exc))) from None
+        return settings
 
     def with_model(self, model: ProjectModel) -> "Project":
         """A new validated project with ``model`` (raises ProjectError)."""

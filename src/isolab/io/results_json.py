@@ -11,7 +11,7 @@ from .. import __version__
 from ..core.analysis import AnalysisResult
 from ..core.units import MM_PER_M
 
-__all__ = ["analysis_to_dict", "to_json_text"]
+__all__ = ["analysis_to_dict", "to_json_text", "shock_to_dict"]
 
 
 
@@ -20,12 +20,34 @@ def _list(a, scale=1.0):
 
 
 def analysis_to_dict(result: AnalysisResult) -> dict:
-    """The ``isolab analyze --json`` document; extra keys beyond SPEC §6.3 are additive."""
+    """The ``isolab analyze --json`` document; extra keys beyond SPEC §6.3 are additive.
+
+    With several operating temperatures (SPEC §8) the top-level sections hold the first
+    and ``by_temperature`` holds every one of them, each with its own sections.
+    """
+    out = {"isolab_version": __version__}
+    out.update(_sections(result))
+    if result.temperature_c is not None:
+        out["temperature_c"] = float(result.temperature_c)
+    if len(result.by_temperature) > 1:
+        out["by_temperature"] = [{"temperature_c": float(r.temperature_c), **_sections(r)} for r in result.by_temperature]
+    if result.checks:
+        out["limits"] = [_limit(c) for c in result.checks]
+    return out
+
+
+def _limit(check) -> dict:
+    return {"name": check.name, "label": check.label, "unit": check.unit, "sense": check.sense,
+            "limit": float(check.display_limit), "value": float(check.display_value), "where": check.where,
+            "margin": float(check.margin), "ok": bool(check.ok)}
+
+
+def _sections(result: AnalysisResult) -> dict:
+    """modal, static, harmonic, random and shock of one analysis (one temperature)."""
     system = result.system
     modal = result.modal
     static = result.static
     out = {
-        "isolab_version": __version__,
         "modal": {
             "frequencies_hz": _list(modal.frequencies_hz),
             "kinetic_energy_fraction": _list(modal.kinetic_energy_fraction),
@@ -45,6 +67,10 @@ def analysis_to_dict(result: AnalysisResult) -> dict:
             ],
         },
     }
+    static_f = getattr(modal, "static_stiffness_frequencies_hz", None)
+    if static_f is not None:
+        out["modal"]["static_stiffness_frequencies_hz"] = _list(static_f)
+        out["modal"]["loss_factor"] = _list(modal.loss_factor)
     h = result.harmonic
     if h is not None:
         out["harmonic"] = {
@@ -93,6 +119,35 @@ def analysis_to_dict(result: AnalysisResult) -> dict:
                 for i, iso in enumerate(system.isolators)
             ],
         }
+    s = result.shock
+    if s is not None:
+        out["shock"] = shock_to_dict(s, result.point_names, [iso.name for iso in system.isolators])
+    return out
+
+
+def shock_to_dict(s, point_names, isolator_names) -> dict:
+    """The ``shock`` section: per load case the peaks at points, isolators and the clearance (mm, g, s)."""
+    cases = []
+    for c, case in enumerate(s.cases):
+        cases.append({
+            "name": case.name,
+            "pulse": case.pulse.name,
+            "axis": case.axis_name,
+            "polarity": "+" if case.polarity > 0 else "-",
+            "input_peak_g": float(s.input_peak_g[c]),
+            "points": [{"name": name, "peak_acceleration_g": _list(s.acceleration_g[c, p]),
+                        "peak_time_s": _list(s.acceleration.peak_time_s[c, p])}
+                       for p, name in enumerate(point_names)],
+            "isolators": [{"name": name, "peak_deflection_mm": _list(s.isolator_deflection_m[c, i], MM_PER_M),
+                           "peak_time_s": _list(s.isolator_deflection.peak_time_s[c, i])}
+                          for i, name in enumerate(isolator_names)],
+            "clearance_mm": _list(s.clearance_m[c], MM_PER_M),
+            "window_s": float(s.window_s[c]),
+        })
+    out = {"cases": cases}
+    if s.spectrum is not None:
+        out["srs"] = {"q": float(s.spectrum.q), "frequencies_hz": _list(s.spectrum.frequencies_hz),
+                      "input_g": _list(s.spectrum.input_g)}
     return out
 
 

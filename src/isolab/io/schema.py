@@ -13,7 +13,7 @@ from ..core.limits import LIMITS
 from ..core.units import STANDARD_GRAVITY
 from typing import Annotated, Literal, Optional, Union
 
-from pydantic import BaseModel, ConfigDict, Field, create_model, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, create_model, field_validator, model_validator
 from pydantic.functional_validators import AfterValidator, BeforeValidator
 
 __all__ = [
@@ -22,11 +22,13 @@ __all__ = [
     "BodyModel",
     "InertiaModel",
     "IsolatorModel",
+    "IsolatorTypeModel",
     "PointModel",
     "ToneModel",
     "HarmonicModel",
     "RandomModel",
     "ExcitationModel",
+    "ShockPulseModel",
     "ProfileModel",
     "HelicopterProfileModel",
     "PropellerProfileModel",
@@ -97,6 +99,7 @@ def _vector(n, *, positive=False, nonnegative=False):
 
 Vector3 = _vector(3)
 PositiveVector3 = _vector(3, positive=True)
+PositivePair = _vector(2, positive=True)
 
 
 def _range(v):
@@ -162,12 +165,113 @@ class BodyModel(_Strict):
     box_center_mm: Optional[Vector3] = None
 
 
+LossFactor = Annotated[Number, Field(ge=0, le=2)]
+Temperature = Annotated[Number, Field(gt=-273.15, le=1000.0)]
+
+
+def _temperature_rows(v):
+    """[[temperature_c, value], ...] rows of two finite numbers (order checked by the core)."""
+    if not isinstance(v, (list, tuple)) or len(v) < 2:
+        raise ValueError("expected at least 2 [temperature_c, value] rows")
+    out = []
+    for i, row in enumerate(v):
+        if not isinstance(row, (list, tuple)) or len(row) != 2:
+            raise ValueError(f"row {i}: expected [temperature_c, value], got {row!r}")
+        try:
+            a, b = (float(_number(x)) for x in row)
+        except (TypeError, ValueError):
+            raise ValueError(f"row {i}: expected two numbers, got {row!r}") from None
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise ValueError(f"row {i}: expected finite numbers, got {row!r}")
+        out.append([a, b])
+    return out
+
+
+TemperatureRows = Annotated[list, BeforeValidator(_temperature_rows)]
+
+
+class DynamicRowModel(_Strict):
+    frequency_hz: PositiveNumber
+    #: dynamic storage stiffness / static stiffness
+    stiffness_ratio: PositiveNumber
+    loss_factor: LossFactor
+
+
+class DynamicModel(_Strict):
+    """The dynamic table at the reference temperature: interpolated linearly in log f."""
+
+    reference_temperature_c: Temperature = 23.0
+    table: Annotated[list[DynamicRowModel], Field(min_length=2)]
+
+
+class WlfModel(_Strict):
+    c1: PositiveNumber
+    c2_k: PositiveNumber
+
+
+class TemperatureShiftModel(_Strict):
+    """Time-temperature superposition: a table of [temperature_c, log10 a_T] or WLF constants."""
+
+    table: Optional[TemperatureRows] = None
+    wlf: Optional[WlfModel] = None
+
+    @model_validator(mode="after")
+    def _one(self):
+        if (self.table is None) == (self.wlf is None):
+            raise ValueError("give exactly one of table or wlf")
+        return self
+
+
+class RatingModel(_Strict):
+    axial_axis: Optional[Literal["p", "q", "r"]] = None
+    axial_load_n: Optional[Range] = None
+    radial_load_n: Optional[PositiveNumber] = None
+    #: [axial, radial] largest static + dynamic deflection
+    max_deflection_mm: Optional[PositivePair] = None
+    temperature_c: Optional[Range] = None
+
+
+class IsolatorTypeModel(_Strict):
+    """A catalogue isolator (SPEC §8); the same record forms a catalog file."""
+
+    name: str = Field(min_length=1)
+    #: kp, kq, kr at the reference temperature; or axial_n_per_m + axial_to_radial + axial_axis
+    static_stiffness_n_per_m: Optional[PositiveVector3] = None
+    axial_n_per_m: Optional[PositiveNumber] = None
+    axial_to_radial: Optional[PositiveNumber] = None
+    axial_axis: Optional[Literal["p", "q", "r"]] = None
+    #: constant loss factor of a type without a dynamic table
+    loss_factor: Optional[LossFactor] = None
+    dynamic: Optional[DynamicModel] = None
+    temperature_shift: Optional[TemperatureShiftModel] = None
+    #: [[temperature_c, static stiffness at T / at the reference temperature], ...]
+    static_factor: Optional[TemperatureRows] = None
+    rating: Optional[RatingModel] = None
+    note: str = ""
+
+
 class IsolatorModel(_Strict):
     name: str = Field(min_length=1)
     position_mm: Vector3
-    stiffness_n_per_m: PositiveVector3
-    loss_factor: Annotated[Number, Field(ge=0, le=2)] = 0.0
+    #: the name of one of the project's isolator_types; then stiffness_n_per_m and
+    #: loss_factor are optional and, when given, replace the type's static stiffness (at
+    #: its reference temperature) and scale its loss factors
+    type: Optional[str] = Field(default=None, min_length=1)
+    stiffness_n_per_m: Optional[PositiveVector3] = Field(default=None, validate_default=True)
+    #: required without a type: damping is a design input, never assumed
+    loss_factor: Optional[LossFactor] = Field(default=None, validate_default=True)
     orientation_deg: Vector3 = [0.0, 0.0, 0.0]
+
+    @field_validator("stiffness_n_per_m", "loss_factor")
+    @classmethod
+    def _required_without_type(cls, v, info):
+        if v is None and info.data.get("type") is None and "type" not in info.data.get("_errors", ()):
+            if info.field_name == "loss_factor":
+                raise ValueError("required key is missing: the isolator's hysteretic loss factor eta (elastomers "
+                                 "about 0.05-0.3; 0 = undamped), or give the type of one of the project's "
+                                 "isolator_types")
+            raise ValueError("required key is missing (or give the type of one of the project's isolator_types)")
+        return v
 
 
 class PointModel(_Strict):
@@ -333,17 +437,79 @@ ProfileModel = Annotated[
 ]
 
 
+def _time_history(v):
+    """[[t_s, a_g], ...] rows of two finite numbers (order and length are checked by the core)."""
+    if not isinstance(v, (list, tuple)):
+        raise ValueError(f"expected a list of [t_s, a_g] rows, got {type(v).__name__}")
+    out = []
+    for i, row in enumerate(v):
+        if not isinstance(row, (list, tuple)) or len(row) != 2:
+            raise ValueError(f"row {i}: expected [t_s, a_g], got {row!r}")
+        try:
+            t_s, a_g = (float(_number(x)) for x in row)
+        except (TypeError, ValueError):
+            raise ValueError(f"row {i}: expected two numbers, got {row!r}") from None
+        if not (math.isfinite(t_s) and math.isfinite(a_g)):
+            raise ValueError(f"row {i}: expected finite numbers, got {row!r}")
+        out.append([t_s, a_g])
+    return out
+
+
+TimeHistory = Annotated[list, BeforeValidator(_time_history)]
+
+
+class ShockPulseModel(_Strict):
+    """One shock pulse (SPEC §9), applied on each of ``axes`` with each ``polarity``."""
+
+    name: str = Field(min_length=1)
+    pulse: Literal["half_sine", "terminal_peak_sawtooth", "initial_peak_sawtooth", "trapezoid", "table"]
+    #: peak acceleration [g]; for a table, optional: scales the table to this peak
+    peak_g: Optional[PositiveNumber] = None
+    #: pulse duration [ms]; not used by a table (its last row ends it)
+    duration_ms: Optional[PositiveNumber] = None
+    #: trapezoid only: rise and fall times [ms]
+    rise_ms: Optional[NonNegativeNumber] = None
+    fall_ms: Optional[NonNegativeNumber] = None
+    #: table only: [[t_s, a_g], ...], piecewise linear, zero outside
+    time_history: Optional[TimeHistory] = None
+    axes: Axes = ["x", "y", "z"]
+    polarity: Literal["both", "positive", "negative"] = "both"
+    note: str = ""
+
+
 class ExcitationModel(_Strict):
     harmonic: Optional[HarmonicModel] = None
     random: Optional[RandomModel] = None
+    #: shock pulses, each its own load cases per axis and polarity (SPEC §9)
+    shock: Optional[Annotated[list[ShockPulseModel], Field(min_length=1)]] = None
     #: parameters of the generator that produced the tones / PSD (isolab.core.profiles),
     #: kept so that a design is reproducible and editable; isolab.io.profiles regenerates
     #: the harmonic / random sections from it
     profile: Optional[ProfileModel] = None
 
 
+def _temperatures(v):
+    if not isinstance(v, (list, tuple)) or not v:
+        raise ValueError("expected a non-empty list of temperatures [°C]")
+    out = []
+    for x in v:
+        x = float(_number(x))
+        if not math.isfinite(x) or not -273.15 < x <= 1000.0:
+            raise ValueError(f"expected temperatures above -273.15 °C, got {x!r}")
+        if x in out:
+            raise ValueError(f"the temperature {x:g} °C is listed twice")
+        out.append(x)
+    return out
+
+
 class AnalysisModel(_Strict):
+    #: plots, transmissibility and the shock response spectra
     frequency_range_hz: Range = [1.0, 2000.0]
+    #: operating temperatures [°C]: every analysis runs at each (isolator types, SPEC §8);
+    #: none: each type at its reference temperature
+    temperatures_c: Optional[Annotated[list, BeforeValidator(_temperatures)]] = None
+    #: quality factor Q of the shock response spectra (damping ratio 1/(2Q))
+    srs_q: Annotated[Number, Field(ge=0.5, le=1000)] = 10.0
 
     @field_validator("frequency_range_hz")
     @classmethod
@@ -362,11 +528,14 @@ class MonteCarloModel(_Strict):
     orientation_deg: NonNegativeNumber = 2.0
     point_mm: NonNegativeNumber = 0.0
     distribution: Literal["uniform", "normal"] = "uniform"
+    #: operating temperature of the samples [°C]; default: the first of analysis.temperatures_c
+    temperature_c: Optional[Temperature] = None
 
 
 class ObjectiveModel(_Strict):
     quantity: Literal["acceleration", "displacement"] = "acceleration"
-    excitation: Literal["random", "harmonic"] = "random"
+    #: shock: the peak absolute acceleration, worst case over the shock load cases
+    excitation: Literal["random", "harmonic", "shock"] = "random"
     #: weight per point name (CG included); points not named weigh 0; empty = all 1
     weights: dict[str, NonNegativeNumber] = {}
 
@@ -374,6 +543,8 @@ class ObjectiveModel(_Strict):
 def _limit_field(spec):
     if spec.value_kind == "psd":
         return (Optional[Pairs], None)
+    if spec.value_kind == "switch":
+        return (Optional[StrictBool], None)
     return (Optional[NonNegativeNumber if spec.allow_zero else PositiveNumber], None)
 
 
@@ -478,6 +649,8 @@ class ProjectModel(_Strict):
     description: str = ""
     body: BodyModel
     gravity_ms2: Vector3 = [0.0, -STANDARD_GRAVITY, 0.0]
+    #: catalogue parts the isolators may name (SPEC §8)
+    isolator_types: list[IsolatorTypeModel] = []
     isolators: list[IsolatorModel] = Field(min_length=1)
     points: list[PointModel] = []
     excitation: ExcitationModel = ExcitationModel()
@@ -488,10 +661,16 @@ class ProjectModel(_Strict):
 
     @model_validator(mode="after")
     def _unique_names(self):
-        for key, items in (("isolators", self.isolators), ("points", self.points)):
+        for key, items in (("isolator_types", self.isolator_types), ("isolators", self.isolators),
+                           ("points", self.points)):
             seen = set()
             for i, item in enumerate(items):
                 if item.name in seen:
                     raise ValueError(f"{key}[{i}].name: the name {item.name!r} is used twice")
                 seen.add(item.name)
+        types = [t.name for t in self.isolator_types]
+        for i, iso in enumerate(self.isolators):
+            if iso.type is not None and iso.type not in types:
+                known = ", ".join(repr(n) for n in types) if types else "none (add isolator_types)"
+                raise ValueError(f"isolators[{i}].type: unknown isolator type {iso.type!r}; the project's types: {known}")
         return self

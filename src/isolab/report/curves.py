@@ -12,6 +12,7 @@ import numpy as np
 
 from ..core.analysis import AnalysisResult
 from ..core.excitation import AXES
+from ..core.grid import resolving_grid
 from .tables import Column, Table
 from ..core.units import MM_PER_M
 
@@ -39,10 +40,17 @@ def frequency_range(project) -> tuple:
     return tuple(project.model.analysis.frequency_range_hz)
 
 
-def transmissibility(project, result: AnalysisResult) -> Transmissibility:
-    """Over the project's ``analysis.frequency_range_hz``, on a grid that resolves the peaks."""
-    f, t = result.transmissibility(range_hz=frequency_range(project))
-    return Transmissibility(f, np.abs(t), list(result.point_names))
+def transmissibility(project, result: AnalysisResult, points=None) -> Transmissibility:
+    """Over the project's ``analysis.frequency_range_hz``, on a grid that resolves the peaks;
+    at the reported points, or at those with the indices ``points`` (in that order)."""
+    if points is None:
+        f, t = result.transmissibility(range_hz=frequency_range(project))
+        return Transmissibility(f, np.abs(t), list(result.point_names))
+    idx = list(points)
+    lo, hi = frequency_range(project)
+    f = resolving_grid(lo, hi, result.modal.frequencies_hz, float(np.min(result.model.arrays.loss_factor)))
+    t = result.model.transmissibility(result.point_positions_m[idx], f)
+    return Transmissibility(f, np.abs(t), [result.point_names[i] for i in idx])
 
 
 def excited_axes(project) -> list:
@@ -56,7 +64,8 @@ def excited_axes(project) -> list:
 
 
 def curve_tables(project, result: AnalysisResult, trans: Transmissibility | None = None) -> dict:
-    """``{key: Table}`` of the plotted curves: transmissibility, response PSDs."""
+    """``{key: Table}`` of the plotted curves: transmissibility, response PSDs (rows as one float array,
+    frequency first: these tables can be long and wide)."""
     trans = trans or transmissibility(project, result)
     out = {}
     cols = [Column("frequency", "Hz", ".6g")]
@@ -68,7 +77,7 @@ def curve_tables(project, result: AnalysisResult, trans: Transmissibility | None
                 data.append(trans.magnitude[:, p, i, j])
     out["transmissibility"] = Table(
         "transmissibility", "Transmissibility magnitude",
-        tuple(cols), [tuple(float(v) for v in row) for row in np.column_stack(data)],
+        tuple(cols), np.column_stack(data),
         "|T_ij|: amplitude of the point's motion along i per unit base motion along j (displacement or acceleration).",
     )
     r = result.random
@@ -84,10 +93,8 @@ def curve_tables(project, result: AnalysisResult, trans: Transmissibility | None
                 dcols.append(Column(f"{name} {a}", "mm^2/Hz"))
                 ddata.append(r.displacement_psd_m2_per_hz[:, p, i] * MM_PER_M**2)
         out["response_acceleration_psd"] = Table(
-            "response_acceleration_psd", "Response acceleration PSD", tuple(cols),
-            [tuple(float(v) for v in row) for row in np.column_stack(data)],
+            "response_acceleration_psd", "Response acceleration PSD", tuple(cols), np.column_stack(data),
             "Input level per excited axis and the response PSD at each point and axis.")
         out["response_displacement_psd"] = Table(
-            "response_displacement_psd", "Response displacement PSD", tuple(dcols),
-            [tuple(float(v) for v in row) for row in np.column_stack(ddata)])
+            "response_displacement_psd", "Response displacement PSD", tuple(dcols), np.column_stack(ddata))
     return out

@@ -9,8 +9,8 @@ date: the project's ``report`` section) and summary (the pass/fail of every limi
 one-line conclusion); 1 design (body, isolators, points, layout views, excitation,
 limits, the model's assumptions); 2 results (modes and kinetic energy,
 transmissibility, static deflection, harmonic and random response, isolation
-performance, dynamic isolator deflection); 3 Monte Carlo and 4 optimization when those
-results are given.
+performance, dynamic isolator deflection, shock); 3 Monte Carlo and 4 optimization when
+those results are given.
 """
 
 from __future__ import annotations
@@ -23,10 +23,11 @@ import numpy as np
 
 from .. import __version__
 from ..core.analysis import AnalysisResult
-from ..io.atomic import require_folder, write_files_atomically
+from ..io.atomic import check_output_path, write_files_atomically
 from ..core.units import MM_PER_M
 from .curves import excited_axes, transmissibility
 from .figures import STYLE, psd_figures, transmissibility_figures
+from .isolator_type_figures import isolator_type_figures
 from .layout import layout_figure
 from .montecarlo_figures import montecarlo_figures
 from .montecarlo_tables import montecarlo_tables
@@ -35,9 +36,15 @@ from .optimization_tables import objective_before, optimization_tables, optimize
 from .pdf_page import build_document
 from .pdf_story import Story
 from .pdf_style import register_fonts
+from .shock_figures import shock_figures
 from .tables import analysis_tables, limit_checks
 
-__all__ = ["write_pdf_report", "build_pdf_report", "document_control", "conclusion", "assumptions"]
+__all__ = ["write_pdf_report", "build_pdf_report", "PDF_FIGURE_POINTS", "document_control", "conclusion",
+           "assumptions"]
+
+#: per-point plots are drawn for at most this many reported points (CG first); the CSV
+#: report holds every curve
+PDF_FIGURE_POINTS = 6
 
 
 def write_pdf_report(project, result: AnalysisResult, path, *, montecarlo=None, optimization=None) -> Path:
@@ -47,20 +54,21 @@ def write_pdf_report(project, result: AnalysisResult, path, *, montecarlo=None, 
     ----------
     project : isolab.io.Project — the analysed project
     result : AnalysisResult — its nominal analysis
-    path : str or Path — the PDF file; its folder must exist
+    path : str or Path — the PDF file; missing folders are created (:mod:`isolab.io.atomic`)
     montecarlo : MonteCarloResult, optional — adds the Monte Carlo section
     optimization : OptimizationResult, optional — adds the optimization section
 
     Raises
     ------
-    FileNotFoundError / IsADirectoryError / OSError
-        when the folder does not exist, ``path`` is a folder or the file cannot be
-        written; any previous file at ``path`` is left as it was.
+    OutputPathError
+        when ``path`` cannot be a file (empty, a NUL character, a folder, under a file),
+        checked before the report is built;
+    OSError
+        when the file cannot be written; any previous file at ``path`` is left as it was.
     """
-    path = Path(path)
-    require_folder(path, "PDF report")
+    path = check_output_path(path, "PDF report")
     data = build_pdf_report(project, result, montecarlo=montecarlo, optimization=optimization)
-    write_files_atomically({path: data})
+    write_files_atomically({path: data}, "PDF report")
     return path
 
 
@@ -128,8 +136,9 @@ def _title_and_summary(story, project, result, tables, mc, opt):
 def _design(story, project, result, tables):
     story.heading("1 Design")
     story.heading("1.1 Body, isolators and points", 2)
-    for key in ("body", "isolators", "points"):
+    for key in ("body", "isolators", "isolator_types", "points"):
         story.table(tables.get(key))
+    story.figures(isolator_type_figures(project))
     story.figures(layout_figure(project, result))
     story.heading("1.2 Excitation", 2)
     if "tones" not in tables and "input_psd" not in tables:
@@ -147,16 +156,24 @@ def _design(story, project, result, tables):
 
 def _results(story, project, result, tables, checks):
     story.heading("2 Results")
+    if "temperatures" in tables:
+        story.text(f"The analysis runs at every operating temperature; the detailed results below are at "
+                   f"{result.temperature_c:g} °C, the first of them, and every limit is checked at all of them "
+                   f"(the worst case is named with its temperature).")
+        story.table(tables["temperatures"])
     story.heading("2.1 Natural frequencies and modes", 2)
     story.table(tables["energy_distribution"])
+    story.table(tables.get("modal_frequency_dependence"))
     story.checks(checks, ("alignment_min_hz", "stability_min_hz"))
     tones = result.harmonic.frequencies_hz if result.harmonic is not None else ()
-    story.figures(transmissibility_figures(transmissibility(project, result), result.modal.frequencies_hz,
-                                           excited_axes(project), tones))
+    _points_note(story, result)
+    story.figures(transmissibility_figures(transmissibility(project, result, points=_shown(result)),
+                                           result.modal.frequencies_hz, excited_axes(project), tones))
     story.heading("2.2 Static deflection under gravity", 2)
     for key in ("static_body", "static_isolators", "static_isolator_forces"):
         story.table(tables[key])
-    story.checks(checks, ("static_deflection_mm", "static_rotation_deg"))
+    story.checks(checks, ("static_deflection_mm", "static_rotation_deg", "rating_axial_load", "rating_radial_load",
+                          "rating_deflection", "rating_temperature"))
     section = 3
     if result.harmonic is not None:
         story.heading(f"2.{section} Harmonic response", 2)
@@ -169,8 +186,36 @@ def _results(story, project, result, tables, checks):
         story.heading(f"2.{section} Random response", 2)
         story.table(tables["random_points"])
         story.checks(checks, ("random_acceleration_grms", "random_displacement_mm_rms", "psd_envelope_g2_per_hz"))
-        story.figures(psd_figures(result, envelope=project.limits().psd_envelope))
+        story.figures(psd_figures(result, envelope=project.limits().psd_envelope, points=_shown(result)))
         story.table(tables["random_isolators"])
+        section += 1
+    if result.shock is not None:
+        story.heading(f"2.{section} Shock", 2)
+        story.text("Modal superposition in coordinates relative to the base, exact for the pulse shapes; each mode "
+                   "damped with the viscous equivalent of its modal loss factor (zeta = eta / 2) at its own "
+                   "frequency. Peaks are the largest magnitudes over the pulse and a free tail long enough that "
+                   "no later peak is possible.")
+        story.table(tables["shock_pulses"])
+        story.figures(shock_figures(result))
+        story.table(tables["shock_points"])
+        story.checks(checks, ("shock_acceleration_g",))
+        story.table(tables["shock_isolators"])
+        story.checks(checks, ("shock_isolator_deflection_mm",))
+        story.table(tables["shock_clearance"])
+        story.checks(checks, ("shock_clearance_mm",))
+
+
+def _shown(result) -> range:
+    """The reported points whose curves the PDF draws."""
+    return range(min(len(result.point_names), PDF_FIGURE_POINTS))
+
+
+def _points_note(story, result):
+    n = len(result.point_names)
+    if n > PDF_FIGURE_POINTS:
+        story.text(f"The plots show the first {PDF_FIGURE_POINTS} of the {n} reported points "
+                   f"({', '.join(result.point_names[:PDF_FIGURE_POINTS])}); the CSV report holds the curves of "
+                   "every point.")
 
 
 def _montecarlo(story, mc, number):
@@ -179,7 +224,7 @@ def _montecarlo(story, mc, number):
         per_tone = t.key.startswith("montecarlo_harmonic_") and not t.key.endswith(("_sum_g", "_sum_m"))
         if not per_tone:  # the per-tone statistics are in the CSV files
             story.table(t)
-    story.figures(montecarlo_figures(mc))
+    story.figures(montecarlo_figures(mc, max_points=PDF_FIGURE_POINTS))
 
 
 def _optimization(story, project, result, opt, number):

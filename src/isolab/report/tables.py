@@ -20,7 +20,7 @@ from ._text import ZERO_BELOW, format_number
 
 __all__ = [
     "Column", "Table", "limit_checks", "design_tables", "modal_tables", "static_tables",
-    "harmonic_tables", "random_tables", "limits_table", "analysis_tables",
+    "harmonic_tables", "random_tables", "limits_table", "analysis_tables", "beyond", "summarised",
 ]
 
 XYZ = ("x", "y", "z")
@@ -72,7 +72,8 @@ class Table:
     key : str — file stem of its CSV (``modal`` -> ``modal.csv``)
     title : str
     columns : tuple of Column
-    rows : list of tuples — numbers in the columns' units, or text
+    rows : list of tuples — numbers in the columns' units, or text (or a 2-D float array
+        for the long all-numeric curve tables)
     note : str — a sentence printed under the table
     highlight : frozenset of (row, column) — cells beyond a limit
     """
@@ -98,6 +99,26 @@ class Table:
             if name in (c.header, c.name):
                 return [row[i] for row in self.rows]
         raise KeyError(f"{self.key}: no column {name!r} (columns: {', '.join(self.headers)})")
+
+
+def summarised(table: Table, max_rows: int) -> Table:
+    """``table`` itself when it has at most ``max_rows`` rows; else the first rows and the rows
+    with a cell beyond a limit (up to ``max_rows`` in all, in table order), with a note that
+    the full table is in its CSV file (``<key>.csv``)."""
+    n = len(table.rows)
+    if n <= max_rows:
+        return table
+    beyond = sorted({i for i, _ in table.highlight})
+    flagged = beyond[: max_rows // 2]
+    first = [i for i in range(max_rows) if i not in set(flagged)][: max_rows - len(flagged)]
+    keep = sorted(set(first) | set(flagged))
+    index = {old: new for new, old in enumerate(keep)}
+    what = "the first rows" + (" and those beyond a limit" if flagged else "")
+    more = f" ({len(beyond)} rows beyond a limit in all)" if len(beyond) > len(flagged) else ""
+    note = (f"{table.note} " if table.note else "") + (
+        f"Shown: {len(keep)} of {n} rows ({what}){more}; every row is in {table.key}.csv of the CSV report.")
+    return Table(table.key, table.title, table.columns, [table.rows[i] for i in keep], note,
+                 frozenset((index[i], j) for i, j in table.highlight if i in index))
 
 
 def _cols(*specs) -> tuple:
@@ -165,7 +186,9 @@ def limits_table(project, checks) -> Table:
 # --------------------------------------------------------------------------- design
 
 def design_tables(project, result: AnalysisResult) -> list[Table]:
-    """The design as entered: body, isolators, points, excitation, limits."""
+    """The design as entered: body, isolators (and their types), points, excitation, limits."""
+    from .isolator_type_tables import isolator_type_tables
+
     m = project.model
     body = m.body
     inertia = body.inertia_kgm2
@@ -180,15 +203,23 @@ def design_tables(project, result: AnalysisResult) -> list[Table]:
                  "Inertia about the CG; products are the positive integrals of xy dm etc. "
                  "(entered with a minus sign in the inertia tensor).")]
 
+    isolators = project.system().isolators
+    typed = any(iso.isolator_type is not None for iso in isolators)
+    note = ("Position from the CG; kp, kq, kr along the isolator's own axes p, q, r; "
+            "orientation R = Rx(rx) Ry(ry) Rz(rz), global stiffness Kg = R^T diag(k) R.")
+    if typed:
+        note += (" For an isolator of a type: the static stiffness at the type's reference temperature and the "
+                 "loss-factor scale (the largest loss factor of its table).")
     out.append(Table(
         "isolators", "Isolators",
-        _cols("isolator") + _axis_cols("", "mm", ".6g") + _axis_cols("k", "N/m", ".6g", PQR)
-        + (Column("loss factor eta", "-", ".4g"),) + _axis_cols("r", "deg", ".4g"),
-        [(iso.name, *iso.position_mm, *iso.stiffness_n_per_m, iso.loss_factor, *iso.orientation_deg)
-         for iso in m.isolators],
-        "Position from the CG; kp, kq, kr along the isolator's own axes p, q, r; "
-        "orientation R = Rx(rx) Ry(ry) Rz(rz), global stiffness Kg = R^T diag(k) R.",
+        _cols("isolator") + (_cols("type") if typed else ()) + _axis_cols("", "mm", ".6g")
+        + _axis_cols("k", "N/m", ".6g", PQR) + (Column("loss factor eta", "-", ".4g"),) + _axis_cols("r", "deg", ".4g"),
+        [(rec.name, *((rec.type or "",) if typed else ()), *rec.position_mm, *_floats(iso.stiffness_n_per_m),
+          float(iso.loss_factor), *rec.orientation_deg)
+         for rec, iso in zip(m.isolators, isolators)],
+        note,
     ))
+    out += isolator_type_tables(project)
     out.append(Table(
         "points", "Reported points (CG first)",
         _cols("point") + _axis_cols("", "mm", ".6g"),
@@ -249,14 +280,29 @@ def modal_tables(result: AnalysisResult) -> list[Table]:
     modal = result.modal
     freq = modal.frequencies_hz
     ke = modal.kinetic_energy_fraction * 100.0
+    static_f = getattr(modal, "static_stiffness_frequencies_hz", None)  # frequency-dependent isolators only
     modal_rows = [(i + 1, float(f), float(f) * 2 * np.pi) for i, f in enumerate(freq)]
+    modal_cols = _cols(("mode", "", "d"), ("frequency", "Hz", ".4f"), ("angular frequency", "rad/s", ".4f"))
+    modal_note = ""
+    extra = []
+    if static_f is not None:
+        modal_note = ("Frequency-dependent isolators: each mode's frequency is self-consistent (the isolators' "
+                      "dynamic stiffness at that frequency).")
+        extra.append(Table(
+            "modal_frequency_dependence", "Natural frequencies: dynamic and static stiffness",
+            _cols(("mode", "", "d"), ("self-consistent frequency", "Hz", ".4f"),
+                  ("frequency with static stiffness", "Hz", ".4f"), ("modal loss factor", "-", ".4g")),
+            [(i + 1, float(f), float(fs), float(eta)) for i, (f, fs, eta) in
+             enumerate(zip(freq, static_f, modal.loss_factor))],
+            "Each mode with the isolators' storage stiffness at its own frequency, beside the modes of the static "
+            "stiffness at the same temperature; the modal loss factor is the mode's at its own frequency."))
     energy_rows = []
     for i, f in enumerate(freq):
         k = int(np.argmax(ke[i]))
         energy_rows.append((i + 1, float(f), *_floats(ke[i]), f"{DOF_NAMES[k]} ({ke[i, k]:.1f} %)"))
     return [
-        Table("modal", "Natural frequencies", _cols(("mode", "", "d"), ("frequency", "Hz", ".4f"),
-                                                     ("angular frequency", "rad/s", ".4f")), modal_rows),
+        Table("modal", "Natural frequencies", modal_cols, modal_rows, modal_note),
+        *extra,
         Table("energy_distribution", "Natural frequencies and modal kinetic energy distribution",
               _cols(("mode", "", "d"), ("frequency", "Hz", ".4f"))
               + tuple(Column(d, "%", ".1f") for d in DOF_NAMES) + _cols("dominant"),
@@ -266,7 +312,7 @@ def modal_tables(result: AnalysisResult) -> list[Table]:
     ]
 
 
-def _beyond(values, limit, first_col, scale=1.0) -> set:
+def beyond(values, limit, first_col, scale=1.0) -> set:
     """(row, col) of |values| (rows x cols) above ``limit`` (None = no limit)."""
     if limit is None:
         return set()
@@ -282,7 +328,7 @@ def static_tables(project, result: AnalysisResult) -> list[Table]:
     lim_deg = None if limits.static_rotation_rad is None else np.degrees(limits.static_rotation_rad)
     rot_deg = np.degrees(st.rotation_rad)
     body_rows = [("CG translation", "mm", *_floats(st.cg_translation_m, MM_PER_M)), ("body rotation", "deg", *_floats(rot_deg))]
-    body_hl = {(1, c) for _, c in _beyond(rot_deg[None, :], lim_deg, 2)}
+    body_hl = {(1, c) for _, c in beyond(rot_deg[None, :], lim_deg, 2)}
     defl = st.isolator_deflection_m * MM_PER_M
     note = "Deflection = displacement of the isolator's body end (base fixed), global axes and the isolator's own p, q, r."
     if lim_mm is not None:
@@ -294,7 +340,7 @@ def static_tables(project, result: AnalysisResult) -> list[Table]:
         Table("static_isolators", "Static deflection under gravity: isolators",
               _cols("isolator") + _axis_cols("d", "mm") + _axis_cols("d", "mm", ".5g", PQR),
               [(n, *_floats(defl[i]), *_floats(st.isolator_deflection_local_m[i], MM_PER_M)) for i, n in enumerate(names)],
-              note, frozenset(_beyond(defl, lim_mm, 1))),
+              note, frozenset(beyond(defl, lim_mm, 1))),
         Table("static_isolator_forces", "Static isolator forces",
               _cols("isolator") + _axis_cols("F", "N") + _axis_cols("F", "N", ".5g", PQR),
               [(n, *_floats(st.isolator_force_n[i]), *_floats(st.isolator_force_local_n[i])) for i, n in enumerate(names)],
@@ -314,8 +360,8 @@ def harmonic_tables(project, result: AnalysisResult) -> list[Table]:
         for t, f in enumerate(h.frequencies_hz):
             a = h.acceleration_g[t, p]
             d = h.displacement_m[t, p] * MM_PER_M
-            hl |= {(len(rows), c) for _, c in _beyond(a[None, :], lim_g, 3)}
-            hl |= {(len(rows), c) for _, c in _beyond(d[None, :], lim_mm, 6)}
+            hl |= {(len(rows), c) for _, c in beyond(a[None, :], lim_g, 3)}
+            hl |= {(len(rows), c) for _, c in beyond(d[None, :], lim_mm, 6)}
             rows.append((name, float(f), float(h.input_acceleration_g[t]), *_floats(a), *_floats(d)))
     cols = _cols("point", ("frequency", "Hz", ".5g"), ("input", "g", ".4g")) + _axis_cols("a", "g", ".4g") \
         + _axis_cols("d", "mm", ".4g")
@@ -353,7 +399,7 @@ def random_tables(project, result: AnalysisResult) -> list[Table]:
     disp = r.displacement_rms_m * MM_PER_M
     n_axes = int(np.sum(r.excited_axes))
     rows = [(name, *_floats(acc[p]), *_floats(disp[p]), float(perf[p])) for p, name in enumerate(result.point_names)]
-    hl = _beyond(acc, lim_g, 1) | _beyond(disp, lim_mm, 4)
+    hl = beyond(acc, lim_g, 1) | beyond(disp, lim_mm, 4)
     iso_rows = [(iso.name, *_floats(r.isolator_deflection_rms_m[i], MM_PER_M), *_floats(r.isolator_deflection_rms_m[i], 3 * MM_PER_M),
                  *_floats(r.isolator_force_rms_n[i])) for i, iso in enumerate(result.system.isolators)]
     return [
@@ -374,12 +420,20 @@ def random_tables(project, result: AnalysisResult) -> list[Table]:
 
 def analysis_tables(project, result: AnalysisResult, checks=None) -> dict:
     """Every table of an analysis report, ``{key: Table}`` in report order."""
+    from .shock_tables import shock_tables
+
     if checks is None:
         checks = limit_checks(project, result)
+    from .isolator_type_tables import temperature_table
+
     tables = design_tables(project, result)
+    by_temperature = temperature_table(result)
+    if by_temperature is not None:
+        tables.append(by_temperature)
     tables += modal_tables(result)
     tables += static_tables(project, result)
     tables += harmonic_tables(project, result)
     tables += random_tables(project, result)
+    tables += shock_tables(project, result)
     tables.append(limits_table(project, checks))
     return {t.key: t for t in tables}
