@@ -29,6 +29,12 @@ def example(stem_part: str) -> Path:
     return matches[0]
 
 
+def wait_for_analysis(qtbot, window, timeout=20000):
+    """Until the results belong to the current model (a slow analysis runs on a worker)."""
+    qtbot.waitUntil(lambda: window.document.results_current and not window.document.analysis_pending,
+                    timeout=timeout)
+
+
 @pytest.fixture
 def window(qtbot, tmp_path):
     """The main window with its own settings file; closing never prompts."""
@@ -71,8 +77,8 @@ def opened(window, qtbot):
 
     def open_example(stem_part):
         path = example(stem_part)
-        with qtbot.waitSignal(window.document.results_ready, timeout=10000):
-            assert window.open_path(path)
+        assert window.open_path(path)
+        wait_for_analysis(qtbot, window)
         return path
 
     return open_example

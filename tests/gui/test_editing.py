@@ -9,7 +9,7 @@ from isolab.core import analyze
 from isolab.io import load_project, parse_project
 from isolab.io.project import example_paths
 
-from .conftest import example
+from .conftest import example, wait_for_analysis
 
 
 def type_into(qtbot, line: QLineEdit, text: str):
@@ -40,12 +40,12 @@ def edit_cell(qtbot, table, row, header, text):
 @pytest.mark.parametrize("path", example_paths(), ids=lambda p: p.stem)
 def test_window_starts_on_every_example(shared_window, qtbot, path):
     window = shared_window
-    with qtbot.waitSignal(window.document.results_ready, timeout=10000):
-        assert window.open_path(path)
+    assert window.open_path(path)
+    wait_for_analysis(qtbot, window)
     assert window.problems_dialog is None
     res = window.document.results
     assert res.ok, res.error
-    expected = analyze(load_project(path).system()).modal.frequencies_hz
+    expected = load_project(path).analyze().modal.frequencies_hz  # at the first operating temperature
     modal = window.show_panel("modal")
     np.testing.assert_allclose(modal.frequencies(), expected, atol=6e-5)
     assert path.name in window.windowTitle()

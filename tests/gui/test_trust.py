@@ -24,7 +24,7 @@ from isolab.gui.view3d import CAMERAS, opengl_available, to_gl
 from isolab.io import EXAMPLES_DIR, load_project
 from isolab.report.layout import VIEWS
 
-from .conftest import example
+from .conftest import example, wait_for_analysis
 from .test_editing import edit_cell, type_into
 
 
@@ -502,3 +502,46 @@ def test_the_report_carries_the_document_control_the_conclusion_and_the_assumpti
     everything = " ".join(p.extract_text() for p in pages[:4]).replace("\n", " ")
     assert "1.4 Assumptions of the model" in everything and "The base is rigid" in everything
     assert "axes x, y, z uncorrelated" in everything
+
+
+# -- the newer project features in the window -------------------------------------------------------------
+
+def test_isolators_of_a_type_show_the_type_and_take_overrides(window, qtbot, opened):
+    opened("oh6a_neoprene_temperatures")
+    panel = window.show_panel("isolators")
+    model = panel.table.model
+    headers = [model.headerData(c, Qt.Orientation.Horizontal) for c in range(model.columnCount())]
+    assert headers[:3] == ["Name", "Type", "x [mm]"]
+    kq = headers.index("kq [N/m]")
+    system = window.document.project.system()
+    assert float(model.data(model.index(0, kq))) == system.isolators[0].stiffness_n_per_m[1]  # the type's
+    assert "from the type NE-10 neoprene (typical)" in model.data(model.index(0, kq), Qt.ItemDataRole.ToolTipRole)
+    assert model.data(model.index(0, kq), Qt.ItemDataRole.ForegroundRole) is not None  # grey
+    edit_cell(qtbot, panel.table, 0, "kq [N/m]", "12000")  # an override keeps the type and the other springs
+    iso = window.document.model.isolators[0]
+    assert iso.type == "NE-10 neoprene (typical)" and iso.stiffness_n_per_m == [10000.0, 12000.0, 10000.0]
+    assert model.setData(model.index(1, 1), "(own springs)")  # the type's springs become its own
+    iso = window.document.model.isolators[1]
+    assert iso.type is None and iso.stiffness_n_per_m == list(map(float, system.isolators[1].stiffness_n_per_m))
+    assert iso.loss_factor == pytest.approx(system.isolators[1].loss_factor)
+    wait_for_analysis(qtbot, window)
+    modal = window.show_panel("modal")  # several operating temperatures: the pages say which one they show
+    assert "the first of the operating temperatures" in modal.notice.text()
+
+
+def test_a_slow_analysis_runs_off_the_window_and_the_shock_sway_is_drawn(window, qtbot, opened):
+    from isolab.gui.layout_view import sway_envelope_mm
+
+    opened("oh6a_shock")  # shock load cases: far slower than an edit may keep the window waiting
+    doc = window.document
+    assert doc.analysis_in_background
+    shock = doc.results.analysis.shock
+    lo, hi = sway_envelope_mm(shock)
+    corners = np.asarray(shock.corners_m) * 1e3
+    assert np.all(lo <= corners.min(axis=0)) and np.all(hi >= corners.max(axis=0))  # it encloses the box
+    x, y = window.layout_view.views2d.views["front"].sway.getData()
+    assert (min(x), max(x), min(y), max(y)) == pytest.approx((lo[0], hi[0], lo[1], hi[1]))
+    doc.edit(("body", "mass_kg"), 7.0)
+    assert doc.analysis_pending and not doc.results_current  # the edit returned; the worker analyses
+    wait_for_analysis(qtbot, window)
+    assert doc.results.model.body.mass_kg == 7.0 and doc.results.analysis.shock is not None

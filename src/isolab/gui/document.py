@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from PySide6.QtCore import QObject, QTimer, Signal
+from PySide6.QtCore import QObject, QThreadPool, QTimer, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from ..core.analysis import AnalysisResult
@@ -27,8 +27,13 @@ from ..io.project import Project, ProjectError, load_project, parse_project, sav
 from ..io.schema import ProjectModel
 from .plausibility import model_warnings, result_warnings
 from .units import DisplayUnits
+from .workers import TaskRunner
 
 __all__ = ["ProjectDocument", "Results", "default_model", "set_in", "get_in", "DELETE", "compute_results"]
+
+#: an analysis up to this long runs on the GUI thread right after an edit; a longer one
+#: makes the next ones run on a worker thread [s]
+FAST_ANALYSIS_S = 0.03
 
 #: value for :func:`set_in` that removes the key (an optional setting left unset)
 DELETE = object()
@@ -131,13 +136,23 @@ def compute_results(project: Project) -> Results:
     """The analysis of ``project`` with its limit checks (:meth:`Project.analyze`) and its warnings."""
     t0 = time.perf_counter()
     model = project.model
-    warnings = model_warnings(model)
+    try:
+        system = project.system()
+    except IsolabError:
+        system = None
+    warnings = model_warnings(model, system)
     try:
         result = project.analyze()
     except (IsolabError, np.linalg.LinAlgError) as exc:
         return Results(model, None, str(exc), warnings=warnings, elapsed_s=time.perf_counter() - t0)
     warnings += result_warnings(model, result)
     return Results(model, result, None, list(result.checks), warnings, time.perf_counter() - t0)
+
+
+def likely_slow(model: ProjectModel) -> bool:
+    """True for a project whose analysis takes long (shock load cases, several temperatures)."""
+    temperatures = model.analysis.temperatures_c or []
+    return model.excitation.shock is not None or len(temperatures) > 1
 
 
 class _ModelCommand(QUndoCommand):
@@ -199,7 +214,15 @@ class ProjectDocument(QObject):
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
         self._timer.setInterval(debounce_ms)
-        self._timer.timeout.connect(self.recompute_now)
+        self._timer.timeout.connect(self._analyse_scheduled)
+        # an analysis that is not reliably fast (shock, several temperatures, a slow machine)
+        # runs on its own worker thread: the window never waits for it
+        self._pool = QThreadPool(self)
+        self._pool.setMaxThreadCount(1)
+        self._analysis = TaskRunner(self, self._pool)
+        self._analysis.finished.connect(self._analysed)
+        self._analysis.failed.connect(self._analysis_failed)
+        self._last_elapsed_s = 0.0
         self.undo_stack.cleanChanged.connect(self._update_dirty)
         self.undo_stack.indexChanged.connect(self._update_dirty)
 
@@ -236,7 +259,12 @@ class ProjectDocument(QObject):
 
     @property
     def analysis_pending(self) -> bool:
-        return self._timer.isActive()
+        return self._timer.isActive() or self._analysis.running
+
+    @property
+    def analysis_in_background(self) -> bool:
+        """True when the next edit's analysis runs on the worker thread (the last one was slow)."""
+        return self._last_elapsed_s > FAST_ANALYSIS_S
 
     @property
     def display_mode(self) -> int:
@@ -359,7 +387,14 @@ class ProjectDocument(QObject):
         self.rejected_changed.emit()
         self.path_changed.emit()
         self.project_changed.emit()
-        self.recompute_now()
+        self._last_elapsed_s = 0.0
+        if likely_slow(project.model):
+            self._results = None  # the pages say "analysing" until the worker's results arrive
+            self.results_ready.emit()
+            self._last_elapsed_s = float("inf")
+            self._analyse_scheduled()
+        else:
+            self.recompute_now()
 
     def new(self, model: ProjectModel | None = None) -> None:
         self._replace(Project(model or default_model(), None), None)
@@ -398,8 +433,32 @@ class ProjectDocument(QObject):
         self._timer.start()
 
     def recompute_now(self) -> Results:
-        """Analyse the current model now (normally the zero-delay timer does this)."""
+        """Analyse the current model now, on this thread (normally an edit schedules it)."""
         self._timer.stop()
-        self._results = compute_results(self._project)
-        self.results_ready.emit()
+        self._analysis.cancel_and_forget()
+        self._set_results(compute_results(self._project))
         return self._results
+
+    def _analyse_scheduled(self):
+        if not self.analysis_in_background:
+            self.recompute_now()
+            return
+        project = self._project
+        self._analysis.start(lambda progress, cancel: compute_results(project))
+
+    def _analysed(self, results: Results):
+        if results.model is self.model:  # an edit since then has its own analysis coming
+            self._set_results(results)
+
+    def _analysis_failed(self, message: str):
+        self._set_results(Results(self.model, None, f"the analysis failed: {message}"))
+
+    def _set_results(self, results: Results):
+        self._results = results
+        self._last_elapsed_s = results.elapsed_s
+        self.results_ready.emit()
+
+    def shutdown(self) -> None:
+        """Stop a background analysis (closing the window)."""
+        self._timer.stop()
+        self._analysis.shutdown()

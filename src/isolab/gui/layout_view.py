@@ -1,7 +1,9 @@
 """The layout dock: the body, isolators with their own axes, points of interest and the
 optimizer's location regions, in a rotatable 3-D view (:mod:`isolab.gui.view3d`, where
 OpenGL is available) and in the report's three orthographic views, with the animated
-mode shape chosen through :meth:`ProjectDocument.set_display_mode`.
+mode shape chosen through :meth:`ProjectDocument.set_display_mode` and, for a project
+with shock pulses, the sway envelope: the box the body's corners sweep under every
+shock load case (the space the installation must leave free).
 
 The 2-D views are those of the PDF report (:data:`isolab.report.layout.VIEWS`, third-angle
 projection): the top view (from +y, z pointing down towards the front view) above the
@@ -29,11 +31,21 @@ from .document import ProjectDocument
 from .plots import AXIS_COLORS
 
 __all__ = ["LayoutPanel", "LayoutView", "ModeAnimation", "Geometry", "body_box", "box_corners", "box_edges",
-           "mode_displacement_mm", "VIEW_ORDER"]
+           "mode_displacement_mm", "sway_envelope_mm", "VIEW_ORDER"]
 
 #: the 2-D views in the grid: (view key, row, column); the legend takes the free cell
 VIEW_ORDER = (("top", 0, 0), ("front", 1, 0), ("side", 1, 1))
 REGION_COLOR = "#e07b00"
+SWAY_COLOR = "#6a1b9a"
+
+
+def sway_envelope_mm(shock):
+    """(lo (3,), hi (3,)) [mm]: the box the body's corners sweep under every shock load case."""
+    corners = np.asarray(shock.corners_m, dtype=float)
+    ext = shock.corner_excursion
+    lo = (corners + np.min(ext.minimum, axis=0)).min(axis=0)
+    hi = (corners + np.max(ext.maximum, axis=0)).max(axis=0)
+    return lo * MM_PER_M, hi * MM_PER_M
 MODE_COLOR = "#c2185b"
 
 
@@ -82,7 +94,9 @@ class Geometry:
     positions (n, 3) and own-axis directions (n, 3, 3; row a = axis a in global),
     points (m, 3), location regions [(lo, hi)] and candidate points (K, 3)."""
 
-    def __init__(self, model):
+    def __init__(self, model, sway=None):
+        #: (lo (3,), hi (3,)) [mm] of the shock sway envelope (the space the box corners sweep), or None
+        self.sway = sway
         centre, half = body_box(model)
         self.corners = box_corners(centre, half)
         self.from_dimensions = model.body.dimensions_mm is not None
@@ -99,6 +113,8 @@ class Geometry:
 
     def every(self):
         extra = [np.vstack(r) for r in self.regions] + [self.candidates]
+        if self.sway is not None:
+            extra.append(np.vstack(self.sway))
         return np.vstack([self.corners, self.isolators, self.points, np.zeros((1, 3))] + extra)
 
 
@@ -150,6 +166,8 @@ class _View2D:
         self.outline = pg.PlotDataItem(pen=pg.mkPen("#555", width=1.5), connect="pairs")
         self.regions = pg.PlotDataItem(pen=pg.mkPen(REGION_COLOR, width=1, style=Qt.PenStyle.DashLine),
                                        connect="pairs")
+        self.sway = pg.PlotDataItem(pen=pg.mkPen(SWAY_COLOR, width=1.2, style=Qt.PenStyle.DashDotLine),
+                                    connect="pairs")
         self.candidates = pg.ScatterPlotItem(symbol="x", size=9, pen=pg.mkPen(REGION_COLOR, width=1.5))
         self.deformed = pg.PlotDataItem(pen=pg.mkPen(MODE_COLOR, width=2, style=Qt.PenStyle.DashLine), connect="pairs")
         self.axes = [pg.PlotDataItem(pen=pg.mkPen(c, width=2), connect="pairs") for c in AXIS_COLORS]
@@ -157,8 +175,8 @@ class _View2D:
         self.moved = pg.ScatterPlotItem(symbol="s", size=8, brush=pg.mkBrush(MODE_COLOR), pen=None)
         self.points = pg.ScatterPlotItem(symbol="star", size=14, brush=pg.mkBrush("#9467bd"), pen=pg.mkPen("#5b3f8c"))
         self.cg = pg.ScatterPlotItem(symbol="+", size=14, brush=pg.mkBrush("k"), pen=pg.mkPen("k", width=2))
-        for item in (self.outline, self.regions, self.candidates, self.deformed, *self.axes, self.iso, self.moved,
-                     self.points, self.cg):
+        for item in (self.outline, self.regions, self.sway, self.candidates, self.deformed, *self.axes, self.iso,
+                     self.moved, self.points, self.cg):
             p.addItem(item)
         self.labels: list[pg.TextItem] = []
 
@@ -222,6 +240,9 @@ class LayoutView(QWidget):
             view.outline.setPen(pg.mkPen("#555", width=1.5, style=Qt.PenStyle.SolidLine if g.from_dimensions
                                          else Qt.PenStyle.DashLine))
             view.regions.setData(*view.xy(rseg))
+            sseg = (box_corners((g.sway[0] + g.sway[1]) / 2, (g.sway[1] - g.sway[0]) / 2)[_EDGES]
+                    if g.sway is not None else np.zeros((0, 3)))
+            view.sway.setData(*view.xy(sseg))
             view.candidates.setData(*view.xy(g.candidates))
             view.iso.setData(*view.xy(g.isolators))
             view.points.setData(*view.xy(g.points))
@@ -316,6 +337,7 @@ class LayoutPanel(QWidget):
         self.animation.changed.connect(self._draw_mode)
         self.tabs.currentChanged.connect(lambda *_: self._draw_mode())
         self._drawn_key = None
+        self._drawn_sway = None
         document.project_changed.connect(self._project_changed)
         document.results_ready.connect(self._results_changed)
         document.display_mode_changed.connect(self._mode_changed)
@@ -359,9 +381,17 @@ class LayoutPanel(QWidget):
         if key != self._drawn_key:
             self.redraw()
 
+    def current_sway(self):
+        """The shock sway envelope of the current results [mm], or None."""
+        res = self.document.results
+        if res is None or not res.ok or res.analysis.shock is None or res.model is not self.document.model:
+            return None
+        return sway_envelope_mm(res.analysis.shock)
+
     def redraw(self):
         self._drawn_key = self.geometry_key(self.document.model)
-        self.geometry_ = Geometry(self.document.model)
+        self._drawn_sway = self.current_sway()
+        self.geometry_ = Geometry(self.document.model, self._drawn_sway)
         res = self.document.results
         cg = res.analysis.point_names[0] if res is not None and res.ok else "CG"
         self.views2d.draw(self.geometry_, cg)
@@ -371,6 +401,10 @@ class LayoutPanel(QWidget):
 
     # -- mode shapes -----------------------------------------------------------------------
     def _results_changed(self):
+        sway = self.current_sway()
+        if (sway is None) != (self._drawn_sway is None) or (sway is not None and not all(
+                np.allclose(a, b) for a, b in zip(sway, self._drawn_sway))):
+            self.redraw()
         res = self.document.results
         items = ["none"] + ([f"{i + 1}: {f:.3f} Hz" for i, f in enumerate(res.analysis.modal.frequencies_hz)]
                             if res is not None and res.ok else [])
@@ -463,4 +497,5 @@ class LayoutPanel(QWidget):
             return f"<small>{axes}; <span style='color:{MODE_COLOR}'>dashed</span>: mode shape</small>"
         return (f"<b>Layout</b> (mm, from the CG)<br>■ isolator &nbsp; ★ point of interest &nbsp; + CG<br>{axes}"
                 f"<br><span style='color:{REGION_COLOR}'>- - location region, × candidate</span>"
+                f"<br><span style='color:{SWAY_COLOR}'>-·- shock sway envelope</span>"
                 "<br><br>Pick a mode shape above or in Results ▸ Modal to animate it.")

@@ -375,6 +375,8 @@ class MainWindow(QMainWindow):
     def _results_status(self):
         res = self.document.results
         if res is None:
+            self.status_label.setStyleSheet("")
+            self.status_label.setText("Analysing…" if self.document.analysis_pending else "")
             return
         if not res.ok:
             self.status_label.setStyleSheet("color: #c62828;")
@@ -650,6 +652,7 @@ class MainWindow(QMainWindow):
     def shutdown(self):
         """Stop every background task (closing)."""
         self.report_runner.shutdown()
+        self.document.shutdown()
         for key in ("montecarlo", "optimization"):
             self.panels[key].shutdown()
 

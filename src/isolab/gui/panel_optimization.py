@@ -69,10 +69,12 @@ REGION_COLUMNS = [
 CANDIDATE_COLUMNS = [pair_column(f"{a} [mm]", k, label=a, unit="mm", kind="length", unit_in_header=False)
                      for k, a in enumerate("xyz")]
 #: the columns of the Best design table: (header label, kind or unit, getter of a design dict)
+_NONE3 = (float("nan"),) * 3
+#: (a design of isolators of a type may leave stiffness and loss factor to the type: shown as —)
 DESIGN_COLUMNS = (
     [(a, "length", lambda d, k=k: d["position_mm"][k]) for k, a in enumerate("xyz")]
-    + [(f"k{a}", "stiffness", lambda d, k=k: d["stiffness_n_per_m"][k]) for k, a in enumerate("pqr")]
-    + [("η", "-", lambda d: d.get("loss_factor", 0.0))]
+    + [(f"k{a}", "stiffness", lambda d, k=k: (d.get("stiffness_n_per_m") or _NONE3)[k]) for k, a in enumerate("pqr")]
+    + [("η", "-", lambda d: d.get("loss_factor", float("nan")))]
     + [(f"r{a}", "deg", lambda d, k=k: d.get("orientation_deg", [0.0, 0.0, 0.0])[k]) for k, a in enumerate("xyz")]
 )
 
@@ -519,9 +521,9 @@ class OptimizationPanel(StudyPanel):
             vals = [float(get(d)) for _, _, get in DESIGN_COLUMNS]
             old = before.get(d["name"])
             if old is not None:
-                prev = [float(get(old.model_dump())) for _, _, get in DESIGN_COLUMNS]
+                prev = [float(get(old.model_dump(exclude_none=True))) for _, _, get in DESIGN_COLUMNS]
                 for c, (a, b) in enumerate(zip(vals, prev)):
-                    if not math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9):
+                    if (math.isfinite(a) or math.isfinite(b)) and not math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9):
                         colors[(i, c + 1)] = "#1565c0"
             rows.append([d["name"]] + self.design_cells(d))
         self.design_table.fill(self.design_headers(), rows, colors=colors)

@@ -234,7 +234,7 @@ ISOLATOR_COLUMNS = [
     *[vector_column(f"{a} [mm]", "position_mm", k, tooltip="position from the CG", label=a, unit="mm", kind="length")
       for k, a in enumerate("xyz")],
     *[vector_column(f"k{a} [N/m]", "stiffness_n_per_m", k, tooltip=f"stiffness along the isolator's own {a} axis",
-                    width=84, label=f"k{a}", unit="N/m", kind="stiffness", check=POSITIVE)
+                    width=84, label=f"k{a}", unit="N/m", kind="stiffness", check=POSITIVE, default=None)
       for k, a in enumerate("pqr")],
     key_column("η [-]", "loss_factor", tooltip="loss factor (hysteretic damping), 0 to 2", width=60, label="η",
                check=LOSS_FACTOR),
@@ -251,21 +251,83 @@ def _new_isolator(records):
     return rec
 
 
+#: the Type cell of an isolator with its own springs
+OWN_SPRINGS = "(own springs)"
+
+
 class IsolatorsPanel(Panel):
     title = "Isolators"
     intro = ("One row per isolator: position from the CG, the three spring rates along its own p, q, r axes, "
-             "the loss factor and the orientation (R = Rx Ry Rz, global stiffness Rᵀ diag(k) R). "
-             "Double-click a cell to edit; Delete removes the selected row; Escape forgets rejected values.")
+             "the loss factor and the orientation (R = Rx Ry Rz, global stiffness Rᵀ diag(k) R). An isolator of "
+             "a type shows the type's values in grey; typing one overrides it. Double-click a cell to edit; "
+             "Delete removes the selected row; Escape forgets rejected values.")
 
     def __init__(self, document, parent=None):
         super().__init__(document, parent)
+        self._effective = (None, [])
+        self.type_column = self._type_column()
         self.table = RecordTable(document, ("isolators",), ISOLATOR_COLUMNS, new_record=_new_isolator,
                                  edit_text="Edit isolator", min_rows=1, rename=rename_record)
+        self.table.model.fallback = self._type_value
         self.add(self.table, 1)
         self._build_catalogue()
         self.catalogue_error = self.add(ErrorLabel())
         document.units_changed.connect(self._units_changed)
+        document.project_changed.connect(self._show_type_column)
         self._units_changed()
+        self._show_type_column()
+
+    # -- isolators of a type (isolator_types) ---------------------------------------------
+    def effective(self) -> list:
+        """(stiffness (3,) [N/m], loss factor, type name or None) of every isolator, as analysed."""
+        model = self.document.model
+        if self._effective[0] is not model:
+            isolators = self.document.project.system().isolators
+            self._effective = (model, [(list(map(float, iso.stiffness_n_per_m)), float(iso.loss_factor), rec.type)
+                                       for iso, rec in zip(isolators, model.isolators)])
+        return self._effective[1]
+
+    def _type_value(self, row, col):
+        """The value an isolator of a type inherits for a cell it leaves empty (and why)."""
+        eff = self.effective()
+        if not 0 <= row < len(eff) or eff[row][2] is None:
+            return None
+        k, eta, name = eff[row]
+        if col.vector_key == "stiffness_n_per_m":
+            return k[("kp", "kq", "kr").index(col.label)], f"from the type {name} (type a value to override it)"
+        if col.label == "η":
+            return eta, f"from the type {name}: its nominal loss factor (type a value to override it)"
+        return None
+
+    def _type_column(self) -> Column:
+        def get(rec):
+            return rec.get("type") or OWN_SPRINGS
+
+        def put(rec, value):
+            rec = dict(rec)
+            value = str(value).strip()
+            if value in (OWN_SPRINGS, ""):
+                if rec.get("type"):  # the springs it had from the type become its own
+                    row = [r.name for r in self.document.model.isolators].index(rec["name"])
+                    k, eta, _ = self.effective()[row]
+                    rec.setdefault("stiffness_n_per_m", k)
+                    rec.setdefault("loss_factor", eta)
+                rec.pop("type", None)
+            else:  # the type's springs and damping apply
+                rec["type"] = value
+                rec.pop("stiffness_n_per_m", None)
+                rec.pop("loss_factor", None)
+            return rec
+
+        return Column("Type", get, put, (), "an isolator type of the project (isolator_types), or the isolator's "
+                      "own springs", width=150, label="type", numeric=False,
+                      choices_of=lambda: [OWN_SPRINGS] + [t.name for t in self.document.model.isolator_types])
+
+    def _show_type_column(self):
+        columns = list(ISOLATOR_COLUMNS)
+        if self.document.model.isolator_types:
+            columns.insert(1, self.type_column)
+        self.table.model.set_columns(columns)
 
     def _build_catalogue(self):
         box = QGroupBox("Catalogue isolator: axial stiffness and axial-to-radial ratio")

@@ -104,12 +104,28 @@ class ResultsPanel(Panel):
         self._stale = False
         self._show_notice()
         res = self.document.results
+        if res is None and self.document.analysis_pending:
+            self.status.show_problems([])
+            self.notice.show_problems(["Analysing the design (shock load cases or several temperatures take a "
+                                       "moment)…"])
+            self.clear_results()
+            return
         if res is None or not res.ok:
             self.status.show_problems([res.error if res is not None else "no analysis yet"])
             self.clear_results()
             return
+        self._show_temperature(res)
         self.status.show_problems([])
         self.show_results(res)
+
+    def _show_temperature(self, res):
+        """With several operating temperatures the pages show the first; the limits hold at all."""
+        temps = res.model.analysis.temperatures_c or []
+        if len(temps) > 1 and res.analysis.temperature_c is not None:
+            others = ", ".join(f"{t:g}" for t in temps)
+            text = (f"Results at {res.analysis.temperature_c:g} °C, the first of the operating temperatures "
+                    f"({others} °C); the limits are checked at all of them.")
+            self.notice.show_problems([t for t in (last_valid_notice(self.document), text) if t])
 
     def clear_results(self):  # pragma: no cover - overridden
         pass

@@ -33,20 +33,26 @@ class InputWarning:
     text: str
 
 
-def model_warnings(model) -> list[InputWarning]:
-    """Implausible inputs of a valid project model."""
+def model_warnings(model, system=None) -> list[InputWarning]:
+    """Implausible inputs of a valid project model (``system``: its :class:`MountSystem`, whose
+    isolators carry the effective stiffness and loss factor of isolators given by type)."""
     out = []
     lo, hi = STIFFNESS_RANGE_N_PER_M
-    for n, iso in enumerate(model.isolators):
-        for comp, k in zip(("kp", "kq", "kr"), iso.stiffness_n_per_m):
+    effective = system.isolators if system is not None else [None] * len(model.isolators)
+    for n, (iso, eff) in enumerate(zip(model.isolators, effective)):
+        k_vec = iso.stiffness_n_per_m if iso.stiffness_n_per_m is not None else (
+            None if eff is None else [float(k) for k in eff.stiffness_n_per_m])
+        eta = iso.loss_factor if iso.loss_factor is not None else (None if eff is None else float(eff.loss_factor))
+        source = f" (type {iso.type})" if iso.type and iso.stiffness_n_per_m is None else ""
+        for comp, k in zip(("kp", "kq", "kr"), k_vec or ()):
             if not lo <= k <= hi:
                 out.append(InputWarning(f"isolators[{n}].stiffness_n_per_m",
-                                    f"{iso.name} {comp} = {k:.3g} N/m is implausible for an isolator "
-                                    f"(typically {lo:.0e} to {hi:.0e} N/m): check the value and its unit"))
-        if iso.loss_factor > 1.0:
+                                        f"{iso.name} {comp} = {k:.3g} N/m{source} is implausible for an isolator "
+                                        f"(typically {lo:.0e} to {hi:.0e} N/m): check the value and its unit"))
+        if eta is not None and eta > 1.0:
             out.append(InputWarning(f"isolators[{n}].loss_factor",
-                                f"{iso.name} loss factor η = {iso.loss_factor:g} is unusually high "
-                                "(elastomers: about 0.05 to 1)"))
+                                    f"{iso.name} loss factor η = {eta:g} is unusually high "
+                                    "(elastomers: about 0.05 to 1)"))
         if max(abs(c) for c in iso.position_mm) > POSITION_MAX_MM:
             out.append(InputWarning(f"isolators[{n}].position_mm",
                                 f"{iso.name} is more than {POSITION_MAX_MM * M_PER_MM:g} m from the CG: "

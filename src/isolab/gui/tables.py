@@ -75,6 +75,10 @@ class Column:
     numeric: bool = True
     #: False: the header is the label alone (the table's title gives the unit: narrow tables)
     unit_in_header: bool = True
+    #: the record key of a vector column (a missing vector is filled from the model's fallback)
+    vector_key: str = ""
+    #: choices that depend on the project (e.g. its isolator types), instead of ``choices``
+    choices_of: Callable | None = None
 
     def header_for(self, units) -> str:
         if not self.unit_in_header:
@@ -109,13 +113,13 @@ def vector_column(header, key, index, *, default=(0.0, 0.0, 0.0), tooltip="", wi
 
     def put(rec, value):
         rec = dict(rec)
-        vec = list(rec.get(key, default))
+        vec = list(rec.get(key, default) or ())
         vec[index] = parse_cell(value)
         rec[key] = vec
         return rec
 
     return Column(header, get, put, (), tooltip, width, label or header.split(" [")[0], unit, kind, check,
-                  unit_in_header=unit_in_header)
+                  unit_in_header=unit_in_header, vector_key=key)
 
 
 def pair_column(header, index, tooltip="", *, label="", unit="", kind=None, check=ANY, unit_in_header=True) -> Column:
@@ -158,6 +162,9 @@ class RecordTableModel(QAbstractTableModel):
         self._records = self._read()
         #: (row, column) -> (typed text, message) of rejected values still shown
         self.rejected: dict[tuple[int, int], tuple[str, str]] = {}
+        #: ``fallback(row, column) -> (value, why)`` for cells the record leaves empty (an
+        #: isolator of a type shows the type's stiffness), or None
+        self.fallback: Callable | None = None
         document.project_changed.connect(self.refresh)
         document.units_changed.connect(self._units_changed)
 
@@ -180,6 +187,20 @@ class RecordTableModel(QAbstractTableModel):
             self._records = new
             self._set_rejected({})
             self.endResetModel()
+
+    def set_columns(self, columns) -> None:
+        """Another set of columns (e.g. with the isolator type once the project has types)."""
+        if [c.header for c in columns] == [c.header for c in self.columns]:
+            return
+        self.beginResetModel()
+        self.columns = list(columns)
+        self._set_rejected({})
+        self.endResetModel()
+
+    def _fallback(self, row, col):
+        if self.fallback is None:
+            return None
+        return self.fallback(row, col)
 
     def _units_changed(self):
         self._set_rejected({})
@@ -244,11 +265,21 @@ class RecordTableModel(QAbstractTableModel):
             if role == Qt.ItemDataRole.ToolTipRole:
                 return rejected[1]
         value = col.get(self._records[index.row()])
+        inherited = None
+        if value is None:
+            inherited = self._fallback(index.row(), col)
+            if inherited is not None:
+                value = inherited[0]
         if role in (Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.EditRole):
             return self._shown(col, value)
         if role == Qt.ItemDataRole.TextAlignmentRole:
             if isinstance(value, (int, float)):
                 return int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+        if inherited is not None:
+            if role == Qt.ItemDataRole.ForegroundRole:
+                return QBrush(QColor("#6d6d6d"))  # grey: not the isolator's own value
+            if role == Qt.ItemDataRole.ToolTipRole:
+                return inherited[1]
         return None
 
     def flags(self, index):
@@ -282,12 +313,17 @@ class RecordTableModel(QAbstractTableModel):
         row, c = index.row(), index.column()
         col = self.columns[c]
         text = str(value).strip() if not isinstance(value, (int, float)) else fmt(value)
-        if (row, c) not in self.rejected and text == self._shown(col, col.get(self._records[row])):
+        shown = col.get(self._records[row])
+        inherited = self._fallback(row, col) if shown is None else None
+        if (row, c) not in self.rejected and text == self._shown(col, inherited[0] if inherited else shown):
             return True  # unchanged (a value shown in other units would come back rounded)
         parsed, problem = self._check_cell(row, col, text)
         problems = [problem] if problem else []
         if not problems:
             records = self.records()
+            if col.vector_key and col.vector_key not in records[row] and self.fallback is not None:
+                # the other components of a vector the record leaves to its type
+                records[row][col.vector_key] = self.fallback_vector(row, col.vector_key)
             records[row] = col.set(records[row], parsed)
             name = self.row_name(row)
             problems = [plain_problem(p, self.document.model) for p in
@@ -302,6 +338,11 @@ class RecordTableModel(QAbstractTableModel):
         self.problems.emit([m for _, m in self.rejected.values()])
         return not problems
 
+    def fallback_vector(self, row, key) -> list:
+        """The whole vector ``key`` the fallback shows for a row (every column of that key)."""
+        cols = [c for c in self.columns if c.vector_key == key]
+        return [float(self._fallback(row, c)[0]) for c in cols]
+
     # -- whole-list edits -------------------------------------------------------------------
     def set_records(self, records, text) -> list[str]:
         problems = [plain_problem(p, self.document.model) for p in self.document.edit(self.path, records, text)]
@@ -312,12 +353,12 @@ class RecordTableModel(QAbstractTableModel):
 class ChoiceDelegate(QStyledItemDelegate):
     """A combo-box editor for columns with fixed choices."""
 
-    def __init__(self, columns, parent=None):
+    def __init__(self, columns=None, parent=None):
         super().__init__(parent)
-        self.columns = columns
 
     def createEditor(self, parent, option, index):
-        choices = self.columns[index.column()].choices
+        col = index.model().columns[index.column()]
+        choices = col.choices_of() if col.choices_of is not None else col.choices
         if not choices:
             return super().createEditor(parent, option, index)
         combo = QComboBox(parent)
@@ -382,7 +423,7 @@ class RecordTable(QWidget):
     def _build_view(self, stretch_last: bool) -> QTableView:
         view = QTableView()
         view.setModel(self.model)
-        view.setItemDelegate(ChoiceDelegate(self.model.columns, view))
+        view.setItemDelegate(ChoiceDelegate(parent=view))
         view.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
         view.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
         view.setEditTriggers(

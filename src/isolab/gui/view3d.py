@@ -1,6 +1,6 @@
 """The 3-D layout view (pyqtgraph.opengl): body box, isolators with their own p, q, r axes,
-points of interest, the CG, the optimizer's location regions and candidate points, and
-the animated mode shape — rotatable with the mouse (drag: orbit, wheel: zoom).
+points of interest, the CG, the optimizer's location regions and candidate points, the
+shock sway envelope and the animated mode shape — rotatable with the mouse (drag: orbit, wheel: zoom).
 
 Axes are those of the report's views: the scene is drawn with y up; *Front* looks from
 +z (x right, y up), *Top* from +y (x right, z down), *Side* from +x (z left, y up), the
@@ -91,6 +91,7 @@ class View3D(QWidget):
         lay.addLayout(bar)
         self.box = gl.GLLinePlotItem(mode="lines", color=_rgba("#444"), width=1.5, antialias=True)
         self.regions = gl.GLLinePlotItem(mode="lines", color=_rgba("#e07b00"), width=1.2, antialias=True)
+        self.sway = gl.GLLinePlotItem(mode="lines", color=_rgba("#6a1b9a", 0.8), width=1.2, antialias=True)
         self.deformed = gl.GLLinePlotItem(mode="lines", color=_rgba("#c2185b"), width=2.0, antialias=True)
         self.axes = [gl.GLLinePlotItem(mode="lines", color=_rgba(c), width=2.5, antialias=True) for c in AXIS_COLORS]
         self.frame = gl.GLLinePlotItem(mode="lines", width=1.5, antialias=True)
@@ -99,7 +100,7 @@ class View3D(QWidget):
         self.points = gl.GLScatterPlotItem(color=_rgba("#7b4fb8"), size=12, pxMode=True)
         self.candidates = gl.GLScatterPlotItem(color=_rgba("#e07b00"), size=7, pxMode=True)
         self.cg = gl.GLScatterPlotItem(pos=np.zeros((1, 3)), color=_rgba("#000"), size=9, pxMode=True)
-        for item in (self.box, self.regions, self.deformed, *self.axes, self.frame, self.iso, self.moved, self.points,
+        for item in (self.box, self.regions, self.sway, self.deformed, *self.axes, self.frame, self.iso, self.moved, self.points,
                      self.candidates, self.cg):
             item.setGLOptions("translucent")
             self.view.addItem(item)
@@ -145,6 +146,10 @@ class View3D(QWidget):
         segs = [box_corners((lo + hi) / 2, np.maximum((hi - lo) / 2, 1e-3 * g.size))[_EDGES] for lo, hi in g.regions]
         self.regions.setData(pos=to_gl(np.vstack(segs)) if segs else np.zeros((0, 3)))
         self.regions.setVisible(bool(segs))
+        if g.sway is not None:
+            lo, hi = g.sway
+            self.sway.setData(pos=to_gl(box_corners((lo + hi) / 2, (hi - lo) / 2)[_EDGES]))
+        self.sway.setVisible(g.sway is not None)
         axis_len = 0.12 * g.size
         for a in range(3):
             ends = np.stack([g.isolators, g.isolators + axis_len * g.axes[:, a, :]], axis=1).reshape(-1, 3)
