@@ -9,7 +9,9 @@ The script drives the real :class:`~isolab.gui.main_window.MainWindow`:
    them with the Isolators page in front, half with a result page in front (cycling
    Summary, Modal, Static, Harmonic, Random, Transmissibility, Monte Carlo). The
    latency of one edit runs from the commit to the moment the window has repainted
-   with the new results (results_ready handled and the paint events flushed).
+   with the new results (results_ready handled and the paint events flushed); an
+   analysis that is not reliably fast (shock, several temperatures) runs on a worker
+   thread, so its latency is the analysis time while the window keeps running.
 2. **Monte Carlo**: a ``--samples`` run (100 000 by default) started with the Run
    button on two examples, the longest stall while it runs and while its results are
    drawn, then a visit of every result tab.
@@ -95,8 +97,7 @@ def edit_latencies(window, heart, n_edits):
     """Latency [ms] of ``n_edits`` stiffness edits (half with a result page in front)."""
     doc = window.document
     table = window.panels["isolators"].table.model
-    col = [c.header for c in table.columns].index(
-        next(c.header for c in table.columns if c.header.startswith("kp")))
+    col = [c.header for c in table.columns].index("kp [N/m]")  # after the Type column of typed projects
     done = {"n": 0}
     doc.results_ready.connect(lambda: done.__setitem__("n", done["n"] + 1))
     out = []
@@ -106,7 +107,7 @@ def edit_latencies(window, heart, n_edits):
         else:
             window.show_panel("isolators")
         pump(0.01)
-        k = doc.model.isolators[0].stiffness_n_per_m[0]
+        k = float(table.data(table.index(0, col)))  # the isolator's own kp, or its type's
         target = done["n"] + 1
         heart.mark(f"edit {i}")
         t0 = time.perf_counter()
@@ -179,6 +180,7 @@ def main(argv=None):
     worst_stall = (0.0, "")
     for path in paths:
         window.open_path(path, confirm=False)
+        wait_for(lambda: window.document.results_current and not window.document.analysis_pending)
         pump(0.2)
         heart.reset(path.stem)
         lat = edit_latencies(window, heart, args.edits)

@@ -4,11 +4,15 @@
 ``progress(fraction, message)`` and the result come back as queued Qt signals. A
 new :meth:`TaskRunner.start` cancels and disconnects the previous task, and every
 signal carries its task id, so a superseded run can never overwrite a newer
-result (the idea of Orange3's ``ConcurrentMixin``).
+result (the idea of Orange3's ``ConcurrentMixin``). Worker threads run at a lower
+scheduling priority than the window's thread (Linux: per-thread niceness), so that a
+long computation on a busy machine does not take the processor from the event loop.
 """
 
 from __future__ import annotations
 
+import os
+import threading
 import time
 
 from PySide6.QtCore import QObject, QRunnable, QThreadPool, Signal
@@ -51,6 +55,22 @@ class Progress:
         self._signals.partial.emit(self._task_id, result)
 
 
+#: the niceness of the worker threads: the window's thread keeps the processor when both want it
+WORKER_NICENESS = 10
+
+
+def _lower_priority() -> None:
+    """Make the calling (worker) thread yield to the GUI thread (Linux: per-thread niceness)."""
+    if not hasattr(os, "setpriority"):
+        return
+    tid = threading.get_native_id()
+    try:
+        if os.getpriority(os.PRIO_PROCESS, tid) < WORKER_NICENESS:
+            os.setpriority(os.PRIO_PROCESS, tid, WORKER_NICENESS)
+    except OSError:  # not permitted here: the worker keeps the process's priority
+        pass
+
+
 class _Worker(QRunnable):
     def __init__(self, task_id, fn, signals: TaskSignals, token: CancelToken):
         super().__init__()
@@ -63,6 +83,7 @@ class _Worker(QRunnable):
         self.progress = Progress(task_id, signals)
 
     def run(self):
+        _lower_priority()
         try:
             result = self.fn(self.progress, self.token)
         except Cancelled as exc:
