@@ -13,7 +13,7 @@ import numpy as np
 
 from .assembly import SystemMatrices, assemble
 from .direct_response import DirectReceptance
-from .dynamic_modal import self_consistent_modal
+from .dynamic_modal import DynamicModalResult, self_consistent_modal
 from .excitation import HarmonicExcitation, RandomExcitation
 from .frequency_response import ModalReceptance
 from .errors import ModelError
@@ -118,6 +118,13 @@ class MountModel:
         return cls(arrays, matrices, modal, receptance)
 
     @property
+    def modal_receptance(self) -> ModalReceptance:
+        """The modal receptance of constant isolators (frequency-dependent ones have :attr:`direct`)."""
+        if self.receptance is None:
+            raise ModelError("the modal receptance needs constant isolators; this model solves directly per frequency")
+        return self.receptance
+
+    @property
     def loss_factor_min(self) -> float:
         """The smallest isolator loss factor [-]: what sets the frequency grid's resolution.
 
@@ -145,7 +152,7 @@ class MountModel:
         if self.direct is not None:
             return self.direct.harmonic(points_m, excitation, isolators=isolators)
         extra = self._isolator_args() if isolators else {}
-        return harmonic_response(self.receptance, points_m, excitation, **extra)
+        return harmonic_response(self.modal_receptance, points_m, excitation, **extra)
 
     def random(self, points_m, excitation: RandomExcitation, grid=None, isolators=True, progress=None) -> RandomResult:
         if grid is None:
@@ -153,7 +160,7 @@ class MountModel:
         if self.direct is not None:
             return self.direct.random(points_m, excitation, grid, isolators=isolators)
         extra = self._isolator_args() if isolators else {}
-        return random_response(self.receptance, points_m, excitation, grid, progress=progress, **extra)
+        return random_response(self.modal_receptance, points_m, excitation, grid, progress=progress, **extra)
 
     def shock(self, points_m, excitation: ShockExcitation, corners_m=None) -> ShockResult:
         """Peak shock responses of the (batched) model; ``corners_m`` default: the isolator points.
@@ -164,6 +171,7 @@ class MountModel:
         modes = None
         if self.direct is not None:
             m = self.modal
+            assert isinstance(m, DynamicModalResult)
             modes = ShockModes.from_loss_factors(m.frequencies_hz, m.loss_factor, m.shapes, self.matrices.mass, m.stable)
         return shock_response(self, excitation.cases, points_m, corners_m, modes=modes,
                               srs_frequencies_hz=excitation.srs_frequencies_hz, q=excitation.q,
@@ -173,7 +181,7 @@ class MountModel:
         """(…, F, P, 3, 3) complex transmissibility."""
         if self.direct is not None:
             return self.direct.transmissibility(points_m, frequencies_hz)
-        return self.receptance.transmissibility(points_m, frequencies_hz)
+        return self.modal_receptance.transmissibility(points_m, frequencies_hz)
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,8 @@ evaluation.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import dataclasses
+from dataclasses import dataclass
 from typing import Any, Callable
 
 import numpy as np
@@ -117,12 +118,12 @@ class LimitSpec:
     sense: str
     needs: str | None
     applies_to: str
-    measure: Measure = field(repr=False, compare=False)
+    measure: Measure = dataclasses.field(repr=False, compare=False)
     value_kind: str = "number"
     allow_zero: bool = False
     check_unit: str | None = None
     default_on: bool = False
-    gradual: Callable[[LimitInputs, Any], np.ndarray] | None = field(default=None, repr=False, compare=False)
+    gradual: Callable[[LimitInputs, Any], np.ndarray] | None = dataclasses.field(default=None, repr=False, compare=False)
 
     @property
     def si_per_unit(self) -> float:
@@ -498,8 +499,8 @@ class LimitCheck:
     limit: float
     value: np.ndarray
     where: str = ""
-    entries: np.ndarray | None = field(default=None, compare=False, repr=False)
-    gradual: np.ndarray | None = field(default=None, compare=False, repr=False)
+    entries: np.ndarray | None = dataclasses.field(default=None, compare=False, repr=False)
+    gradual: np.ndarray | None = dataclasses.field(default=None, compare=False, repr=False)
 
     @property
     def spec(self) -> LimitSpec:

@@ -145,7 +145,9 @@ class RatingArrays:
             temp = r.temperature_c if r is not None and r.temperature_c is not None else (nan, nan)
             rows.append((axis, *load, radial, *defl, *temp))
         a = np.array(rows, dtype=float)
-        return cls(a[:, 0].astype(int), *(a[:, k] for k in range(1, 8)),
+        return cls(axial_index=a[:, 0].astype(int), axial_load_min_n=a[:, 1], axial_load_max_n=a[:, 2],
+                   radial_load_max_n=a[:, 3], max_deflection_axial_m=a[:, 4], max_deflection_radial_m=a[:, 5],
+                   temperature_min_c=a[:, 6], temperature_max_c=a[:, 7],
                    type_names=tuple("" if i.isolator_type is None else i.isolator_type.name for i in isolators))
 
     def onehot(self) -> np.ndarray:

@@ -129,7 +129,7 @@ class ShockExcitation:
     @property
     def pulses(self) -> list:
         """The distinct pulses, in order of their first case."""
-        out = []
+        out: list = []
         for c in self.cases:
             if not any(c.pulse is p for p in out):
                 out.append(c.pulse)

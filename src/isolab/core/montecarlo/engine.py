@@ -43,7 +43,7 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     quadrature weights. Only the RMS is needed: ``Σ_f w_f |T − I|²`` is the weights times
     ``Σ_f g(f) w_f``, one (12 × F)·(F) product per sample.
     """
-    rec = model.receptance
+    rec = model.modal_receptance
     mu = rec.poles  # (B, 6)
     lp = rec.point_modal(points_m)  # (B, P, 3, 6)
     cols = np.flatnonzero(excitation.mask)
@@ -164,7 +164,7 @@ def _random(model, points_m, excitation, f, quadrature=None, work=None, isolator
         return _RandomBatch(excitation, f, power, quadrature, None if ms is None else ms[0].reshape(b, -1))
     # the partial fractions need damped poles (Im μ > 0 for every mode); with a
     # (nearly) undamped mode use the transmissibility directly
-    mu = model.receptance.poles
+    mu = model.modal_receptance.poles
     if np.all(mu.imag > 1e-6 * np.abs(mu)):
         power, iso_ms = _power_batch(model, points_m, excitation, f, work, isolator_modal, quadrature[2])
     else:
@@ -180,7 +180,7 @@ def _random(model, points_m, excitation, f, quadrature=None, work=None, isolator
         power = np.ascontiguousarray(np.swapaxes(power.reshape(power.shape[0], f.size, -1), 1, 2))
         iso_ms = None
         if isolators:
-            rel = power_of(model.receptance.relative_transmissibility(model.arrays.positions_m, f))  # (B, F, n, 3)
+            rel = power_of(model.modal_receptance.relative_transmissibility(model.arrays.positions_m, f))  # (B, F, n, 3)
             iso_ms = np.einsum("bfni,f->bni", rel, quadrature[0][:, 1]).reshape(rel.shape[0], -1)
     return _RandomBatch(excitation, f, power, quadrature, iso_ms)
 
@@ -190,7 +190,7 @@ def _random(model, points_m, excitation, f, quadrature=None, work=None, isolator
 
 def _isolator_modal(model: MountModel) -> np.ndarray:
     """(B, n, 3, 6) ``L = T(a_i) Φ V`` at the isolators (as ``ModalReceptance.point_modal``, as one matmul)."""
-    return np.matmul(point_transfer(model.arrays.positions_m), model.receptance.modal_left[..., None, :, :])
+    return np.matmul(point_transfer(model.arrays.positions_m), model.modal_receptance.modal_left[..., None, :, :])
 
 
 def _harmonic_deflection(model: MountModel, isolator_modal, excitation: HarmonicExcitation) -> np.ndarray:
@@ -199,7 +199,7 @@ def _harmonic_deflection(model: MountModel, isolator_modal, excitation: Harmonic
     :func:`~isolab.core.harmonic.harmonic_response`'s ``isolator_deflection_m``,
     ``|(T_{a_i} − I) A e| g0 / ω²``, without the local axes and forces it also computes.
     """
-    rec = model.receptance
+    rec = model.modal_receptance
     f = excitation.frequencies_hz
     base = excitation.amplitudes_g[:, None] * excitation.mask  # (T, 3) [g]
     gr = rec.modal_factor(f) * np.einsum("...rj,tj->...tr", rec.modal_right, base)  # (B, T, 6)
