@@ -9,7 +9,7 @@ EXAMPLE ?= examples/oh6a_instrument_panel.isoproj
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e ".[gui,test]"
+	$(PY) -m pip install --quiet -e ".[gui,test,cluster]"
 	touch $@
 
 venv: $(VENV)/.installed
