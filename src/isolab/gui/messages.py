@@ -69,7 +69,7 @@ WHOLE_POSITIVE = Check(lo=1.0, whole=True)
 #: key-name suffix -> unit (the file's convention: keys carry their unit)
 _SUFFIX_UNITS = (
     ("_g2_per_hz", "g²/Hz"), ("_n_per_m", "N/m"), ("_mm_rms", "mm-rms"), ("_grms", "g-rms"), ("_kgm2", "kg·m²"),
-    ("_ms2", "m/s²"), ("_mm", "mm"), ("_kg", "kg"), ("_hz", "Hz"), ("_deg", "deg"), ("_pct", "%"), ("_g", "g"),
+    ("_ms2", "m/s²"), ("_mm", "mm"), ("_ms", "ms"), ("_kg", "kg"), ("_hz", "Hz"), ("_deg", "deg"), ("_pct", "%"), ("_g", "g"),
     ("_s", "s"),
 )
 
@@ -118,6 +118,53 @@ def _record_name(model, key, index) -> str:
         return f"{key[:-1]} {index + 1}"
 
 
+#: keys of a shock pulse and of an isolator type -> the name the window shows
+_SHOCK_LABELS = {"name": "name", "pulse": "shape", "peak_g": "peak", "duration_ms": "duration", "rise_ms": "rise time",
+                 "fall_ms": "fall time", "time_history": "time history", "axes": "axes", "polarity": "polarity",
+                 "note": "note"}
+_TYPE_LABELS = {"name": "name", "part_number": "part number", "static_stiffness_n_per_m": "static stiffness",
+                "axial_n_per_m": "axial stiffness", "axial_to_radial": "axial / radial", "axial_axis": "axial axis",
+                "loss_factor": "η (loss factor)", "reference_temperature_c": "reference temperature",
+                "frequency_hz": "frequency", "stiffness_ratio": "stiffness ratio", "temperature_shift":
+                "temperature shift", "static_factor": "static factor", "c1": "WLF c1", "c2_k": "WLF c2",
+                "axial_load_n": "rated axial load", "radial_load_n": "rated radial load",
+                "max_deflection_mm": "rated deflection", "temperature_c": "rated temperatures"}
+
+
+def _shock_label(parts, model) -> str:
+    i = parts[parts.index("shock") + 1] if len(parts) > parts.index("shock") + 1 else None
+    if not isinstance(i, int):
+        return "Shock pulses"
+    try:
+        name = f"Shock pulse {model.excitation.shock[i].name}"
+    except (AttributeError, IndexError, TypeError):
+        name = f"Shock pulse {i + 1}"
+    rest = parts[parts.index("shock") + 2:]
+    keys = [p for p in rest if not isinstance(p, int)]
+    if not keys:
+        return name
+    label = f"{name} {_SHOCK_LABELS.get(keys[0], keys[0])}"
+    rows = [p for p in rest if isinstance(p, int)]
+    return f"{label} row {rows[0] + 1}" if keys[0] == "time_history" and rows else label
+
+
+def _type_label(parts, model) -> str:
+    if len(parts) < 2 or not isinstance(parts[1], int):
+        return "Isolator types"
+    name = f"Type {_record_name(model, 'isolator_types', parts[1])}" if model is not None else f"Type {parts[1] + 1}"
+    keys = [p for p in parts[2:] if not isinstance(p, int)]
+    rows = [p for p in parts[2:] if isinstance(p, int)]
+    if not keys:
+        return name
+    where = {"table": "dynamic table", "temperature_shift": "temperature shift", "static_factor": "static factor"}
+    section = next((where[k] for k in keys if k in where), None)
+    last = keys[-1]
+    label = _TYPE_LABELS.get(last, last.replace("_", " "))
+    if section and rows:
+        return f"{name} {section} row {rows[0] + 1}" + ("" if last in where else f" {label}")
+    return f"{name} {label}"
+
+
 def key_label(path, model=None) -> str:
     """The window's name of a key path (``isolators[0].loss_factor`` -> ``I1 η (loss factor)``)."""
     parts = _parse_path(path) if isinstance(path, str) else list(path)
@@ -130,6 +177,10 @@ def key_label(path, model=None) -> str:
         return f"{name} {_KEY_LABELS.get(rest[0], rest[0])}" if rest else name
     if head == "body" and len(parts) >= 3 and parts[1] == "inertia_kgm2":
         return _INERTIA.get(parts[2], parts[2])
+    if head == "isolator_types":
+        return _type_label(parts, model)
+    if head == "excitation" and "shock" in parts:
+        return _shock_label(parts, model)
     if head == "excitation":
         if "tones" in parts:
             i = parts[parts.index("tones") + 1] if len(parts) > parts.index("tones") + 1 else None

@@ -40,6 +40,7 @@ from .formatting import fmt
 from .messages import ANY, LOSS_FACTOR, NONNEGATIVE, POSITIVE, plain_problem
 from .messages import parse_number as parse_float
 from .profile_generator import ProfileGenerator
+from .shock_editor import ShockEditor
 from .tables import Column, RecordTable, key_column, pair_column, rename_record, unique_name, vector_column
 from .widgets import (
     BoundField,
@@ -486,7 +487,8 @@ def _new_breakpoint(records):
 class VibrationPanel(Panel):
     title = "Vibration profile"
     intro = ("Base motion of the platform: sine tones (all excited axes in phase, same amplitude) and/or a "
-             "random acceleration PSD (breakpoints, log-log between them, zero outside), or both. CSV files "
+             "random acceleration PSD (breakpoints, log-log between them, zero outside), or both, and shock pulses "
+             "(time histories, each axis and polarity its own load case). CSV files "
              "carry a header with units: 'frequency [Hz],psd [g^2/Hz]' and 'frequency [Hz],acceleration [g],label'.")
 
     def __init__(self, document, parent=None):
@@ -496,6 +498,8 @@ class VibrationPanel(Panel):
         self.tabs.addTab(self._build_random(), "Random PSD")
         self.generator = ProfileGenerator(document)
         self.tabs.addTab(self.generator, "Profile generator")
+        self.shock = ShockEditor(document)
+        self.tabs.addTab(self.shock, "Shock pulses")
         self.add(self.tabs, 1)
         self.file_error = self.add(ErrorLabel())
         document.project_changed.connect(self._refresh_boxes)
@@ -556,6 +560,9 @@ class VibrationPanel(Panel):
     def _pick_tab(self):
         """On opening a project, show the excitation it has (tones first)."""
         exc = self.document.model.excitation
+        if exc.harmonic is None and exc.random is None and exc.shock is not None:
+            self.tabs.setCurrentWidget(self.shock)
+            return
         self.tabs.setCurrentIndex(1 if exc.harmonic is None and exc.random is not None else 0)
 
     @staticmethod

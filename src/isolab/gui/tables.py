@@ -188,6 +188,17 @@ class RecordTableModel(QAbstractTableModel):
             self._set_rejected({})
             self.endResetModel()
 
+    def set_path(self, path) -> None:
+        """Show another list of the project (e.g. the time history of the selected pulse)."""
+        path = tuple(path)
+        if path == self.path:
+            return
+        self.beginResetModel()
+        self._set_rejected({})
+        self.path = path
+        self._records = self._read()
+        self.endResetModel()
+
     def set_columns(self, columns) -> None:
         """Another set of columns (e.g. with the isolator type once the project has types)."""
         if [c.header for c in columns] == [c.header for c in self.columns]:

@@ -41,6 +41,7 @@ __all__ = [
     "save_project",
     "dumps_project",
     "MIGRATIONS",
+    "shock_pulse_from_record",
     "EXAMPLES_DIR",
     "example_paths",
 ]
@@ -61,6 +62,17 @@ def example_paths() -> list[Path]:
     """The bundled example projects, sorted by file name."""
     return sorted(EXAMPLES_DIR.glob("*.isoproj"))
 
+
+
+def shock_pulse_from_record(rec, where: str = "shock pulse") -> ShockPulse:
+    """The core :class:`~isolab.core.pulses.ShockPulse` of an ``excitation.shock`` record (ms -> s)."""
+    return ShockPulse(
+        name=rec.name, kind=rec.pulse, peak_g=rec.peak_g,
+        duration_s=None if rec.duration_ms is None else rec.duration_ms * S_PER_MS,
+        rise_s=None if rec.rise_ms is None else rec.rise_ms * S_PER_MS,
+        fall_s=None if rec.fall_ms is None else rec.fall_ms * S_PER_MS,
+        time_history=rec.time_history, where=where,
+    )
 
 class ProjectError(IsolabError, ValueError):
     """A project file cannot be used; ``problems`` lists ``"key.path: what is wrong"``."""
@@ -379,14 +391,7 @@ class Project:
             return None
         cases = []
         for i, rec in enumerate(pulses):
-            where = f"excitation.shock[{i}]"
-            pulse = ShockPulse(
-                name=rec.name, kind=rec.pulse, peak_g=rec.peak_g,
-                duration_s=None if rec.duration_ms is None else rec.duration_ms * S_PER_MS,
-                rise_s=None if rec.rise_ms is None else rec.rise_ms * S_PER_MS,
-                fall_s=None if rec.fall_ms is None else rec.fall_ms * S_PER_MS,
-                time_history=rec.time_history, where=where,
-            )
+            pulse = shock_pulse_from_record(rec, f"excitation.shock[{i}]")
             cases += shock_cases(pulse, tuple(rec.axes), rec.polarity)
         names = [c.name for c in cases]
         for i, name in enumerate(names):

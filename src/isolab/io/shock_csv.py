@@ -37,6 +37,7 @@ __all__ = [
     "read_time_history_csv",
     "write_time_history_csv",
     "pulse_from_csv",
+    "pulse_time_history",
 ]
 
 TIME = "time [s]"
@@ -122,7 +123,9 @@ def read_time_history_csv(path) -> list:
     return time_history_from_csv(_read(path), str(path))
 
 
-def _pulse_rows(pulse: ShockPulse, samples: int) -> np.ndarray:
+def pulse_time_history(pulse: ShockPulse, samples: int = 201) -> np.ndarray:
+    """(M, 2) rows ``[t_s, a_g]`` of a pulse as a table: the breakpoints of a piecewise-linear
+    shape (exact), a half-sine sampled at ``samples`` points."""
     if pulse.time_history is not None:
         return pulse.time_history
     if pulse.kind == "half_sine":  # not piecewise linear: sampled
@@ -145,7 +148,7 @@ def time_history_to_csv(history, samples: int = 201) -> str:
     A piecewise-linear pulse is written as its breakpoints (exact as a table); a
     half-sine is sampled at ``samples`` points (a table cannot hold a sine exactly).
     """
-    rows = _pulse_rows(history, samples) if isinstance(history, ShockPulse) else np.asarray(history, dtype=float)
+    rows = pulse_time_history(history, samples) if isinstance(history, ShockPulse) else np.asarray(history, dtype=float)
     if rows.ndim != 2 or rows.shape[1] != 2:
         raise ValueError(f"history: expected rows [t_s, a_g], got an array of shape {rows.shape}")
     return _write_rows(TIME_HISTORY_HEADER, [(_fmt(t), _fmt(a)) for t, a in rows])
