@@ -266,3 +266,30 @@ def test_vibration_profile_csv_and_generator(window, qtbot, opened, tmp_path):
     assert window.document.model.excitation.harmonic is None
     window.undo_action.trigger()
     assert window.document.model.excitation.harmonic is not None
+
+
+def test_result_pages_show_the_chosen_operating_temperature(window, qtbot, opened):
+    opened("oh6a_neoprene_temperatures")
+    doc = window.document
+    every = doc.results.analysis.by_temperature
+    assert [r.temperature_c for r in every] == [-40.0, 23.0, 71.0]
+    modal = window.show_panel("modal")
+    assert modal.temperature_box.isVisible() and modal.temperature.count() == 3
+    np.testing.assert_allclose(modal.frequencies(), every[0].modal.frequencies_hz, atol=6e-5)
+    modal.temperature.setCurrentIndex(2)
+    modal.temperature.activated.emit(2)  # as a click picks it
+    assert doc.display_temperature == 2
+    np.testing.assert_allclose(modal.frequencies(), every[2].modal.frequencies_hz, atol=6e-5)
+    assert "Results at 71 °C" in modal.notice.text()
+    assert not np.allclose(every[0].modal.frequencies_hz, every[2].modal.frequencies_hz, rtol=1e-2)  # stiffer cold
+    # every page and the layout view follow; the limits stay the worst over all temperatures
+    static = window.show_panel("static")
+    assert static.temperature.currentIndex() == 2
+    assert f"{every[2].modal.frequencies_hz[0]:.3f} Hz" in window.layout_view.mode_combo.itemText(1)
+    summary = window.show_panel("summary")
+    assert summary.temperatures_box.isVisible() and summary.temperatures.rowCount() == 3
+    assert summary.key.cell_text(0, 2) == f"{every[2].modal.frequencies_hz[0]:.4f}"
+    assert doc.shown_results.limits is doc.results.limits
+    # a project with one temperature has no selector; opening another project starts at the first
+    opened("oh6a_instrument_panel")
+    assert doc.display_temperature == 0 and not window.show_panel("modal").temperature_box.isVisible()

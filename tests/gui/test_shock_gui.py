@@ -111,3 +111,45 @@ def test_presets_csv_and_the_section_toggle(window, qtbot, editor, tmp_path):
     doc.undo_stack.undo()
     assert len(doc.model.excitation.shock) == 3 and editor.box.isChecked()
     wait_for_analysis(qtbot, window)
+
+
+def test_shock_results_page_shows_the_cores_histories_tables_and_spectra(window, qtbot, opened):
+    from isolab.gui.panel_shock import worst_case
+    from isolab.io import load_project
+    from isolab.report.shock_tables import shock_tables
+
+    path = opened("oh6a_shock")
+    panel = window.show_panel("shock")
+    qtbot.waitUntil(lambda: panel.case.count() == 12, timeout=5000)
+    s = window.document.results.analysis.shock
+    assert panel.case.currentIndex() == worst_case(s)  # the case that needs the most sway space first
+    assert panel.plots.count() == 2 and panel.srs_plot.log_x and panel.srs_plot.log_y
+    # the peak table is the report's table, row for row
+    project = load_project(path)
+    table = next(t for t in shock_tables(project, window.document.results.analysis) if t.key == "shock_points")
+    view = panel.tables["shock_points"]
+    assert view.rowCount() == len(table.rows) == 24
+    assert [view.cell_text(5, c) for c in range(2)] == list(table.rows[5][:2])
+    assert float(view.cell_text(5, 3)) == pytest.approx(table.rows[5][3], rel=1e-3)
+    # the histories of the chosen case, point and isolator
+    panel.case.setCurrentIndex(4)
+    panel.point.setCurrentText("Lens")
+    panel.isolator.setCurrentText("I3")
+    h = s.history
+    t, ay = panel.accel_plot.curves["ay"].getOriginalDataset()
+    np.testing.assert_allclose(t, h.time_s[4] * MS_PER_S)
+    np.testing.assert_allclose(ay, h.acceleration_g[4, 1, 1])
+    _, dq = panel.defl_plot.curves["dq"].getOriginalDataset()
+    np.testing.assert_allclose(dq, h.isolator_deflection_m[4, 2, 1] * 1e3)
+    legend = [label.text for _, label in panel.accel_plot.legend.items]
+    assert any(text.startswith("ay: ") and f"{s.acceleration.peak[4, 1, 1]:.3g} g" in text for text in legend)
+    # the spectra: the input's and the point's, against the oscillator frequency
+    f, srs_in = panel.srs_plot.curves["input"].getOriginalDataset()
+    np.testing.assert_allclose(f, s.spectrum.frequencies_hz)
+    np.testing.assert_allclose(srs_in, s.spectrum.input_g[4])
+    np.testing.assert_allclose(panel.srs_plot.curves["z"].getOriginalDataset()[1], s.spectrum.acceleration_g[4, 1, 2])
+    # in inches the deflections change unit, the accelerations stay in g
+    window.set_units("US")
+    _, dq_in = panel.defl_plot.curves["dq"].getOriginalDataset()
+    np.testing.assert_allclose(dq_in, h.isolator_deflection_m[4, 2, 1] / 0.0254)
+    assert "[in]" in panel.tables["shock_isolators"].headers()[2]

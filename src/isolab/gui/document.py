@@ -114,6 +114,24 @@ class Results:
     def ok(self) -> bool:
         return self.analysis is not None
 
+    @property
+    def temperatures_c(self) -> list:
+        """The operating temperatures analysed [°C] (empty for one analysis at the types' reference)."""
+        if self.analysis is None or len(self.analysis.by_temperature) < 2:
+            return []
+        return [float(r.temperature_c) for r in self.analysis.by_temperature]
+
+    def at_temperature(self, index: int) -> "Results":
+        """These results at operating temperature ``index`` (the limits: the worst over all of them)."""
+        temps = self.temperatures_c
+        if not temps or index <= 0 or index >= len(temps):
+            return self
+        key = ("at", index)
+        if key not in self._cache:
+            self._cache[key] = Results(self.model, self.analysis.by_temperature[index], None, self.limits,
+                                       self.warnings, self.elapsed_s)
+        return self._cache[key]
+
     def _curves(self):
         if "t" not in self._cache:
             if self.analysis is None:
@@ -182,6 +200,8 @@ class ProjectDocument(QObject):
     dirty_changed(bool) : unsaved changes appeared or disappeared
     path_changed : the file name changed (open, save as, new)
     display_mode_changed(int) : the mode shape to show in the layout view (-1 = none)
+    display_temperature_changed(int) : the operating temperature the result pages show
+        (an index into ``analysis.temperatures_c``; :attr:`shown_results`)
     studies_changed : a Monte Carlo or optimization result was stored or cleared
     rejected_changed : a typed value was rejected, or a rejected one was corrected
     units_changed : the display units changed (:attr:`units`)
@@ -193,6 +213,7 @@ class ProjectDocument(QObject):
     dirty_changed = Signal(bool)
     path_changed = Signal()
     display_mode_changed = Signal(int)
+    display_temperature_changed = Signal(int)
     studies_changed = Signal()
     rejected_changed = Signal()
     units_changed = Signal()
@@ -206,6 +227,7 @@ class ProjectDocument(QObject):
         self._results: Results | None = None
         self._dirty = False
         self._display_mode = -1
+        self._display_temperature = 0
         self._studies: dict = {}
         self._rejected: dict[str, str] = {}
         self._units = DisplayUnits()
@@ -274,6 +296,28 @@ class ProjectDocument(QObject):
         if index != self._display_mode:
             self._display_mode = index
             self.display_mode_changed.emit(index)
+
+    # -- operating temperature shown ---------------------------------------------------------
+    @property
+    def display_temperature(self) -> int:
+        """Index of the operating temperature the result pages show (0: the first)."""
+        return self._display_temperature
+
+    def set_display_temperature(self, index: int) -> None:
+        index = max(0, int(index))
+        if index != self._display_temperature:
+            self._display_temperature = index
+            self.display_temperature_changed.emit(index)
+
+    @property
+    def shown_results(self) -> "Results | None":
+        """:attr:`results` at the operating temperature chosen on the result pages.
+
+        With several ``analysis.temperatures_c`` the analysis holds one result per
+        temperature (``by_temperature``); the limit checks stay the worst over all.
+        """
+        res = self._results
+        return None if res is None else res.at_temperature(self._display_temperature)
 
     # -- display units -----------------------------------------------------------------------
     @property
@@ -382,6 +426,7 @@ class ProjectDocument(QObject):
         self._rejected = {}
         self._update_dirty()
         self.set_display_mode(-1)
+        self.set_display_temperature(0)
         self.project_replaced.emit()
         self.studies_changed.emit()
         self.rejected_changed.emit()

@@ -341,6 +341,7 @@ class LayoutPanel(QWidget):
         document.project_changed.connect(self._project_changed)
         document.results_ready.connect(self._results_changed)
         document.display_mode_changed.connect(self._mode_changed)
+        document.display_temperature_changed.connect(lambda *_: self._results_changed())
         self._results_changed()
         self.redraw()
 
@@ -382,8 +383,8 @@ class LayoutPanel(QWidget):
             self.redraw()
 
     def current_sway(self):
-        """The shock sway envelope of the current results [mm], or None."""
-        res = self.document.results
+        """The shock sway envelope of the current results [mm] (at the temperature shown), or None."""
+        res = self.document.shown_results
         if res is None or not res.ok or res.analysis.shock is None or res.model is not self.document.model:
             return None
         return sway_envelope_mm(res.analysis.shock)
@@ -405,7 +406,7 @@ class LayoutPanel(QWidget):
         if (sway is None) != (self._drawn_sway is None) or (sway is not None and not all(
                 np.allclose(a, b) for a, b in zip(sway, self._drawn_sway))):
             self.redraw()
-        res = self.document.results
+        res = self.document.shown_results
         items = ["none"] + ([f"{i + 1}: {f:.3f} Hz" for i, f in enumerate(res.analysis.modal.frequencies_hz)]
                             if res is not None and res.ok else [])
         if items != [self.mode_combo.itemText(i) for i in range(self.mode_combo.count())]:
@@ -436,7 +437,7 @@ class LayoutPanel(QWidget):
     def current_shape(self):
         """(mode index, frequency [Hz], shape (6,), kinetic-energy fractions (6,)) or None."""
         mode = self.document.display_mode
-        res = self.document.results
+        res = self.document.shown_results
         if mode < 0 or res is None or not res.ok or res.model is not self.document.model:
             return None
         modal = res.analysis.modal

@@ -42,6 +42,7 @@ from .units import DisplayUnits
 from .layout_view import LayoutPanel
 from .panel_montecarlo import MonteCarloPanel
 from .panel_optimization import OptimizationPanel
+from .panel_shock import ShockPanel
 from .panels_model import BodyPanel, GravityPanel, IsolatorsPanel, LimitsPanel, PointsPanel, VibrationPanel
 from .panels_results import HarmonicPanel, ModalPanel, RandomPanel, StaticPanel, SummaryPanel, TransmissibilityPanel
 from .workers import TaskRunner
@@ -82,6 +83,7 @@ PANELS = (
         ("harmonic", "Harmonic", HarmonicPanel),
         ("random", "Random", RandomPanel),
         ("transmissibility", "Transmissibility", TransmissibilityPanel),
+        ("shock", "Shock", ShockPanel),
     ]),
     ("Studies", [
         ("montecarlo", "Monte Carlo", MonteCarloPanel),

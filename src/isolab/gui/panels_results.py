@@ -28,6 +28,7 @@ from PySide6.QtWidgets import (
 from ..core.modal import DOF_NAMES
 from ..core.units import DEG_PER_RAD, MM_PER_M, MS_PER_S, STANDARD_GRAVITY
 from ..io.project import Project
+from ..report.isolator_type_tables import temperature_table
 from ..report.tables import harmonic_tables, modal_tables, random_tables, static_tables
 from .formatting import fmt_num, noise_floor
 from .panels_model import Panel, fill_limit_table
@@ -80,9 +81,22 @@ class ResultsPanel(Panel):
         self.layout_.addWidget(self.status)
         self.notice = NoteLabel()
         self.layout_.addWidget(self.notice)
+        self.temperature_box = QWidget()
+        row = QHBoxLayout(self.temperature_box)
+        row.setContentsMargins(0, 0, 0, 0)
+        row.addWidget(QLabel("Operating temperature:"))
+        self.temperature = QComboBox()
+        self.temperature.setToolTip("The project is analysed at each of its operating temperatures "
+                                    "(analysis.temperatures_c); the pages show one of them")
+        self.temperature.activated.connect(lambda i: self.document.set_display_temperature(i))
+        row.addWidget(self.temperature)
+        row.addStretch(1)
+        self.temperature_box.hide()
+        self.layout_.addWidget(self.temperature_box)
         self._stale = True
         document.results_ready.connect(self._results_ready)
         document.units_changed.connect(self._results_ready)
+        document.display_temperature_changed.connect(self._results_ready)
         document.rejected_changed.connect(self._show_notice)
 
     def _show_notice(self):
@@ -116,16 +130,29 @@ class ResultsPanel(Panel):
             return
         self._show_temperature(res)
         self.status.show_problems([])
-        self.show_results(res)
+        self.show_results(self.document.shown_results)
 
     def _show_temperature(self, res):
-        """With several operating temperatures the pages show the first; the limits hold at all."""
-        temps = res.model.analysis.temperatures_c or []
-        if len(temps) > 1 and res.analysis.temperature_c is not None:
-            others = ", ".join(f"{t:g}" for t in temps)
-            text = (f"Results at {res.analysis.temperature_c:g} °C, the first of the operating temperatures "
-                    f"({others} °C); the limits are checked at all of them.")
-            self.notice.show_problems([t for t in (last_valid_notice(self.document), text) if t])
+        """With several operating temperatures a selector picks the one shown; the limits hold at all."""
+        temps = res.temperatures_c
+        self.temperature_box.setVisible(len(temps) > 1)
+        if len(temps) < 2:
+            return
+        items = [f"{t:g} °C" + (" (first)" if i == 0 else "") for i, t in enumerate(temps)]
+        if items != [self.temperature.itemText(i) for i in range(self.temperature.count())]:
+            self.temperature.blockSignals(True)
+            self.temperature.clear()
+            self.temperature.addItems(items)
+            self.temperature.blockSignals(False)
+        index = min(self.document.display_temperature, len(temps) - 1)
+        if self.temperature.currentIndex() != index:
+            self.temperature.blockSignals(True)
+            self.temperature.setCurrentIndex(index)
+            self.temperature.blockSignals(False)
+        others = ", ".join(f"{t:g}" for t in temps)
+        which = "the first of the operating temperatures" if index == 0 else "one of the operating temperatures"
+        text = (f"Results at {temps[index]:g} °C, {which} ({others} °C); the limits are checked at all of them.")
+        self.notice.show_problems([t for t in (last_valid_notice(self.document), text) if t])
 
     def clear_results(self):  # pragma: no cover - overridden
         pass
@@ -142,7 +169,7 @@ class ResultsPanel(Panel):
         return Project(res.model, None)
 
     def point_names(self):
-        res = self.document.results
+        res = self.document.shown_results
         return list(res.analysis.point_names) if res is not None and res.ok else []
 
     @staticmethod
@@ -198,11 +225,18 @@ class SummaryPanel(ResultsPanel):
         self.limits.setMinimumHeight(130)
         lay.addWidget(self.limits)
         self.add(box, 1)
+        self.temperatures_box = QGroupBox("Results at each operating temperature")
+        lay = QVBoxLayout(self.temperatures_box)
+        self.temperatures = CopyTable()
+        self.temperatures.setMinimumHeight(110)
+        lay.addWidget(self.temperatures)
+        self.temperatures_box.hide()
+        self.add(self.temperatures_box, 1)
 
     def clear_results(self):
         self.text.setText("")
         self.verdict.setText("")
-        res = self.document.results
+        res = self.document.shown_results
         self.warnings.show_problems([w.text for w in res.warnings] if res is not None else [])
         self.key.fill(["Result"], [])
         fill_limit_table(self.limits, res, self.units)
@@ -223,6 +257,12 @@ class SummaryPanel(ResultsPanel):
         self.warnings.show_problems([w.text for w in res.warnings])
         self.key.fill(["Result", "Unit", "Value", "Detail"], self.key_rows(res))
         fill_limit_table(self.limits, res, u)
+        every = self.document.results  # by_temperature is held by the first temperature's result
+        table = temperature_table(every.analysis) if every is not None and every.ok else None
+        self.temperatures_box.setVisible(table is not None)
+        if table is not None:
+            self.temperatures.show_table(table, u)
+            self.temperatures.show_rows(len(table.rows))
 
     def key_rows(self, res) -> list:
         a = res.analysis
@@ -326,7 +366,7 @@ class ModalPanel(ResultsPanel):
         idx = self.mode_combo.findData(mode)
         if idx >= 0:
             self.mode_combo.setCurrentIndex(idx)
-        res = self.document.results
+        res = self.document.shown_results
         if res is None or not res.ok or mode < 0:
             self.bars.setOpts(height=np.zeros(6))
             self.energy_plot.set_labels(title="Kinetic energy distribution (select a mode)")
@@ -459,7 +499,7 @@ class HarmonicPanel(ResultsPanel):
         self.redraw_plot()
 
     def redraw_plot(self):
-        res = self.document.results
+        res = self.document.shown_results
         if res is None or not res.ok or res.analysis.harmonic is None or self.point.currentIndex() < 0:
             self.plot.clear()
             return
@@ -548,7 +588,7 @@ class RandomPanel(ResultsPanel):
         self.redraw_plot()
 
     def redraw_plot(self):
-        res = self.document.results
+        res = self.document.shown_results
         if res is None or not res.ok or res.analysis.random is None or self.point.currentIndex() < 0:
             self.plot.clear()
             return
@@ -642,7 +682,7 @@ class TransmissibilityPanel(ResultsPanel):
         self.redraw_plot()
 
     def redraw_plot(self):
-        res = self.document.results
+        res = self.document.shown_results
         if res is None or not res.ok or self.point.currentIndex() < 0:
             self.plot.clear()
             return
