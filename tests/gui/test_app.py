@@ -8,6 +8,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication
 
 from isolab.io import load_project
+from isolab.io.catalog import BUNDLED_CATALOG
 
 from .test_editing import type_into
 
@@ -76,7 +77,7 @@ def test_screenshots_of_every_panel(window, qtbot, opened, screenshots, tmp_path
         folder = folder_of(sub)
         window.resize(w, h)
         QApplication.processEvents()
-        saved += grab_all(window, qtbot, folder, 1, skip=("optimization",))
+        saved += grab_all(window, qtbot, folder, 1, skip=("optimization", "shock", "types"))
     # the optimization page after a run, on its own example (isolator locations on a grid)
     opened("thesis_case6_discrete_free")
     opt = window.show_panel("optimization")
@@ -94,7 +95,39 @@ def test_screenshots_of_every_panel(window, qtbot, opened, screenshots, tmp_path
             path = folder / (f"{n:02d}_optimization.png" if tab == 0 else f"extra_optimization_tab{tab}.png")
             assert window.grab().save(str(path))
             saved.append(path)
+    # the shock page on the shock example, the isolator types on the neoprene one (three temperatures)
+    for stem, key in (("oh6a_shock", "shock"), ("oh6a_neoprene_temperatures", "types")):
+        opened(stem)
+        n = list(window.panels).index(key) + 1
+        for w, h, sub in SIZES:
+            folder = folder_of(sub)
+            window.resize(w, h)
+            QApplication.processEvents()
+            window.show_panel(key)
+            qtbot.waitUntil(lambda: window.panels[key].isVisible(), timeout=2000)
+            path = folder / f"{n:02d}_{key}.png"
+            assert window.grab().save(str(path))
+            saved.append(path)
+        if key == "shock":
+            window.resize(1500, 940)
+            window.panels["shock"].plots.setCurrentIndex(1)
+            assert window.grab().save(str(screenshots / "extra_shock_spectrum.png"))
+            vib = window.show_panel("vibration")
+            vib.tabs.setCurrentWidget(vib.shock)
+            assert window.grab().save(str(screenshots / "extra_shock_pulses.png"))
     window.resize(1500, 940)
+    panel = window.show_panel("modal")  # the operating-temperature selector
+    window.document.set_display_temperature(2)
+    assert panel.temperature_box.isVisible()
+    assert window.grab().save(str(screenshots / "extra_temperature_selector.png"))
+    types = window.show_panel("types")
+    for tab, name in ((1, "dynamic_table"), (2, "temperature"), (3, "rating")):
+        types.details.setCurrentIndex(tab)
+        assert window.grab().save(str(screenshots / f"extra_isolator_types_{name}.png"))
+    dialog = types.catalog_dialog(BUNDLED_CATALOG)
+    qtbot.waitExposed(dialog)
+    assert dialog.grab().save(str(screenshots / "extra_isolator_catalog.png"))
+    dialog.reject()
     # vibration profile tabs and Monte Carlo result tabs, on their own
     window.show_panel("vibration").tabs.setCurrentIndex(2)
     assert window.grab().save(str(screenshots / "extra_profile_generator.png"))

@@ -40,6 +40,7 @@ from .about import about_html
 from .document import ProjectDocument
 from .units import DisplayUnits
 from .layout_view import LayoutPanel
+from .panel_isolator_types import IsolatorTypesPanel
 from .panel_montecarlo import MonteCarloPanel
 from .panel_optimization import OptimizationPanel
 from .panel_shock import ShockPanel
@@ -71,6 +72,7 @@ PANELS = (
     ("Model", [
         ("body", "Rigid body", BodyPanel),
         ("isolators", "Isolators", IsolatorsPanel),
+        ("types", "Isolator types", IsolatorTypesPanel),
         ("gravity", "Gravity", GravityPanel),
         ("points", "Points of interest", PointsPanel),
         ("vibration", "Vibration profile", VibrationPanel),

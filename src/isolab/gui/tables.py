@@ -397,13 +397,13 @@ class RecordTable(QWidget):
     """
 
     def __init__(self, document, path, columns, *, new_record, title="", edit_text="Edit",
-                 min_rows=0, rename=None, compact=False, stretch_last=False, parent=None):
+                 min_rows=0, rename=None, compact=False, stretch_last=False, model_class=None, parent=None):
         super().__init__(parent)
         self.document = document
         self.new_record = new_record
         self.rename = rename
         self.min_rows = min_rows
-        self.model = RecordTableModel(document, path, columns, edit_text, self)
+        self.model = (model_class or RecordTableModel)(document, path, columns, edit_text, self)
         self.view = self._build_view(stretch_last)
         self.error = ErrorLabel()
         self.note = NoteLabel()

@@ -235,6 +235,8 @@ class IsolatorTypeModel(_Strict):
     """A catalogue isolator (SPEC §8); the same record forms a catalog file."""
 
     name: str = Field(min_length=1)
+    #: the part number of the part one buys (informative)
+    part_number: Optional[str] = None
     #: kp, kq, kr at the reference temperature; or axial_n_per_m + axial_to_radial + axial_axis
     static_stiffness_n_per_m: Optional[PositiveVector3] = None
     axial_n_per_m: Optional[PositiveNumber] = None
