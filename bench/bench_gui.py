@@ -7,7 +7,7 @@ The script drives the real :class:`~isolab.gui.main_window.MainWindow`:
 1. **Edits**, on every bundled example: ``--edits`` stiffness edits through the
    Isolators table (the model's ``setData``, as the cell editor commits), half of
    them with the Isolators page in front, half with a result page in front (cycling
-   Summary, Modal, Static, Harmonic, Random, Transmissibility, Monte Carlo). The
+   Summary, Modal, Static, Harmonic, Random, Transmissibility, Shock, Monte Carlo). The
    latency of one edit runs from the commit to the moment the window has repainted
    with the new results (results_ready handled and the paint events flushed); an
    analysis that is not reliably fast (shock, several temperatures) runs on a worker
@@ -41,7 +41,7 @@ from isolab.gui.app import application  # noqa: E402
 from isolab.gui.main_window import MainWindow  # noqa: E402
 from isolab.io.project import example_paths  # noqa: E402
 
-RESULT_PAGES = ("summary", "modal", "static", "harmonic", "random", "transmissibility", "montecarlo")
+RESULT_PAGES = ("summary", "modal", "static", "harmonic", "random", "transmissibility", "shock", "montecarlo")
 
 
 class Heartbeat:
@@ -118,6 +118,55 @@ def edit_latencies(window, heart, n_edits):
     return out
 
 
+def timed(action, repeat):
+    """Latencies [ms] of ``action(i)`` followed by the repaint it causes."""
+    out = []
+    for i in range(repeat):
+        QApplication.processEvents()
+        t0 = time.perf_counter()
+        action(i)
+        QApplication.processEvents()
+        out.append((time.perf_counter() - t0) * 1e3)
+    return out
+
+
+def page_redraws(window, heart, repeat=20):
+    """Redraw latencies [ms] of the shock, isolator-type and temperature views (where the project has them)."""
+    doc = window.document
+    res = doc.results
+    rows = []
+    if res is not None and res.ok and res.analysis.shock is not None:
+        panel = window.show_panel("shock")
+        pump(0.2)
+        n = panel.case.count()
+        heart.mark("shock: another load case")
+        rows.append(("Shock page: another load case", timed(lambda i: panel.case.setCurrentIndex(i % n), repeat)))
+        heart.mark("shock: the page after an analysis")
+        rows.append(("Shock page: show new results (tables + plots)",
+                     timed(lambda i: panel.show_results(doc.shown_results), repeat)))
+    if res is not None and res.ok and len(res.temperatures_c) > 1:
+        for key in ("modal", "summary", "random"):
+            window.show_panel(key)
+            pump(0.2)
+            heart.mark(f"{key}: another temperature")
+            rows.append((f"{key.capitalize()} page: another operating temperature",
+                         timed(lambda i: doc.set_display_temperature((i + 1) % len(res.temperatures_c)), repeat)))
+        doc.set_display_temperature(0)
+    if doc.model.isolator_types:
+        panel = window.show_panel("types")
+        pump(0.2)
+        heart.mark("types: a dynamic-table edit")
+        table = panel.dynamic.model
+
+        def edit(i):
+            value = float(table.data(table.index(0, 2)))
+            table.setData(table.index(0, 2), f"{value * (1.01 if i % 2 == 0 else 1 / 1.01):.10g}")
+        if doc.model.isolator_types[0].dynamic is not None:
+            rows.append(("Isolator types: a dynamic-table edit (curves redrawn)", timed(edit, repeat)))
+        window.show_panel("isolators")
+    return rows
+
+
 def p95(values):
     v = sorted(values)
     return v[min(len(v) - 1, int(round(0.95 * (len(v) - 1))))]
@@ -188,6 +237,12 @@ def main(argv=None):
         if heart.worst_ms > worst_stall[0]:
             worst_stall = (heart.worst_ms, heart.worst_at + f" ({path.stem})")
         print(f"{path.stem:38s} {statistics.median(lat):6.1f} {p95(lat):6.1f} {max(lat):6.1f} {heart.worst_ms:6.1f}")
+        wait_for(lambda: window.document.results_current and not window.document.analysis_pending)
+        heart.reset(path.stem + " pages")
+        for label, values in page_redraws(window, heart):
+            print(f"    {label:58s} p50 {statistics.median(values):6.1f}  max {max(values):6.1f} ms")
+        if heart.worst_ms > worst_stall[0]:
+            worst_stall = (heart.worst_ms, heart.worst_at + f" ({path.stem})")
         sys.stdout.flush()
     print(f"edits: worst p95 {worst_p95:.1f} ms; longest stall {worst_stall[0]:.1f} ms at {worst_stall[1]}")
     for stem in [s for s in args.mc_examples.split(",") if s]:

@@ -158,7 +158,7 @@ class CatalogDialog(QDialog):
         self.table = CopyTable()
         self.table.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
         self.table.show_table(catalog_table(catalog))
-        self.table.setMinimumSize(820, 260)
+        self.table.setMinimumSize(1000, 300)
         lay.addWidget(self.table, 1)
         buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Cancel)
         self.copy_button = buttons.addButton("Copy selected into the project", QDialogButtonBox.ButtonRole.AcceptRole)
@@ -225,8 +225,9 @@ class IsolatorTypesPanel(Panel):
                                    legend_offset=(10, 10))
         self.loss_plot = PlotView("Loss factor", "frequency [Hz]", "loss factor η [-]", log_x=True,
                                   legend_offset=(10, 10))
-        row.addWidget(self.ratio_plot)
-        row.addWidget(self.loss_plot)
+        for pv in (self.ratio_plot, self.loss_plot):
+            pv.legend.setColumnCount(4)  # one line of temperatures above the curves
+            row.addWidget(pv)
         return page
 
     def _build_dynamic(self) -> QWidget:
@@ -409,7 +410,7 @@ class IsolatorTypesPanel(Panel):
                 lo, hi = float(np.min(values)), float(np.max(values))
                 span = hi - lo or 0.1 * abs(hi) or 1.0
                 pv.plot.enableAutoRange(axis="x")
-                pv.plot.setYRange(lo - 0.05 * span, hi + 0.45 * span, padding=0)
+                pv.plot.setYRange(lo - 0.05 * span, hi + 0.3 * span, padding=0)
             else:
                 pv.autorange()
 
