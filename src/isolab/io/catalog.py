@@ -28,8 +28,10 @@ from pydantic import ValidationError
 from ..core.errors import IsolabError, ModelError
 from ..core.units import MM_PER_M
 from .profile_csv import CsvError, _number, _read, _rows
+from .project import _format_errors
 from .records import isolator_type_from_record
-from .schema import IsolatorTypeModel
+from .safe_yaml import YamlError, read_yaml_text
+from .schema import IsolatorTypeModel, shown
 
 __all__ = ["CATALOG_FORMAT", "CatalogError", "Catalog", "load_catalog", "loads_catalog", "dumps_catalog",
            "import_dynamic_tables", "read_dynamic_tables_csv", "BUNDLED_CATALOG", "catalog_rows", "CATALOG_COLUMNS"]
@@ -72,25 +74,17 @@ class Catalog:
         return {t.name: isolator_type_from_record(t, f"types[{j}]") for j, t in enumerate(self.types)}
 
 
-def _loc(loc) -> str:
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        elif not str(part).startswith(("function-", "union[", "list[", "json-or-python", "lax-or-strict")):
-            out += ("." if out else "") + str(part)
-    return out
-
-
 def parse_catalog(data, source=None) -> Catalog:
     """Validate decoded YAML (a list of types, or a mapping with ``types``) into a :class:`Catalog`."""
     name = Path(source).stem if source else "catalog"
     if isinstance(data, dict):
-        unknown = sorted(set(data) - {"format", "name", "types"})
+        unknown = [key for key in data if key not in ("format", "name", "types")]
         if unknown:
-            raise CatalogError([f"{unknown[0]}: unknown key; a catalog has format, name and types"], source)
+            raise CatalogError([f"{shown(unknown[0])}: unknown key; a catalog has format, name and types"], source)
         if data.get("format", CATALOG_FORMAT) != CATALOG_FORMAT:
-            raise CatalogError([f"format: expected {CATALOG_FORMAT!r}, got {data.get('format')!r}"], source)
+            raise CatalogError([f"format: expected {CATALOG_FORMAT!r}, got {shown(data.get('format'))}"], source)
+        if not isinstance(data.get("name", ""), (str, type(None))):
+            raise CatalogError([f"name: expected a text, got {shown(data.get('name'))}"], source)
         name = str(data.get("name") or name)
         records = data.get("types")
         prefix = "types"
@@ -104,14 +98,8 @@ def parse_catalog(data, source=None) -> Catalog:
         try:
             model = IsolatorTypeModel.model_validate(rec)
         except ValidationError as exc:
-            for err in exc.errors():
-                msg = str(err.get("msg", "invalid value")).removeprefix("Value error, ")
-                if err.get("type") == "extra_forbidden":
-                    msg = "unknown key (check the spelling)"
-                elif err.get("type") == "missing":
-                    msg = "required key is missing"
-                sub = _loc(err.get("loc", ()))
-                problems.append(f"{where}{'.' + sub if sub else ''}: {msg}")
+            problems += [p.replace("see the project file reference", "see the catalog reference")
+                         for p in _format_errors(exc, where)]
             continue
         try:
             isolator_type_from_record(model, where)
@@ -143,10 +131,12 @@ def load_catalog(path) -> Catalog:
     """Read and validate a catalog file."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_yaml_text(path)
+    except YamlError as exc:
+        raise CatalogError([f"(file) {path}: {exc.problem}"], str(path)) from None
     except FileNotFoundError:
         raise CatalogError([f"(file) {path}: no such file"], str(path)) from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, UnicodeError, ValueError) as exc:
         raise CatalogError([f"(file) {path}: cannot be read ({exc})"], str(path)) from None
     return loads_catalog(text, str(path))
 

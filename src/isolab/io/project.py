@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import os
-import unicodedata
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,7 +26,8 @@ from ..core.model import MountSystem, PointOfInterest, RigidBody
 from ..core.psd import AccelerationPsd
 from .atomic import check_output_path, write_text_atomically
 from .records import isolator_from_record, isolator_type_from_record
-from .schema import FORMAT, ProjectModel
+from .safe_yaml import YamlError, load_yaml, read_yaml_text
+from .schema import FORMAT, ProjectModel, shown
 from ..core.pulses import ShockPulse, shock_cases
 from ..core.shock import ShockExcitation, box_corners
 from ..core.srs import srs_frequencies_hz
@@ -92,7 +93,7 @@ MIGRATIONS = {"isolab-project/0": _migrate_0_to_1}
 
 def _migrate(data: dict) -> dict:
     seen = set()
-    while data.get("format") in MIGRATIONS and data.get("format") not in seen:
+    while isinstance(data.get("format"), str) and data["format"] in MIGRATIONS and data["format"] not in seen:
         seen.add(data["format"])
         data = MIGRATIONS[data["format"]](data)
     return data
@@ -115,6 +116,13 @@ def _loc(loc) -> str:
     return out or "(top level)"
 
 
+#: pydantic's type errors in the words of the project file reference
+_TYPE_MESSAGES = {"string_type": "expected a text", "bool_type": "expected true or false",
+                  "list_type": "expected a list", "dict_type": "expected a mapping of keys",
+                  "model_type": "expected a mapping of keys", "model_attributes_type": "expected a mapping of keys",
+                  "int_type": "expected a whole number", "float_type": "expected a number"}
+
+
 def _message(err) -> str:
     msg = err.get("msg", "invalid value")
     for prefix in ("Value error, ", "Assertion failed, "):
@@ -135,33 +143,62 @@ def _message(err) -> str:
         n = ctx.get("min_length", 1)
         what = "characters" if isinstance(err.get("input"), str) else ("item" if n == 1 else "items")
         return f"expected at least {n} {what}, got {ctx.get('actual_length', 0)}"
+    if kind in _TYPE_MESSAGES:
+        return f"{_TYPE_MESSAGES[kind]}, got {shown(err.get('input'))}"
     if kind == "literal_error":
         expected = err.get("ctx", {}).get("expected", "")
-        return f"expected {expected}, got {err.get('input')!r}"
+        return f"expected {expected}, got {shown(err.get('input'))}"
     return msg
 
 
-def _format_errors(exc: ValidationError) -> list[str]:
-    problems = []
-    for err in exc.errors():
-        line = f"{_loc(err.get('loc', ()))}: {_message(err)}"
-        if line not in problems:
-            problems.append(line)
-    return problems
+_ITEM = re.compile(r"(\[\d+\]): ")
+
+#: the most problems listed for one file, and the longest line of one problem
+MAX_PROBLEMS, MAX_PROBLEM_CHARS = 50, 400
+
+
+def _format_errors(exc: ValidationError, prefix: str = "") -> list[str]:
+    """``"key.path: what is wrong"`` for each error (at most MAX_PROBLEMS, each at most MAX_PROBLEM_CHARS);
+    ``prefix``: the key path of the validated record inside its file."""
+    problems: dict[str, None] = {}
+    errors = exc.errors(include_url=False, include_context=True, include_input=True)
+    for err in errors:
+        where, message = _loc(err.get("loc", ())), _message(err)
+        if prefix:
+            where = prefix if where == "(top level)" else prefix + ("" if where.startswith("[") else ".") + where
+        item = _ITEM.match(message)
+        if item:  # "[1]: expected a number" from a list validator: the index belongs to the key path
+            where, message = where + item.group(1), message[item.end():]
+        line = f"{where}: {message}"
+        if len(line) > MAX_PROBLEM_CHARS:
+            line = line[: MAX_PROBLEM_CHARS - 3] + "..."
+        problems[line] = None
+        if len(problems) == MAX_PROBLEMS and len(errors) > MAX_PROBLEMS:
+            return list(problems) + [f"(and {len(errors) - MAX_PROBLEMS} more problems)"]
+    return _most_specific(list(problems))
+
+
+def _most_specific(problems: list[str]) -> list[str]:
+    """Leave out a problem of a whole value when another one names a part of it (a number-or-range
+    field given [4000, true] fails as a number and at its item [1]: the item is the problem)."""
+    paths = [p.split(": ", 1)[0] for p in problems]
+    parents = {path[:i] for path in paths for i, ch in enumerate(path) if ch in ".[" and i}
+    return [p for p, path in zip(problems, paths) if path not in parents]
 
 
 #: text keys that may hold several lines (tabs and line breaks allowed)
 _MULTILINE_KEYS = ("description", "note")
 
 
+#: the control characters (Unicode categories Cc and Cs); a multi-line text may hold tabs and line breaks
+_CONTROL = re.compile("[\x00-\x1f\x7f-\x9f\ud800-\udfff]")
+_CONTROL_MULTILINE = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\x7f-\x9f\ud800-\udfff]")
+
+
 def _bad_character(text: str, multiline: bool):
     """The first control character (Unicode category Cc/Cs) in ``text``, or None."""
-    for i, ch in enumerate(text):
-        if multiline and ch in "\t\n\r":
-            continue
-        if unicodedata.category(ch) in ("Cc", "Cs"):
-            return i, ch
-    return None
+    found = (_CONTROL_MULTILINE if multiline else _CONTROL).search(text)
+    return None if found is None else (found.start(), found.group())
 
 
 def _text_problems(data, where="") -> list[str]:
@@ -181,7 +218,7 @@ def _text_problems(data, where="") -> list[str]:
         bad = _bad_character(data, where.rsplit(".", 1)[-1] in _MULTILINE_KEYS)
         if bad is not None:
             i, ch = bad
-            problems.append(f"{where}: expected text without control characters, got {data!r} "
+            problems.append(f"{where}: expected text without control characters, got {shown(data)} "
                             f"(U+{ord(ch):04X} at position {i + 1})")
     return problems
 
@@ -196,7 +233,7 @@ def parse_project(data, source=None) -> "Project":
     data = _migrate(data)
     if data.get("format") != FORMAT:
         raise ProjectError(
-            [f"format: unknown format {fmt!r}; this isolab reads {FORMAT!r} (and migrates older ones)"], source
+            [f"format: unknown format {shown(fmt)}; this isolab reads {FORMAT!r} (and migrates older ones)"], source
         )
     try:
         model = ProjectModel.model_validate(data)
@@ -222,15 +259,13 @@ def parse_project(data, source=None) -> "Project":
 
 
 def load_yaml_text(text: str, source=None):
-    """Decoded YAML (safe loader only: libyaml's when available, ~30x faster on long PSD tables);
-    a syntax error is a ProjectError naming line and column."""
+    """Decoded YAML through the one bounded, safe reader (:func:`isolab.io.safe_yaml.load_yaml`: size,
+    aliases, values, nesting and keys limited before anything is built); any problem is a ProjectError
+    naming line and column."""
     try:
-        return yaml.load(text, Loader=_SAFE_LOADER)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "unknown position"
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise ProjectError([f"(YAML syntax) {where}: {problem}"], source) from None
+        return load_yaml(text)
+    except YamlError as exc:
+        raise ProjectError([exc.problem], source) from None
 
 
 def loads_project(text: str, source=None) -> "Project":
@@ -245,7 +280,9 @@ def load_project(path) -> "Project":
         raise ProjectError([f"(file) {shown!r}: not a file name (empty or with a NUL character)"], repr(shown))
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_yaml_text(path)
+    except YamlError as exc:
+        raise ProjectError([f"(file) {path}: {exc.problem}"], str(path)) from None
     except FileNotFoundError:
         raise ProjectError([f"(file) {path}: no such file"], str(path)) from None
     except IsADirectoryError:
@@ -253,10 +290,6 @@ def load_project(path) -> "Project":
     except (OSError, UnicodeError, ValueError) as exc:
         raise ProjectError([f"(file) {path}: cannot be read ({exc})"], str(path)) from None
     return loads_project(text, str(path))
-
-
-#: the safe loader: the same constructor and resolver (YAML 1.1 rules) in C when PyYAML has libyaml
-_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 class _Dumper(yaml.SafeDumper):

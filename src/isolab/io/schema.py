@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import datetime
 import math
+import numbers
+import reprlib
 from ..core.limits import LIMITS
 from ..core.units import STANDARD_GRAVITY
 from typing import Annotated, Literal, Optional, Union
@@ -48,50 +50,126 @@ __all__ = [
 FORMAT = "isolab-project/1"
 
 
-def _number(v):
-    # YAML 1.1 reads 2.5e5 (no dot) as a string; accept it as a number
+def shown(v, limit: int = 60) -> str:
+    """A short text of any decoded YAML value for a message (a list of a million items, a mapping
+    nested 30 levels or an integer of 4000 digits are named, never printed in full)."""
+    if isinstance(v, bool) or v is None:
+        return repr(v)
+    if isinstance(v, int) and abs(v).bit_length() > 64:
+        return f"an integer of about {int(abs(v).bit_length() * 0.30103) + 1} digits"
+    if isinstance(v, (list, tuple)) and len(v) > 6:
+        return f"a list of {len(v)} items"
+    if isinstance(v, dict) and len(v) > 6:
+        return f"a mapping of {len(v)} keys"
+    text = _REPR.repr(v)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxstring, _REPR.maxother, _REPR.maxlist, _REPR.maxdict = 3, 40, 40, 6, 4
+
+
+def _kind(v) -> str:
+    if isinstance(v, (list, tuple)):
+        return f"a list ({shown(v)})"
+    if isinstance(v, dict):
+        return f"a mapping ({shown(v)})"
+    return shown(v)
+
+
+#: the largest magnitude of any number in a project file (1e15 N/m, kg, mm, Hz, g ...: far beyond any
+#: physical mount; products of a few such numbers stay far from the float range, so no result overflows)
+MAX_MAGNITUDE = 1e15
+
+
+def real(v, what: str = "a number") -> float:
+    """The one number rule of the project file: a finite real number, returned as float.
+
+    Accepts ints and floats (numpy's too) and number texts (YAML 1.1 reads ``2.5e5``, without a dot,
+    as text); refuses bool, None, lists, mappings, other texts, integers too large for a float, NaN
+    and infinities, and magnitudes above :data:`MAX_MAGNITUDE`, with a ValueError saying what was found.
+    """
+    if isinstance(v, bool) or v is None:
+        raise ValueError(f"expected {what}, got {v!r}")
     if isinstance(v, str):
         try:
-            return float(v)
+            x = float(v.strip())
         except ValueError:
-            raise ValueError(f"expected a number, got {v!r}") from None
-    if isinstance(v, bool):
-        raise ValueError(f"expected a number, got {v!r}")
-    return v
+            raise ValueError(f"expected {what}, got {shown(v)}") from None
+    elif isinstance(v, numbers.Real):
+        try:
+            x = float(v)
+        except OverflowError:
+            raise ValueError(f"expected {what}, got {shown(v)} (too large)") from None
+    else:
+        raise ValueError(f"expected {what}, got {_kind(v)}")
+    if not math.isfinite(x):
+        raise ValueError(f"expected a finite number, got {shown(v) if isinstance(v, str) else x}")
+    if abs(x) > MAX_MAGNITUDE:
+        raise ValueError(f"expected a number of magnitude at most {MAX_MAGNITUDE:.0e}, got {x:.6g} "
+                         "(no input of a mount model is that large; check the unit)")
+    return x
 
 
-def _finite(v: float) -> float:
-    if not math.isfinite(v):
-        raise ValueError(f"expected a finite number, got {v}")
-    return v
+def integer(v, what: str = "a whole number") -> int:
+    """A whole number (an int, or a float / number text without a fraction); refuses bool, None and the rest."""
+    if isinstance(v, int) and not isinstance(v, bool):
+        return v
+    x = real(v, what)
+    if x != int(x):
+        raise ValueError(f"expected {what}, got {x:g}")
+    return int(x)
 
 
-Number = Annotated[float, BeforeValidator(_number), AfterValidator(_finite)]
+def _reals(v, n=None, what="numbers", at_least=None):
+    """A list of finite numbers (exactly ``n`` / at least ``at_least``); messages say which item is wrong."""
+    if not isinstance(v, (list, tuple)):
+        count = f"{n} " if n else ""
+        raise ValueError(f"expected a list of {count}{what}, got {_kind(v)}")
+    if n is not None and len(v) != n:
+        raise ValueError(f"expected {n} {what}, got {len(v)}")
+    if at_least is not None and len(v) < at_least:
+        raise ValueError(f"expected at least {at_least} {what}, got {len(v)}")
+    out = []
+    for i, x in enumerate(v):
+        try:
+            out.append(real(x))
+        except ValueError as exc:
+            raise ValueError(f"[{i}]: {exc}") from None
+    return out
+
+
+def _rows(v, width: int, names: str, at_least: int = 0) -> list:
+    """``[[a, b], ...]`` rows of ``width`` finite numbers; a message names the row and the item."""
+    if not isinstance(v, (list, tuple)):
+        raise ValueError(f"expected a list of [{names}] rows, got {_kind(v)}")
+    if len(v) < at_least:
+        raise ValueError(f"expected at least {at_least} [{names}] rows, got {len(v)}")
+    out = []
+    for i, row in enumerate(v):
+        if not isinstance(row, (list, tuple)) or len(row) != width:
+            raise ValueError(f"row {i}: expected [{names}], got {_kind(row)}")
+        try:
+            out.append([real(x) for x in row])
+        except ValueError as exc:
+            raise ValueError(f"row {i}: {exc}") from None
+    return out
+
+
+Number = Annotated[float, BeforeValidator(real)]
 PositiveNumber = Annotated[Number, Field(gt=0)]
 NonNegativeNumber = Annotated[Number, Field(ge=0)]
+Integer = Annotated[int, BeforeValidator(integer)]
 
 
 def _vector(n, *, positive=False, nonnegative=False):
+    adjective = "positive " if positive else "non-negative " if nonnegative else ""
+
     def check(v):
-        if not isinstance(v, (list, tuple)):
-            raise ValueError(f"expected {n} numbers, got {type(v).__name__}")
-        if len(v) != n:
-            raise ValueError(
-                f"expected {n} {'positive ' if positive else ''}numbers, got {len(v)}"
-            )
-        out = []
-        for x in v:
-            x = _number(x)
-            if not isinstance(x, (int, float)):
-                raise ValueError(f"expected {n} numbers, got {v!r}")
-            x = float(x)
-            if not math.isfinite(x):
-                raise ValueError(f"expected finite numbers, got {v!r}")
-            if positive and x <= 0:
-                raise ValueError(f"expected {n} positive numbers, got {v!r}")
-            if nonnegative and x < 0:
-                raise ValueError(f"expected {n} non-negative numbers, got {v!r}")
-            out.append(x)
+        out = _reals(v, n, f"{adjective}numbers")
+        for i, x in enumerate(out):
+            if (positive and x <= 0) or (nonnegative and x < 0):
+                raise ValueError(f"expected {n} {adjective}numbers, got {x:g} at [{i}]")
         return out
 
     return Annotated[list, BeforeValidator(check)]
@@ -105,12 +183,10 @@ PositivePair = _vector(2, positive=True)
 def _range(v):
     """[min, max] with min <= max."""
     if not isinstance(v, (list, tuple)) or len(v) != 2:
-        raise ValueError(f"expected [min, max], got {v!r}")
-    a, b = (float(_number(x)) for x in v)
-    if not (math.isfinite(a) and math.isfinite(b)):
-        raise ValueError(f"expected finite numbers, got {v!r}")
+        raise ValueError(f"expected [min, max], got {_kind(v)}")
+    a, b = _reals(v, 2)
     if a > b:
-        raise ValueError(f"expected [min, max] with min <= max, got {v!r}")
+        raise ValueError(f"expected [min, max] with min <= max, got {[a, b]}")
     return [a, b]
 
 
@@ -119,25 +195,14 @@ Range = Annotated[list, BeforeValidator(_range)]
 
 def _pairs(v):
     """[[frequency_hz, level], ...] with increasing positive frequencies and levels >= 0."""
-    if not isinstance(v, (list, tuple)) or len(v) < 2:
-        raise ValueError("expected at least 2 [frequency_hz, level] pairs")
-    out = []
-    for i, row in enumerate(v):
-        if not isinstance(row, (list, tuple)) or len(row) != 2:
-            raise ValueError(f"row {i}: expected [frequency_hz, level], got {row!r}")
-        try:
-            f, s = (float(_number(x)) for x in row)
-        except (TypeError, ValueError):
-            raise ValueError(f"row {i}: expected two numbers, got {row!r}") from None
-        if not (math.isfinite(f) and math.isfinite(s)):
-            raise ValueError(f"row {i}: expected finite numbers, got {row!r}")
+    out = _rows(v, 2, "frequency_hz, level", at_least=2)
+    for i, (f, s) in enumerate(out):
         if f <= 0:
             raise ValueError(f"row {i}: frequency must be positive, got {f:g} Hz")
         if s < 0:
             raise ValueError(f"row {i}: level must be non-negative, got {s:g}")
-        if out and f <= out[-1][0]:
-            raise ValueError(f"row {i}: frequencies must increase, got {f:g} Hz after {out[-1][0]:g} Hz")
-        out.append([f, s])
+        if i and f <= out[i - 1][0]:
+            raise ValueError(f"row {i}: frequencies must increase, got {f:g} Hz after {out[i - 1][0]:g} Hz")
     return out
 
 
@@ -171,20 +236,7 @@ Temperature = Annotated[Number, Field(gt=-273.15, le=1000.0)]
 
 def _temperature_rows(v):
     """[[temperature_c, value], ...] rows of two finite numbers (order checked by the core)."""
-    if not isinstance(v, (list, tuple)) or len(v) < 2:
-        raise ValueError("expected at least 2 [temperature_c, value] rows")
-    out = []
-    for i, row in enumerate(v):
-        if not isinstance(row, (list, tuple)) or len(row) != 2:
-            raise ValueError(f"row {i}: expected [temperature_c, value], got {row!r}")
-        try:
-            a, b = (float(_number(x)) for x in row)
-        except (TypeError, ValueError):
-            raise ValueError(f"row {i}: expected two numbers, got {row!r}") from None
-        if not (math.isfinite(a) and math.isfinite(b)):
-            raise ValueError(f"row {i}: expected finite numbers, got {row!r}")
-        out.append([a, b])
-    return out
+    return _rows(v, 2, "temperature_c, value", at_least=2)
 
 
 TemperatureRows = Annotated[list, BeforeValidator(_temperature_rows)]
@@ -286,10 +338,12 @@ def _axes(v):
     if isinstance(v, str):
         v = [v]
     if not isinstance(v, (list, tuple)) or not v:
-        raise ValueError("expected a non-empty list of axes from x, y, z")
+        raise ValueError(f"expected a non-empty list of axes from x, y, z, got {_kind(v)}")
     seen = []
     for a in v:
-        a = str(a).strip().lower()
+        if not isinstance(a, str):
+            raise ValueError(f"expected axes from x, y, z, got {_kind(a)}")
+        a = a.strip().lower()
         if a not in ("x", "y", "z"):
             raise ValueError(f"expected axes from x, y, z, got {a!r}")
         if a in seen:
@@ -327,19 +381,15 @@ class RandomModel(_Strict):
 
 def _amplitudes4(v):
     """4 non-negative amplitudes [g] at 1P, nP, 2nP, 3nP."""
-    if not isinstance(v, (list, tuple)) or len(v) != 4:
-        raise ValueError(f"expected 4 amplitudes [g] for 1P, nP, 2nP, 3nP, got {v!r}")
-    out = []
-    for x in v:
-        x = float(_number(x))
-        if not math.isfinite(x) or x < 0:
-            raise ValueError(f"expected 4 non-negative amplitudes [g], got {v!r}")
-        out.append(x)
+    out = _reals(v, 4, "amplitudes [g] for 1P, nP, 2nP, 3nP")
+    for i, x in enumerate(out):
+        if x < 0:
+            raise ValueError(f"expected 4 non-negative amplitudes [g], got {x:g} at [{i}]")
     return out
 
 
 Amplitudes4 = Annotated[list, BeforeValidator(_amplitudes4)]
-BladeCount = Annotated[int, Field(ge=1, le=100)]
+BladeCount = Annotated[Integer, Field(ge=1, le=100)]
 
 
 class _ProfileModel(_Strict):
@@ -439,20 +489,7 @@ ProfileModel = Annotated[
 
 def _time_history(v):
     """[[t_s, a_g], ...] rows of two finite numbers (order and length are checked by the core)."""
-    if not isinstance(v, (list, tuple)):
-        raise ValueError(f"expected a list of [t_s, a_g] rows, got {type(v).__name__}")
-    out = []
-    for i, row in enumerate(v):
-        if not isinstance(row, (list, tuple)) or len(row) != 2:
-            raise ValueError(f"row {i}: expected [t_s, a_g], got {row!r}")
-        try:
-            t_s, a_g = (float(_number(x)) for x in row)
-        except (TypeError, ValueError):
-            raise ValueError(f"row {i}: expected two numbers, got {row!r}") from None
-        if not (math.isfinite(t_s) and math.isfinite(a_g)):
-            raise ValueError(f"row {i}: expected finite numbers, got {row!r}")
-        out.append([t_s, a_g])
-    return out
+    return _rows(v, 2, "t_s, a_g")
 
 
 TimeHistory = Annotated[list, BeforeValidator(_time_history)]
@@ -490,15 +527,13 @@ class ExcitationModel(_Strict):
 
 def _temperatures(v):
     if not isinstance(v, (list, tuple)) or not v:
-        raise ValueError("expected a non-empty list of temperatures [°C]")
-    out = []
-    for x in v:
-        x = float(_number(x))
-        if not math.isfinite(x) or not -273.15 < x <= 1000.0:
-            raise ValueError(f"expected temperatures above -273.15 °C, got {x!r}")
-        if x in out:
+        raise ValueError(f"expected a non-empty list of temperatures [°C], got {_kind(v)}")
+    out = _reals(v, what="temperatures [°C]")
+    for i, x in enumerate(out):
+        if not -273.15 < x <= 1000.0:
+            raise ValueError(f"expected temperatures above -273.15 °C and at most 1000 °C, got {x:g} at [{i}]")
+        if x in out[:i]:
             raise ValueError(f"the temperature {x:g} °C is listed twice")
-        out.append(x)
     return out
 
 
@@ -520,8 +555,8 @@ class AnalysisModel(_Strict):
 
 
 class MonteCarloModel(_Strict):
-    samples: Annotated[int, Field(ge=1, le=10_000_000)] = 250
-    seed: Annotated[int, Field(ge=0)] = 1
+    samples: Annotated[Integer, Field(ge=1, le=10_000_000)] = 250
+    seed: Annotated[Integer, Field(ge=0)] = 1
     stiffness_pct: Annotated[Number, Field(ge=0, lt=100)] = 10.0
     loss_factor_pct: Annotated[Number, Field(ge=0, lt=100)] = 10.0
     position_mm: NonNegativeNumber = 2.0
@@ -597,18 +632,18 @@ class VariablesModel(_Strict):
 
 
 class SettingsModel(_Strict):
-    seed: Annotated[int, Field(ge=0)] = 1
-    population: Annotated[int, Field(ge=4, le=10_000)] = 30
-    generations: Annotated[int, Field(ge=1, le=1_000_000)] = 300
-    stall_generations: Annotated[int, Field(ge=1)] = 30
+    seed: Annotated[Integer, Field(ge=0)] = 1
+    population: Annotated[Integer, Field(ge=4, le=10_000)] = 30
+    generations: Annotated[Integer, Field(ge=1, le=1_000_000)] = 300
+    stall_generations: Annotated[Integer, Field(ge=1)] = 30
     time_limit_s: PositiveNumber = 120.0
     mutation: Union[Annotated[Number, Field(ge=0, le=2)], Range] = [0.5, 1.0]
     crossover: Annotated[Number, Field(ge=0, le=1)] = 0.7
-    workers: Annotated[int, Field(ge=1, le=64)] = 1
-    polish: bool = True
-    restarts: Annotated[int, Field(ge=0, le=100)] = 0
+    workers: Annotated[Integer, Field(ge=1, le=64)] = 1
+    polish: StrictBool = True
+    restarts: Annotated[Integer, Field(ge=0, le=100)] = 0
     #: distinct designs the SLSQP polish starts from (multistart)
-    polish_starts: Annotated[int, Field(ge=1, le=100)] = 4
+    polish_starts: Annotated[Integer, Field(ge=1, le=100)] = 4
 
 
 class OptimizationModel(_Strict):
