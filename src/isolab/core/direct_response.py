@@ -370,7 +370,7 @@ class DirectReceptance:
         e = _excitation_columns(excitation.mask, excitation.correlation == "coherent")
         rows = self._rows(points_m, e, isolators, deflection_only)
         p3, n3 = 3 * rows.points, 3 * rows.isolators
-        batch = rows.transfer.shape[:-2]
+        batch = np.broadcast_shapes(rows.transfer.shape[:-2], self.batch_shape)
         power = np.empty(batch + (p3, f.size))
         ms = np.zeros(batch + (rows.parts * n3,))
         if n3 and weights is None:

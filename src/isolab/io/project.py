@@ -346,6 +346,41 @@ class Project:
         return {rec.name: isolator_type_from_record(rec, f"isolator_types[{j}]")
                 for j, rec in enumerate(self.model.isolator_types)}
 
+    def part_types(self) -> list:
+        """The candidate parts of ``optimization.variables.part`` as (file record, core type) pairs.
+
+        Each entry of ``part.types`` names one of the project's ``isolator_types`` or a catalog
+        file (a path relative to the project file, or ``bundled``: isolab's typical
+        catalog), which contributes all of its types. A part named twice counts once.
+        """
+        from .catalog import BUNDLED_CATALOG, CatalogError, load_catalog
+
+        opt = self.model.optimization
+        part = None if opt is None else opt.variables.part
+        if part is None:
+            return []
+        where = "optimization.variables.part.types"
+        own = {rec.name: rec for rec in self.model.isolator_types}
+        records: dict = {}
+        for i, entry in enumerate(part.types):
+            if entry in own:
+                records.setdefault(entry, own[entry])
+                continue
+            path = BUNDLED_CATALOG if entry == "bundled" else Path(entry)
+            if not path.is_absolute() and self.path is not None:
+                path = Path(self.path).parent / path
+            if not path.is_file():
+                known = ", ".join(repr(n) for n in own) if own else "none"
+                raise ModelError(f"{where}[{i}]: {entry!r} is neither one of the project's isolator_types "
+                                 f"({known}) nor a catalog file (or 'bundled')")
+            try:
+                catalog = load_catalog(path)
+            except CatalogError as exc:
+                raise ModelError(f"{where}[{i}]: {exc}") from None
+            for rec in catalog.types:
+                records.setdefault(rec.name, rec)
+        return [(rec, isolator_type_from_record(rec, f"{where}: {name}")) for name, rec in records.items()]
+
     @property
     def temperatures_c(self) -> list | None:
         """``analysis.temperatures_c`` (None: each isolator type at its reference temperature)."""
@@ -399,7 +434,7 @@ class Project:
         """The project's limits (``optimization.limits``) in SI; with rated isolator types also the
         rating checks, which are on unless the file turns them off."""
         opt = self.model.optimization
-        rated = self.system().arrays().ratings is not None
+        rated = self.system().arrays().ratings is not None or (opt is not None and opt.variables.part is not None)
         return Limits.from_file({} if opt is None else opt.limits.model_dump(), defaults=rated)
 
     def analyze(self, progress=None):

@@ -39,6 +39,7 @@ __all__ = [
     "LimitsModel",
     "RegionModel",
     "LocationModel",
+    "PartModel",
     "VariablesModel",
     "SettingsModel",
     "OptimizationModel",
@@ -580,6 +581,21 @@ class LocationModel(_Strict):
         return self
 
 
+class PartModel(_Strict):
+    """Catalog part choice (SPEC §10): which isolator type, from a list of candidates."""
+
+    #: the candidate parts: names of the project's isolator_types and/or catalog files (a path,
+    #: relative to the project file, or ``bundled`` for isolab's typical catalog): all of its types
+    types: Annotated[list[Annotated[str, Field(min_length=1)]], Field(min_length=1)]
+    #: ``single``: one part for every isolator; ``individual``: each isolator its own
+    choose: Literal["single", "individual"] = "single"
+
+    @field_validator("types", mode="before")
+    @classmethod
+    def _one_file(cls, v):
+        return [v] if isinstance(v, str) else v
+
+
 class VariablesModel(_Strict):
     isolator_type: Literal["single", "individual"] = "single"
     axial_axis: Literal["p", "q", "r"] = "q"
@@ -587,6 +603,8 @@ class VariablesModel(_Strict):
     axial_to_radial: Union[PositiveNumber, Range] = 1.0
     orientation_deg: Optional[Range] = None
     location: Optional[LocationModel] = None
+    #: choose the isolator type from candidate parts (then no axial_stiffness_n_per_m)
+    part: Optional[PartModel] = None
 
     @field_validator("axial_stiffness_n_per_m", "axial_to_radial")
     @classmethod

@@ -100,7 +100,7 @@ class Evaluator:
         self.workers = int(workers)
         self.penalty_scale = problem.unisolated_objective()
         self.unstable_score = self.penalty_scale * (len(problem.limits.specs()) + 2)
-        self.loss_min = float(np.min(problem.base.loss_factor)) if problem.base.loss_factor.size else 0.1
+        self.loss_min = problem.loss_factor_floor
         self.max_grid = max_grid
         self.designs_evaluated = 0
         self._pool = ThreadPoolExecutor(self.workers) if self.workers > 1 else None
@@ -161,7 +161,7 @@ class Evaluator:
     @property
     def needs_isolators(self) -> bool:
         """Rating deflections need the dynamic isolator deflections."""
-        return self.problem.base.ratings is not None and any(
+        return self.problem.rated and any(
             s.key == "rating_deflection" for s in self.problem.limits.specs())
 
     def _evaluate(self, X, grid, density) -> Evaluation:

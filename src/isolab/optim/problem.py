@@ -39,7 +39,8 @@ from ..core.model import Isolator, MountArrays, MountSystem
 from ..core.shock import ShockExcitation
 from ..core.units import M_PER_MM, MM_PER_M, STANDARD_GRAVITY
 from .location import LocationSpace
-from .variables import AXIS_INDEX, AxialStiffness, DesignArrays, Location, Variable, VariableKind, _Columns, variable_kinds
+from .variables import (AXIS_INDEX, AxialStiffness, DesignArrays, Location, Part, Variable, VariableKind, _Columns,
+                        variable_kinds)
 
 __all__ = ["Variable", "LocationSpace", "OptimizationProblem", "SCENARIOS", "AXIS_INDEX"]
 
@@ -161,9 +162,12 @@ class OptimizationProblem:
         opt = project.model.optimization
         if opt is None:
             raise ModelError("optimization: the project has no optimization section; add one (SPEC §6.1)")
+        context = {}
+        if opt.variables.part is not None:
+            context["part_types"] = project.part_types()
         return cls(
             project.system(),
-            variable_kinds(opt.variables, len(project.model.isolators)),
+            variable_kinds(opt.variables, len(project.model.isolators), **context),
             harmonic=project.harmonic(),
             random=project.random(),
             shock=project.shock(),
@@ -207,6 +211,13 @@ class OptimizationProblem:
         return w / w.sum()
 
     def _scenario(self):
+        text = self._scenario_row()
+        part = self.kind(Part)
+        if part is not None and part.free:
+            text += f", part choice ({'one part' if part.shared else 'a part per isolator'} of {len(part.types)})"
+        return text
+
+    def _scenario_row(self):
         free = {kind.category for kind in self.kinds if kind.free}
         free_params, free_angles = "parameters" in free, "orientation" in free
         if self.location is None:
@@ -276,6 +287,13 @@ class OptimizationProblem:
             kind.decode(X, design)
         arrays = replace(base, positions_m=design.positions_m, stiffness_n_per_m=design.stiffness_n_per_m,
                          loss_factor=design.loss_factor, orientation_rad=design.orientation_rad)
+        part = self.kind(Part)
+        if part is not None and design.part_index is not None:
+            idx = design.part_index
+            t = None if temperature is None else self.temperatures_c[temperature]
+            factor = 1.0 if temperature is None else part.static_factor(idx, t)[..., None]
+            return replace(arrays, stiffness_n_per_m=arrays.stiffness_n_per_m * factor,
+                           frequency_dependence=part.dependence(idx, t), ratings=part.ratings(idx))
         if temperature is None:
             return arrays
         factor, dependence = self._at_temperature[temperature]
@@ -347,6 +365,7 @@ class OptimizationProblem:
             loss_factor=np.array([iso.loss_factor for iso in isolators]),
             orientation_rad=np.array([iso.orientation_rad for iso in isolators]),
             positions_m=np.array([iso.position_m for iso in isolators]),
+            type_names=tuple("" if iso.isolator_type is None else iso.isolator_type.name for iso in isolators),
         )
         x = np.zeros(self.size)
         for kind in self.kinds:
@@ -358,11 +377,15 @@ class OptimizationProblem:
 
     def system_for(self, x) -> MountSystem:
         """The mount system of one design (for :func:`isolab.core.analyze`): the decode, as isolators."""
-        arrays = self.decode(np.asarray(x, dtype=float))
+        x = np.asarray(x, dtype=float)
+        arrays = self.decode(x)
+        part = self.kind(Part)
+        types = ([iso.isolator_type for iso in self.system.isolators] if part is None
+                 else [part.types[k] for k in part.index(self.repair(x))])
         isolators = [
             Isolator(name=iso.name, position_m=arrays.positions_m[i], stiffness_n_per_m=arrays.stiffness_n_per_m[i],
                      loss_factor=arrays.loss_factor[i], orientation_rad=arrays.orientation_rad[i],
-                     where=f"design[{i}]", isolator_type=iso.isolator_type)
+                     where=f"design[{i}]", isolator_type=types[i])
             for i, iso in enumerate(self.system.isolators)
         ]
         return self.system.with_isolators(isolators)
@@ -372,6 +395,31 @@ class OptimizationProblem:
         from ..io.records import isolator_record
 
         return [isolator_record(iso) for iso in self.system_for(x).isolators]
+
+    def part_names(self, x) -> list[str] | None:
+        """The part number (type name) of every isolator of design x; None without a part choice."""
+        part = self.kind(Part)
+        return None if part is None else part.names_of(self.repair(np.asarray(x, dtype=float)))
+
+    def type_records(self) -> list:
+        """The file records of the candidate parts (a design applied to the project adds the ones it uses)."""
+        part = self.kind(Part)
+        return [] if part is None else list(part.records)
+
+    @property
+    def rated(self) -> bool:
+        """True when some isolator of some design has a rating (the rating checks apply)."""
+        part = self.kind(Part)
+        return self.base.ratings is not None if part is None else part.ratings(np.zeros(1, dtype=int)) is not None
+
+    @property
+    def loss_factor_floor(self) -> float:
+        """The smallest (constant) loss factor any design can have [-]: the random grid's resolution."""
+        part = self.kind(Part)
+        losses = [float(np.min(self.base.loss_factor))] if self.base.loss_factor.size else []
+        if part is not None:
+            losses = [float(np.min(part.loss))]
+        return min(losses) if losses else 0.1
 
     def objective(self, random, harmonic, shock=None) -> np.ndarray:
         """Eq. 70/71 of (batched) results, (...): the weighted mean over points of x + y + z.

@@ -31,24 +31,34 @@ def limit_status(check) -> dict:
     }
 
 
-def apply_design(model, design):
+def apply_design(model, design, part_types=()):
     """A copy of a :class:`~isolab.io.schema.ProjectModel` with the design's isolators.
 
     ``design`` is a list of project-file isolator dicts (or an OptimizationResult).
-    Everything else of the project (body, points, excitation, settings) is kept.
+    Everything else of the project (body, points, excitation, settings) is kept. The
+    catalog parts the design uses (records among ``part_types``, e.g. a part choice's
+    candidates from a catalog file) join the project's ``isolator_types`` if missing.
     """
     from ..io.project import Project
-    from ..io.schema import IsolatorModel, ProjectModel
+    from ..io.schema import IsolatorModel, IsolatorTypeModel, ProjectModel
 
     if isinstance(model, Project):
         model = model.model
     if isinstance(design, (OptimizationResult, BestSoFar)):
+        part_types = tuple(part_types) or tuple(design.part_types)
         design = design.design
     isolators = [IsolatorModel.model_validate(d) for d in design]
     if len(isolators) != len(model.isolators):
         raise ValueError(f"design: expected {len(model.isolators)} isolators, got {len(isolators)}")
     data = model.model_dump(mode="python")
     data["isolators"] = [iso.model_dump(mode="python") for iso in isolators]
+    have = {t.name for t in model.isolator_types}
+    used = {iso.type for iso in isolators if iso.type is not None}
+    for rec in part_types:
+        rec = IsolatorTypeModel.model_validate(rec)
+        if rec.name in used and rec.name not in have:
+            data["isolator_types"].append(rec.model_dump(mode="python"))
+            have.add(rec.name)
     return ProjectModel.model_validate(data)
 
 
@@ -76,6 +86,7 @@ class BestSoFar:
     phase : str — ``"global"``, ``"polish"`` or ``"neighbourhood"``: where it was found
     design : list of dict — the isolators as in a project file (mm, N/m, deg), the form
         of :attr:`OptimizationResult.design`
+    part_types : tuple — file records of a part choice's candidates (see :func:`apply_design`)
     """
 
     objective: float
@@ -87,10 +98,11 @@ class BestSoFar:
     evaluations: int
     phase: str
     design: list
+    part_types: tuple = ()
 
     def apply_to(self, model):
-        """A copy of the project model with this design's isolators."""
-        return apply_design(model, self.design)
+        """A copy of the project model with this design's isolators (and the catalog parts it uses)."""
+        return apply_design(model, self.design, self.part_types)
 
 
 class OptimizationResult(OptimizeResult):
@@ -126,9 +138,19 @@ class OptimizationResult(OptimizeResult):
         body = ", ".join(f"{k}={self.get(k)!r}" for k in keys)
         return f"OptimizationResult({body})"
 
+    @property
+    def part_types(self) -> tuple:
+        """File records of the candidate parts of a part choice (empty without one)."""
+        return tuple(self.problem.type_records())
+
+    @property
+    def parts(self) -> list | None:
+        """The part number of every isolator of the design; None without a part choice."""
+        return self.problem.part_names(self.x)
+
     def apply_to(self, model):
-        """A copy of the project model with this design's isolators."""
-        return apply_design(model, self.design)
+        """A copy of the project model with this design's isolators (and the catalog parts it uses)."""
+        return apply_design(model, self.design, self.part_types)
 
     def isolator_models(self):
         from ..io.schema import IsolatorModel
@@ -151,6 +173,7 @@ class OptimizationResult(OptimizeResult):
             "limits": list(self.limits),
             "design": list(self.design),
             "variables": {v.name: float(x) for v, x in zip(self.problem.variables, self.x)},
+            **({} if self.parts is None else {"parts": {iso["name"]: name for iso, name in zip(self.design, self.parts)}}),
             "natural_frequencies_hz": np.asarray(self.analysis.modal.frequencies_hz, dtype=float).tolist(),
             "evaluations": int(self.evaluations),
             "generations": int(self.nit),

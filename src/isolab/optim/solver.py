@@ -37,6 +37,7 @@ from ..core.errors import ModelError
 from .objective import Evaluator
 from .problem import OptimizationProblem
 from .result import BestSoFar, OptimizationResult, limit_status
+from .variables import Part
 
 __all__ = ["SolverSettings", "optimize", "optimize_project", "objective_of"]
 
@@ -190,6 +191,7 @@ class _Tracker:
             objective=objective, objective_unit=self.problem.objective_unit, score=score, n_violated=violated,
             feasible=feasible, elapsed_s=elapsed, evaluations=evaluations, phase=phase,
             design=self.problem.isolator_dicts(self.problem.repair(x)),
+            part_types=tuple(self.problem.type_records()),
         ))
 
     def record(self, ev):
@@ -590,6 +592,9 @@ def _system_from_design(problem, design):
 
     types = {iso.isolator_type.name: iso.isolator_type for iso in problem.system.isolators
              if iso.isolator_type is not None}
+    part = problem.kind(Part)
+    if part is not None:
+        types.update(zip(part.names, part.types))
     return problem.system.with_isolators([isolator_from_record(d, f"design[{i}]", types) for i, d in enumerate(design)])
 
 

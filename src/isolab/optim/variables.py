@@ -15,16 +15,20 @@ by isolator, every kind's own columns.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from types import SimpleNamespace
 
 import numpy as np
 
+from ..core.frequency_dependence import FrequencyDependence
+from ..core.isolator_types import IsolatorType
+from ..core.ratings import RatingArrays
 from ..core.units import DEG_PER_RAD
 from ..core.errors import ModelError
 from .location import LocationSpace, location_space
 
 __all__ = [
-    "Variable", "DesignArrays", "VariableKind", "AxialStiffness", "AxialToRadial", "Orientation", "Location",
+    "Variable", "DesignArrays", "VariableKind", "AxialStiffness", "AxialToRadial", "Orientation", "Location", "Part",
     "AXIS_INDEX", "column_values", "VARIABLE_KINDS", "variable_kinds",
 ]
 
@@ -57,13 +61,17 @@ class DesignArrays:
     """The per-isolator arrays a decode writes, batch shape ``(...)``, SI units.
 
     stiffness_n_per_m (..., n, 3) along own axes; loss_factor (..., n);
-    orientation_rad (..., n, 3); positions_m (..., n, 3).
+    orientation_rad (..., n, 3); positions_m (..., n, 3); part_index (..., n) int or None —
+    each isolator's part (an index into :attr:`Part.types`) when a part is chosen;
+    type_names (n,) — the isolators' type names ("" for none) of a layout to encode.
     """
 
     stiffness_n_per_m: np.ndarray
     loss_factor: np.ndarray
     orientation_rad: np.ndarray
     positions_m: np.ndarray
+    part_index: np.ndarray | None = None
+    type_names: tuple = ()
 
 
 class _Columns:
@@ -99,11 +107,13 @@ class VariableKind(ABC):
 
     @classmethod
     @abstractmethod
-    def from_settings(cls, settings, n_isolators: int) -> "VariableKind | None":
+    def from_settings(cls, settings, n_isolators: int, **context) -> "VariableKind | None":
         """The kind a project's ``optimization.variables`` asks for, or None when it does not use it.
 
-        ``settings`` is the :class:`~isolab.io.schema.VariablesModel`; raises ModelError
-        naming the key of an inconsistent setting.
+        ``settings`` is the :class:`~isolab.io.schema.VariablesModel`; ``context`` holds what the
+        project resolves beyond the section (``part_types``: the candidate parts as
+        (file record, core IsolatorType) pairs). Raises ModelError naming the key of an
+        inconsistent setting.
         """
 
     def allocate_shared(self, columns: _Columns) -> None:
@@ -179,9 +189,12 @@ class AxialStiffness(_PerIsolatorScalar):
         self.axial_index = AXIS_INDEX[axial_axis]
 
     @classmethod
-    def from_settings(cls, settings, n_isolators):
+    def from_settings(cls, settings, n_isolators, **context):
         if settings.axial_stiffness_n_per_m is None:
             return None
+        if getattr(settings, "part", None) is not None:
+            raise ModelError(f"{_WHERE}.axial_stiffness_n_per_m: a part choice ({_WHERE}.part) sets the "
+                             "stiffness of every isolator; remove axial_stiffness_n_per_m (or the part)")
         return cls(settings.axial_stiffness_n_per_m, n_isolators, settings.isolator_type == "single",
                    settings.axial_axis)
 
@@ -203,10 +216,13 @@ class AxialToRadial(_PerIsolatorScalar):
         self.radial = [a for a in range(3) if a != self.axial_index]
 
     @classmethod
-    def from_settings(cls, settings, n_isolators):
+    def from_settings(cls, settings, n_isolators, **context):
         ratio = cls(settings.axial_to_radial, n_isolators, settings.isolator_type == "single", settings.axial_axis)
         if settings.axial_stiffness_n_per_m is not None:
             return ratio
+        if ratio.free and getattr(settings, "part", None) is not None:
+            raise ModelError(f"{_WHERE}.axial_to_radial: a part choice ({_WHERE}.part) sets the stiffness "
+                             "of every isolator; remove the ratio range (or the part)")
         if ratio.free:
             raise ModelError(
                 f"{_WHERE}.axial_to_radial: an optimised ratio [min, max] needs "
@@ -240,7 +256,7 @@ class Orientation(VariableKind):
                              f"{list(self.range)}")
 
     @classmethod
-    def from_settings(cls, settings, n_isolators):
+    def from_settings(cls, settings, n_isolators, **context):
         if settings.orientation_deg is None:
             return None
         return cls(settings.orientation_deg, n_isolators)
@@ -281,7 +297,7 @@ class Location(VariableKind):
         self.loc_cols = np.full((n_isolators, n_loc), -1)
 
     @classmethod
-    def from_settings(cls, settings, n_isolators):
+    def from_settings(cls, settings, n_isolators, **context):
         if settings.location is None:
             return None
         return cls(location_space(settings.location, n_isolators), n_isolators)
@@ -322,11 +338,137 @@ class Location(VariableKind):
                 x[self.loc_cols[i, j]] = v
 
 
+class Part(VariableKind):
+    """Which catalog part (isolator type) every isolator is (SPEC §10): an integer variable.
+
+    ``choose="single"``: one column, one part for all isolators; ``"individual"``: one
+    column per isolator. Decoding writes each isolator's part index, its static stiffness
+    (the type's, at its reference temperature) and loss-factor scale;
+    :meth:`~isolab.optim.problem.OptimizationProblem.decode` then gathers the parts'
+    frequency tables, temperature factors and ratings (:meth:`at_temperature`, :meth:`ratings`).
+
+    Parameters
+    ----------
+    types : sequence of IsolatorType — the candidate parts, in the order of the index
+    records : sequence of dict — their file records (what a saved design adds to the
+        project's ``isolator_types``)
+    n_isolators : int
+    shared : bool — one part for all isolators
+    """
+
+    category = "part"
+
+    def __init__(self, types, records, n_isolators: int, shared: bool):
+        self.types: tuple[IsolatorType, ...] = tuple(types)
+        self.records = tuple(records)
+        if not self.types:
+            raise ModelError(f"{_WHERE}.part.types: expected at least one part")
+        self.names = [t.name for t in self.types]
+        self.shared = shared
+        self.cols = np.full(n_isolators, -1)
+        self.stiffness = np.array([t.stiffness_n_per_m for t in self.types], dtype=float)  # (T, 3)
+        self.loss = np.array([t.nominal_loss_factor for t in self.types])  # (T,)
+        self.frequency_dependent = any(t.frequency_dependent for t in self.types)
+        rated = RatingArrays.of_isolators([SimpleNamespace(isolator_type=t) for t in self.types])
+        if rated is not None and np.unique(rated.axial_index).size > 1:
+            raise ModelError(f"{_WHERE}.part.types: the parts' rated axial axes differ "
+                             f"({', '.join(f'{n}: {a}' for n, a in zip(self.names, rated.axial_axes))}); "
+                             "choose among parts loaded along the same own axis")
+        self._ratings = rated
+        self._at: dict = {}
+
+    @classmethod
+    def from_settings(cls, settings, n_isolators, **context):
+        part = getattr(settings, "part", None)
+        if part is None:
+            return None
+        pairs = context.get("part_types")
+        if not pairs:
+            raise ModelError(f"{_WHERE}.part.types: the candidate parts were not resolved (load the project "
+                             "with isolab.io.load_project)")
+        return cls([t for _, t in pairs], [r for r, _ in pairs], n_isolators, part.choose == "single")
+
+    @property
+    def free(self) -> bool:
+        return len(self.types) > 1
+
+    def allocate_shared(self, columns):
+        if self.free and self.shared:
+            self.cols[:] = columns.add("part", 0, len(self.types) - 1, integer=True)
+
+    def allocate_isolator(self, columns, i, name):
+        if self.free and not self.shared:
+            self.cols[i] = columns.add(f"part[{name}]", 0, len(self.types) - 1, integer=True)
+
+    def index(self, X) -> np.ndarray:
+        """(..., n) int: every isolator's part of designs X."""
+        idx = column_values(X, self.cols, np.zeros(self.cols.shape))
+        return np.clip(np.rint(idx), 0, len(self.types) - 1).astype(int)
+
+    def decode(self, X, design):
+        idx = self.index(X)
+        design.part_index = idx
+        design.stiffness_n_per_m = self.stiffness[idx]
+        design.loss_factor = self.loss[idx]
+
+    def encode(self, x, design):
+        n = self.cols.size
+        names = design.type_names or ("",) * n
+        axial = design.stiffness_n_per_m.mean(axis=-1)
+        choice = np.empty(n, dtype=int)
+        for i in range(n):
+            if names[i] in self.names:
+                choice[i] = self.names.index(names[i])
+            else:  # the part nearest in (log) stiffness
+                choice[i] = int(np.argmin(np.abs(np.log(self.stiffness.mean(axis=1) / axial[i]))))
+        for c in np.unique(self.cols[self.cols >= 0]):
+            x[c] = float(np.bincount(choice[self.cols == c]).argmax())
+
+    # --- what the decode gathers per part ----------------------------------------------------------
+
+    def at_temperature(self, temperature_c):
+        """(static factor (T,), FrequencyDependence (T, N) or None) of the parts at a temperature [°C]."""
+        key = None if temperature_c is None else float(temperature_c)
+        if key not in self._at:
+            factor = np.array([float(t.static_stiffness_factor(temperature_c)) for t in self.types])
+            dependence = (FrequencyDependence.of_types(self.types, temperature_c)
+                          if self.frequency_dependent else None)
+            self._at[key] = (factor, dependence)
+        return self._at[key]
+
+    def dependence(self, index, temperature_c) -> FrequencyDependence | None:
+        """The frequency tables of isolators with parts ``index`` (..., n) at a temperature (None: constant)."""
+        _, dep = self.at_temperature(temperature_c)
+        if dep is None:
+            return None
+        return FrequencyDependence(dep.log10_frequency_hz[index], dep.stiffness_ratio[index], dep.loss_shape[index])
+
+    def static_factor(self, index, temperature_c) -> np.ndarray:
+        """(..., n) static stiffness factor of the parts ``index`` at a temperature."""
+        return self.at_temperature(temperature_c)[0][index]
+
+    def ratings(self, index) -> RatingArrays | None:
+        """The ratings of isolators with parts ``index`` (..., n); None when no part is rated."""
+        r = self._ratings
+        if r is None:
+            return None
+        n = index.shape[-1]
+        gathered = {f: getattr(r, f)[index] for f in (
+            "axial_load_min_n", "axial_load_max_n", "radial_load_max_n", "max_deflection_axial_m",
+            "max_deflection_radial_m", "temperature_min_c", "temperature_max_c")}
+        return replace(r, axial_index=np.full(n, int(r.axial_index[0])), type_names=("",) * n, **gathered)
+
+    def names_of(self, x) -> list[str]:
+        """The part of every isolator of one design x (D,)."""
+        return [self.names[k] for k in self.index(np.asarray(x, dtype=float))]
+
+
 #: every kind of design variable, in decoding order (the ratio follows the stiffness)
-VARIABLE_KINDS: tuple[type[VariableKind], ...] = (AxialStiffness, AxialToRadial, Orientation, Location)
+VARIABLE_KINDS: tuple[type[VariableKind], ...] = (Part, AxialStiffness, AxialToRadial, Orientation, Location)
 
 
-def variable_kinds(settings, n_isolators: int) -> list[VariableKind]:
-    """The kinds a project's ``optimization.variables`` section asks for, in decoding order."""
-    kinds = (cls.from_settings(settings, n_isolators) for cls in VARIABLE_KINDS)
+def variable_kinds(settings, n_isolators: int, **context) -> list[VariableKind]:
+    """The kinds a project's ``optimization.variables`` section asks for, in decoding order
+    (``context``: see :meth:`VariableKind.from_settings`)."""
+    kinds = (cls.from_settings(settings, n_isolators, **context) for cls in VARIABLE_KINDS)
     return [kind for kind in kinds if kind is not None]

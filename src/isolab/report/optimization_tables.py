@@ -78,14 +78,19 @@ def _variables(opt) -> Table | None:
 
 
 def _design(opt) -> Table | None:
-    rows = [(d["name"], *map(float, d["position_mm"]), *map(float, d["stiffness_n_per_m"]), float(d["loss_factor"]),
-             *map(float, d["orientation_deg"])) for d in opt.design]
+    isolators = opt.problem.system_for(opt.x).isolators
+    typed = any(iso.isolator_type is not None for iso in isolators)
+    rows = [(d["name"], *(iso.isolator_type.name if iso.isolator_type is not None else "-",) * typed,
+             *map(float, d["position_mm"]), *map(float, d.get("stiffness_n_per_m", iso.stiffness_n_per_m)),
+             float(d.get("loss_factor", iso.loss_factor)), *map(float, d["orientation_deg"]))
+            for d, iso in zip(opt.design, isolators)]
     return Table(
         "optimization_design", "Optimization: optimized isolators",
-        (Column("isolator", "", "s"),) + tuple(Column(a, "mm", ".6g") for a in XYZ)
+        (Column("isolator", "", "s"),) + (Column("part", "", "s"),) * typed + tuple(Column(a, "mm", ".6g") for a in XYZ)
         + tuple(Column(f"k{a}", "N/m", ".6g") for a in PQR) + (Column("loss factor eta", "-", ".4g"),)
         + tuple(Column(f"r{a}", "deg", ".4g") for a in XYZ),
-        rows, "As in a project file (isolab optimize --save writes them).",
+        rows, "As in a project file (isolab optimize --save writes them); the stiffness of a part is its static "
+        "stiffness at its reference temperature, the loss factor its loss-factor scale.",
     )
 
 
