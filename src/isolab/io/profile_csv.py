@@ -26,6 +26,8 @@ import math
 import re
 from pathlib import Path
 
+import numpy as np
+
 from ..core.errors import IsolabError
 from ..core.excitation import Tone
 from ..core.psd import AccelerationPsd
@@ -174,7 +176,8 @@ def psd_from_csv(text: str, source: str = "PSD table") -> AccelerationPsd:
     if set(columns) != {FREQUENCY, PSD}:
         raise CsvError(f"{source}: row {rows[0][0]}: expected the columns {expected}, got {','.join(columns)!r}")
     decimal_comma = delimiter != ","
-    f, s = [], []
+    f: list[float] = []
+    s: list[float] = []
     for n, cells in rows[1:]:
         values = _cells(cells, columns, source, n)
         fi = _number(values[FREQUENCY], source, n, FREQUENCY, decimal_comma)
@@ -190,7 +193,7 @@ def psd_from_csv(text: str, source: str = "PSD table") -> AccelerationPsd:
         s.append(si)
     if len(f) < 2:
         raise CsvError(f"{source}: expected at least 2 rows of breakpoints, got {len(f)}")
-    return AccelerationPsd(f, s, source)
+    return AccelerationPsd(np.asarray(f), np.asarray(s), source)
 
 
 def tones_from_csv(text: str, source: str = "tone list") -> list[ToneModel]:
@@ -204,7 +207,8 @@ def tones_from_csv(text: str, source: str = "tone list") -> list[ToneModel]:
     if FREQUENCY not in columns or not ({ACCELERATION, DISPLACEMENT} & set(columns)):
         raise CsvError(f"{source}: row {rows[0][0]}: expected the columns {expected}, got {','.join(columns)!r}")
     decimal_comma = delimiter != ","
-    tones, seen = [], {}
+    tones: list[ToneModel] = []
+    seen: dict[float, int] = {}
     for n, cells in rows[1:]:
         values = _cells(cells, columns, source, n)
         fi = _number(values[FREQUENCY], source, n, FREQUENCY, decimal_comma)

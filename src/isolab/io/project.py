@@ -27,7 +27,7 @@ from ..core.psd import AccelerationPsd
 from .atomic import check_output_path, write_text_atomically
 from .records import isolator_from_record, isolator_type_from_record
 from .safe_yaml import YamlError, load_yaml, read_yaml_text
-from .schema import FORMAT, ProjectModel, shown
+from .schema import FORMAT, ProjectModel, ToneModel, shown
 from ..core.pulses import ShockPulse, shock_cases
 from ..core.shock import ShockExcitation, box_corners
 from ..core.srs import srs_frequencies_hz
@@ -65,11 +65,20 @@ def example_paths() -> list[Path]:
 
 
 
+def _tone(t: ToneModel) -> Tone:
+    """A core :class:`Tone` of a file tone (given by acceleration or by displacement, mm -> m)."""
+    if t.displacement_mm is not None:
+        return Tone.from_displacement(t.frequency_hz, t.displacement_mm * M_PER_MM)
+    assert t.acceleration_g is not None  # the schema requires exactly one of the two
+    return Tone(t.frequency_hz, t.acceleration_g)
+
+
 def shock_pulse_from_record(rec, where: str = "shock pulse") -> ShockPulse:
     """The core :class:`~isolab.core.pulses.ShockPulse` of an ``excitation.shock`` record (ms -> s)."""
     return ShockPulse(
         name=rec.name, kind=rec.pulse, peak_g=rec.peak_g,
-        duration_s=None if rec.duration_ms is None else rec.duration_ms * S_PER_MS,
+        # None for a table, whose duration ShockPulse derives from its last row
+        duration_s=None if rec.duration_ms is None else rec.duration_ms * S_PER_MS,  # type: ignore[arg-type]
         rise_s=None if rec.rise_ms is None else rec.rise_ms * S_PER_MS,
         fall_s=None if rec.fall_ms is None else rec.fall_ms * S_PER_MS,
         time_history=rec.time_history, where=where,
@@ -436,12 +445,7 @@ class Project:
         h = self.model.excitation.harmonic
         if h is None:
             return None
-        tones = tuple(
-            Tone(t.frequency_hz, t.acceleration_g)
-            if t.acceleration_g is not None
-            else Tone.from_displacement(t.frequency_hz, t.displacement_mm * M_PER_MM)
-            for t in h.tones
-        )
+        tones = tuple(_tone(t) for t in h.tones)
         return HarmonicExcitation(tones, tuple(h.axes))
 
     def random(self) -> RandomExcitation | None:
@@ -457,7 +461,7 @@ class Project:
         pulses = self.model.excitation.shock
         if pulses is None:
             return None
-        cases = []
+        cases: list = []
         for i, rec in enumerate(pulses):
             pulse = shock_pulse_from_record(rec, f"excitation.shock[{i}]")
             cases += shock_cases(pulse, tuple(rec.axes), rec.polarity)

@@ -117,7 +117,7 @@ def isolator_record(isolator: Isolator) -> dict:
         record["loss_factor"] = float(isolator.loss_factor)
     else:
         record["type"] = kind.name
-        if stiffness != [clean_number(v) for v in kind.stiffness_n_per_m]:
+        if stiffness != [clean_number(v) for v in kind.stiffness_n_per_m or ()]:
             record["stiffness_n_per_m"] = stiffness
         if clean_number(isolator.loss_factor) != clean_number(kind.nominal_loss_factor):
             record["loss_factor"] = float(isolator.loss_factor)

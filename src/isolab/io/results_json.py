@@ -9,6 +9,7 @@ import numpy as np
 
 from .. import __version__
 from ..core.analysis import AnalysisResult
+from ..core.dynamic_modal import DynamicModalResult
 from ..core.units import MM_PER_M
 
 __all__ = ["analysis_to_dict", "to_json_text", "shock_to_dict"]
@@ -25,7 +26,7 @@ def analysis_to_dict(result: AnalysisResult) -> dict:
     With several operating temperatures (SPEC §8) the top-level sections hold the first
     and ``by_temperature`` holds every one of them, each with its own sections.
     """
-    out = {"isolab_version": __version__}
+    out: dict = {"isolab_version": __version__}
     out.update(_sections(result))
     if result.temperature_c is not None:
         out["temperature_c"] = float(result.temperature_c)
@@ -67,9 +68,8 @@ def _sections(result: AnalysisResult) -> dict:
             ],
         },
     }
-    static_f = getattr(modal, "static_stiffness_frequencies_hz", None)
-    if static_f is not None:
-        out["modal"]["static_stiffness_frequencies_hz"] = _list(static_f)
+    if isinstance(modal, DynamicModalResult):  # frequency-dependent isolators
+        out["modal"]["static_stiffness_frequencies_hz"] = _list(modal.static_stiffness_frequencies_hz)
         out["modal"]["loss_factor"] = _list(modal.loss_factor)
     h = result.harmonic
     if h is not None:
@@ -127,7 +127,7 @@ def _sections(result: AnalysisResult) -> dict:
 
 def shock_to_dict(s, point_names, isolator_names) -> dict:
     """The ``shock`` section: per load case the peaks at points, isolators and the clearance (mm, g, s)."""
-    cases = []
+    cases: list[dict] = []
     for c, case in enumerate(s.cases):
         cases.append({
             "name": case.name,
@@ -144,7 +144,7 @@ def shock_to_dict(s, point_names, isolator_names) -> dict:
             "clearance_mm": _list(s.clearance_m[c], MM_PER_M),
             "window_s": float(s.window_s[c]),
         })
-    out = {"cases": cases}
+    out: dict = {"cases": cases}
     if s.spectrum is not None:
         out["srs"] = {"q": float(s.spectrum.q), "frequencies_hz": _list(s.spectrum.frequencies_hz),
                       "input_g": _list(s.spectrum.input_g)}

@@ -143,7 +143,7 @@ def _syntax_problem(exc: yaml.YAMLError) -> str:
     return f"(YAML syntax) {where}: {problem}" + (f" ({context})" if context else "")
 
 
-class _Loader(_BASE_LOADER):  # type: ignore[misc, valid-type]
+class _Loader(_BASE_LOADER):
     """The safe loader whose constructors report a value they cannot build as a YAML error with its line."""
 
     def construct_object(self, node, deep=False):

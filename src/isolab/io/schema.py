@@ -13,7 +13,7 @@ import numbers
 import reprlib
 from ..core.limits import LIMITS
 from ..core.units import STANDARD_GRAVITY
-from typing import Annotated, Literal, Optional, Union
+from typing import TYPE_CHECKING, Annotated, Final, Literal, Optional, Union
 
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, create_model, field_validator, model_validator
 from pydantic.functional_validators import AfterValidator, BeforeValidator
@@ -48,7 +48,7 @@ __all__ = [
     "ReportModel",
 ]
 
-FORMAT = "isolab-project/1"
+FORMAT: Final = "isolab-project/1"
 
 
 def shown(v, limit: int = 60) -> str:
@@ -163,7 +163,8 @@ NonNegativeNumber = Annotated[Number, Field(ge=0)]
 Integer = Annotated[int, BeforeValidator(integer)]
 
 
-def _vector(n, *, positive=False, nonnegative=False):
+def _vector_check(n: int, *, positive: bool = False, nonnegative: bool = False):
+    """The validator of a list of ``n`` finite reals (optionally positive or non-negative)."""
     adjective = "positive " if positive else "non-negative " if nonnegative else ""
 
     def check(v):
@@ -173,12 +174,12 @@ def _vector(n, *, positive=False, nonnegative=False):
                 raise ValueError(f"expected {n} {adjective}numbers, got {x:g} at [{i}]")
         return out
 
-    return Annotated[list, BeforeValidator(check)]
+    return check
 
 
-Vector3 = _vector(3)
-PositiveVector3 = _vector(3, positive=True)
-PositivePair = _vector(2, positive=True)
+Vector3 = Annotated[list, BeforeValidator(_vector_check(3))]
+PositiveVector3 = Annotated[list, BeforeValidator(_vector_check(3, positive=True))]
+PositivePair = Annotated[list, BeforeValidator(_vector_check(2, positive=True))]
 
 
 def _range(v):
@@ -585,12 +586,16 @@ def _limit_field(spec):
 
 
 #: ``optimization.limits``: one optional key per limit of the registry (isolab.core.limits.LIMITS)
-LimitsModel = create_model(
-    "LimitsModel",
-    __base__=_Strict,
-    __doc__="Every limit optional; keys, units and signs from the limit registry.",
-    **{spec.key: _limit_field(spec) for spec in LIMITS},
-)
+if TYPE_CHECKING:
+    class LimitsModel(_Strict):
+        """Every limit optional; its fields come from the limit registry at run time."""
+else:
+    LimitsModel = create_model(
+        "LimitsModel",
+        __base__=_Strict,
+        __doc__="Every limit optional; keys, units and signs from the limit registry.",
+        **{spec.key: _limit_field(spec) for spec in LIMITS},
+    )
 
 
 class RegionModel(_Strict):
