@@ -143,13 +143,16 @@ def test_shock_results_page_shows_the_cores_histories_tables_and_spectra(window,
     np.testing.assert_allclose(dq, h.isolator_deflection_m[4, 2, 1] * 1e3)
     legend = [label.text for _, label in panel.accel_plot.legend.items]
     assert any(text.startswith("ay: ") and f"{s.acceleration.peak[4, 1, 1]:.3g} g" in text for text in legend)
-    # the spectra: the input's and the point's, against the oscillator frequency
+    # the spectra: the input's and the point's, against the oscillator frequency (drawn when shown)
+    panel.plots.setCurrentIndex(1)
     f, srs_in = panel.srs_plot.curves["input"].getOriginalDataset()
     np.testing.assert_allclose(f, s.spectrum.frequencies_hz)
     np.testing.assert_allclose(srs_in, s.spectrum.input_g[4])
     np.testing.assert_allclose(panel.srs_plot.curves["z"].getOriginalDataset()[1], s.spectrum.acceleration_g[4, 1, 2])
     # in inches the deflections change unit, the accelerations stay in g
     window.set_units("US")
+    panel.plots.setCurrentIndex(0)
+    panel.tabs.setCurrentIndex(1)
     _, dq_in = panel.defl_plot.curves["dq"].getOriginalDataset()
     np.testing.assert_allclose(dq_in, h.isolator_deflection_m[4, 2, 1] / 0.0254)
     assert "[in]" in panel.tables["shock_isolators"].headers()[2]

@@ -76,6 +76,12 @@ class ShockPanel(ResultsPanel):
         split.setSizes([340, 220])
         self.add(split, 1)
         self._cases: list = []
+        #: the report tables of the results shown, each rendered when its tab is first shown
+        self._tables: dict = {}
+        self._filled: set = set()
+        self._plots_stale: set = set()
+        self.tabs.currentChanged.connect(lambda *_: self._fill_current_table())
+        self.plots.currentChanged.connect(lambda *_: self._draw_current_plots())
         self.case.currentIndexChanged.connect(lambda *_: self.redraw_plots())
         self.point.currentIndexChanged.connect(lambda *_: self.redraw_plots())
         self.isolator.currentIndexChanged.connect(lambda *_: self.redraw_plots())
@@ -101,10 +107,25 @@ class ShockPanel(ResultsPanel):
             self._cases = list(names)
         self._reset_combo(self.point, list(res.analysis.point_names))
         self._reset_combo(self.isolator, res.analysis.isolator_names)
-        for table in shock_tables(self.project_of(res), res.analysis):
-            if table.key in self.tables:
-                self.tables[table.key].show_table(table, self.units)
+        self._tables = {t.key: t for t in shock_tables(self.project_of(res), res.analysis) if t.key in self.tables}
+        self._filled = set()
+        self._fill_current_table()
         self.redraw_plots()
+
+    def _fill_current_table(self):
+        """Render the report table of the tab in front (the others when they are shown: an edit
+        costs one table, not four)."""
+        key = next((k for k, t in self.tables.items() if t is self.tabs.currentWidget()), None)
+        if key is not None and key in self._tables and key not in self._filled:
+            self.tables[key].show_table(self._tables[key], self.units)
+            self._filled.add(key)
+
+    def fill_all_tables(self):
+        """Render every table now (copying or testing them all)."""
+        for key, table in self._tables.items():
+            if key not in self._filled:
+                self.tables[key].show_table(table, self.units)
+                self._filled.add(key)
 
     def _limits(self, res):
         opt = res.model.optimization
@@ -117,14 +138,24 @@ class ShockPanel(ResultsPanel):
             for p in (self.accel_plot, self.defl_plot, self.srs_plot):
                 p.clear()
             return
+        self._plots_stale = {"histories", "spectrum"}
+        self._draw_current_plots()
+
+    def _draw_current_plots(self):
+        """Draw the plots of the tab in front (the other tab's when it is shown)."""
+        res = self.document.shown_results
+        which = "histories" if self.plots.currentIndex() == 0 else "spectrum"
+        if which not in self._plots_stale or res is None or not res.ok or res.analysis.shock is None:
+            return
+        self._plots_stale.discard(which)
         s = res.analysis.shock
         c, p, i = self.case.currentIndex(), self.point.currentIndex(), self.isolator.currentIndex()
         case = s.cases[c]
-        limits = self._limits(res)
-        if s.history is not None:
+        if which == "histories" and s.history is not None:
+            limits = self._limits(res)
             self._draw_acceleration(s, c, p, case, limits)
             self._draw_deflection(s, c, i, case, limits)
-        if s.spectrum is not None:
+        if which == "spectrum" and s.spectrum is not None:
             self._draw_spectrum(res, s, c, p, case)
 
     def _draw_acceleration(self, s, c, p, case, limits):
