@@ -156,3 +156,12 @@ def test_shock_results_page_shows_the_cores_histories_tables_and_spectra(window,
     _, dq_in = panel.defl_plot.curves["dq"].getOriginalDataset()
     np.testing.assert_allclose(dq_in, h.isolator_deflection_m[4, 2, 1] / 0.0254)
     assert "[in]" in panel.tables["shock_isolators"].headers()[2]
+
+
+def test_the_editor_counts_the_load_cases_the_analysis_runs(window, qtbot, editor):
+    assert editor.cases.text() == "1 load case"  # y, positive
+    _set(editor.pulses, 0, "polarity", "both")
+    _set(editor.pulses, 0, "axes", "x z")
+    assert window.document.model.excitation.shock[0].axes == ["x", "z"]
+    assert editor.cases.text() == "4 load cases" == f"{len(window.document.project.shock().cases)} load cases"
+    wait_for_analysis(qtbot, window)

@@ -324,6 +324,13 @@ class IsolatorTypesPanel(Panel):
         row = self.table.current_row()
         return row if 0 <= row < n else (0 if n else -1)
 
+    def kinds(self) -> dict:
+        """The project's types as core objects, by name (built once per model: cells ask often)."""
+        model = self.document.model
+        if getattr(self, "_kinds", (None, None))[0] is not model:
+            self._kinds = (model, self.document.project.isolator_types())
+        return self._kinds[1]
+
     def _derived(self, row, col):
         """Grey values a type states otherwise: kp, kq, kr from axial stiffness and ratio; η from its table."""
         types = self.document.model.isolator_types
@@ -331,7 +338,7 @@ class IsolatorTypesPanel(Panel):
             return None
         rec = types[row]
         if col.vector_key == "static_stiffness_n_per_m" and rec.static_stiffness_n_per_m is None:
-            kind = self.document.project.isolator_types().get(rec.name)
+            kind = self.kinds().get(rec.name)
             if kind is not None:
                 return (float(kind.stiffness_n_per_m[AXES.index(col.label[1])]),
                         f"from the axial stiffness {fmt_num(rec.axial_n_per_m)} N/m and axial / radial "
@@ -384,7 +391,7 @@ class IsolatorTypesPanel(Panel):
         for pv in (self.ratio_plot, self.loss_plot):
             pv.begin()
         name = types[row].name if row >= 0 else None
-        kind = self.document.project.isolator_types().get(name) if name is not None else None
+        kind = self.kinds().get(name) if name is not None else None
         shown = {self.ratio_plot: [], self.loss_plot: []}
         if kind is not None:
             f = type_curve_frequencies(self.document.project)
@@ -429,7 +436,10 @@ class IsolatorTypesPanel(Panel):
         return problems
 
     def _toggle_dynamic(self, on):
-        kind = self.document.project.isolator_types().get(self.document.model.isolator_types[self.current_row()].name)
+        row = self.current_row()
+        if row < 0:
+            return
+        kind = self.kinds().get(self.document.model.isolator_types[row].name)
 
         def change(rec):
             if on:

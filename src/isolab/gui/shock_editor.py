@@ -263,6 +263,10 @@ class ShockEditor(QWidget):
         self.add_preset_button.clicked.connect(lambda: self.add_preset(self.preset.currentData()))
         row.addWidget(self.add_preset_button)
         row.addSpacing(16)
+        self.cases = QLabel()
+        self.cases.setToolTip("each pulse on each of its axes in each polarity")
+        row.addWidget(self.cases)
+        row.addSpacing(16)
         f = form()
         self.srs_q = NumberField(self.document, ("analysis", "srs_q"), label="SRS quality factor Q",
                                  check=POSITIVE, text="Edit SRS Q", default=10.0,
@@ -310,6 +314,8 @@ class ShockEditor(QWidget):
         self.box.blockSignals(True)
         self.box.setChecked(shock is not None)
         self.box.blockSignals(False)
+        n = sum(len(p.axes) * (2 if p.polarity == "both" else 1) for p in shock or [])
+        self.cases.setText(f"{n} load case{'s' if n != 1 else ''}" if shock else "")
         if self.isVisible():
             self.show_selected()
         else:
