@@ -69,8 +69,8 @@ WHOLE_POSITIVE = Check(lo=1.0, whole=True)
 #: key-name suffix -> unit (the file's convention: keys carry their unit)
 _SUFFIX_UNITS = (
     ("_g2_per_hz", "g²/Hz"), ("_n_per_m", "N/m"), ("_mm_rms", "mm-rms"), ("_grms", "g-rms"), ("_kgm2", "kg·m²"),
-    ("_ms2", "m/s²"), ("_mm", "mm"), ("_ms", "ms"), ("_kg", "kg"), ("_hz", "Hz"), ("_deg", "deg"), ("_pct", "%"), ("_g", "g"),
-    ("_s", "s"),
+    ("_ms2", "m/s²"), ("_mm", "mm"), ("_ms", "ms"), ("_kg", "kg"), ("_hz", "Hz"), ("_deg", "deg"), ("_pct", "%"),
+    ("_g", "g"), ("_s", "s"),
 )
 
 #: key -> the name the window shows

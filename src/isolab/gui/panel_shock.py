@@ -164,11 +164,11 @@ class ShockPanel(ResultsPanel):
         pv = self.accel_plot
         pv.begin()
         pv.add_curve("input", t, h.input_g[c], color="#777", width=1, style=Qt.PenStyle.DashLine,
-                     label="input")
+                     label="input", antialias=False)
         ex = s.acceleration
         for k, ax in enumerate(XYZ):
             peak, when = float(ex.peak[c, p, k]), float(ex.peak_time_s[c, p, k]) * MS_PER_S
-            pv.add_curve(f"a{ax}", t, h.acceleration_g[c, p, k], color=AXIS_COLORS[k], width=1.6,
+            pv.add_curve(f"a{ax}", t, h.acceleration_g[c, p, k], color=AXIS_COLORS[k], width=1, antialias=False,
                          label=f"a{ax}: {fmt_num(peak, '.3g')} g at {fmt_num(when, '.3g')} ms")
         lim = None if limits is None else limits.shock_acceleration_g
         if lim:
@@ -189,7 +189,8 @@ class ShockPanel(ResultsPanel):
             peak = float(ex.peak[c, i, k]) * MM_PER_M * lf
             when = float(ex.peak_time_s[c, i, k]) * MS_PER_S
             pv.add_curve(f"d{ax}", t, h.isolator_deflection_m[c, i, k] * MM_PER_M * lf, color=AXIS_COLORS[k],
-                         width=1.6, label=f"d{ax}: {fmt_num(peak, '.3g')} {length} at {fmt_num(when, '.3g')} ms")
+                         width=1, antialias=False,
+                         label=f"d{ax}: {fmt_num(peak, '.3g')} {length} at {fmt_num(when, '.3g')} ms")
         lim = None if limits is None else limits.shock_isolator_deflection_mm
         if lim:
             pv.add_hline(lim * lf, f"limit ±{fmt_num(lim * lf)} {length}")

@@ -262,11 +262,12 @@ class PlotView(QWidget):
             self.plot.setLabel("left", y_label)
 
     def add_curve(self, name, x, y, *, color=None, width=2, style=None, symbol=None, legend=True, size=7,
-                  label=None):
+                  label=None, antialias=None):
         """A curve (or with ``symbol`` and ``width=0`` markers only); y is plotted as given.
 
         ``name`` identifies the curve (:attr:`curves`, reuse between drawings); ``label`` is its
-        legend text when it differs (``"x (0.38 g-rms)"``)."""
+        legend text when it differs (``"x (0.38 g-rms)"``); ``antialias=False`` draws a long
+        time history several times faster (default: the global setting)."""
         color = color or CURVE_COLORS[len(self.curves) % len(CURVE_COLORS)]
         pen = pg.mkPen(color, width=width, style=style or Qt.PenStyle.SolidLine) if symbol is None or width else None
         x = np.asarray(x, dtype=float)
@@ -274,6 +275,8 @@ class PlotView(QWidget):
         if self.log_y:
             y = np.where(y > 0, y, np.nan)
         kwargs = {"pen": pen, "connect": "finite"}
+        if antialias is not None:
+            kwargs["antialias"] = antialias
         if symbol:
             kwargs.update(symbol=symbol, symbolBrush=color, symbolPen=color, symbolSize=size)
         else:
