@@ -56,8 +56,9 @@ class ShockPanel(ResultsPanel):
         split = QSplitter(Qt.Orientation.Vertical)
         self.plots = QTabWidget()
         histories = QSplitter(Qt.Orientation.Horizontal)
-        self.accel_plot = PlotView("Absolute acceleration", "time [ms]", "absolute acceleration [g]")
-        self.defl_plot = PlotView("Isolator deflection", "time [ms]", "deflection [mm]")
+        self.accel_plot = PlotView("Absolute acceleration", "time [ms]", "absolute acceleration [g]",
+                                   legend_offset=(-10, -10))
+        self.defl_plot = PlotView("Isolator deflection", "time [ms]", "deflection [mm]", legend_offset=(-10, -10))
         histories.addWidget(self.accel_plot)
         histories.addWidget(self.defl_plot)
         self.plots.addTab(histories, "Time histories")
