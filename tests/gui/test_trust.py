@@ -464,7 +464,9 @@ def test_study_commands_in_the_analysis_menu(window, qtbot, opened):
         window.run_mc_action.trigger()
         assert window.current_panel_key() == "montecarlo" and mc.running
         window.stop_action.trigger()
-    assert not mc.running and window.statusBar().currentMessage() == "Stopping: Monte Carlo"
+        # read at once: the message stays 4 s, the worker may take longer to stop on a loaded machine
+        assert window.statusBar().currentMessage() == "Stopping: Monte Carlo"
+    assert not mc.running
     window.stop_action.trigger()
     assert window.statusBar().currentMessage() == "No study is running"
 
