@@ -8,6 +8,7 @@ import sys
 import numpy as np
 
 from ..core.errors import IsolabError
+from ..core.executor import check_scheduler_address, executor_for
 from ..core.montecarlo import MonteCarloResult, run_montecarlo
 from ..io.montecarlo_json import montecarlo_to_dict
 from ..io.project import Project, load_project
@@ -36,26 +37,40 @@ def register(sub) -> None:
                    help="include every sample's values and deviated design in the JSON (refused when they would "
                         "not fit the memory budget)")
     p.add_argument("--report", metavar="OUT.pdf", help="write a PDF report with the Monte Carlo results")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="evaluate the samples on the Dask cluster of this scheduler (default: the project's "
+                        "montecarlo.scheduler; none: in this process); same seed, same result")
     p.add_argument("--quiet", action="store_true", help="no summary on the terminal")
     p.set_defaults(func=_cmd_montecarlo)
 
 
 def run(project: Project, samples=None, seed=None, *, progress=None, cancel=None,
-        keep_samples=False) -> MonteCarloResult:
-    """Monte Carlo of a project with its excitation and limits (dynamic isolator deflections included)."""
+        keep_samples=False, scheduler=None) -> MonteCarloResult:
+    """Monte Carlo of a project with its excitation and limits (dynamic isolator deflections included).
+
+    ``scheduler`` (the ``--scheduler`` address) or else the project's ``montecarlo.scheduler``
+    runs the samples on a Dask cluster; an unusable address raises ClusterError (exit 2).
+    """
     settings = project.montecarlo_settings(samples=samples, seed=seed)
-    return run_montecarlo(project.system(), settings, project.harmonic(), project.random(), project.limits(),
-                          progress=progress, cancel=cancel, keep_samples=keep_samples, isolators=True)
+    address, where = scheduler, "--scheduler"
+    if address is None and project.model.montecarlo is not None:
+        address, where = project.model.montecarlo.scheduler, "montecarlo.scheduler"
+    system, harmonic, random, limits = project.system(), project.harmonic(), project.random(), project.limits()
+    with executor_for(address, where=where) as executor:
+        return run_montecarlo(system, settings, harmonic, random, limits, progress=progress, cancel=cancel,
+                              keep_samples=keep_samples, isolators=True, executor=executor)
 
 
 def _cmd_montecarlo(args) -> int:
     check_outputs((args.json, "--json", "stdout"), (args.report, "--report", "file"))
     project = load_project(args.project)
     project.montecarlo_settings(samples=args.samples, seed=args.seed)  # bad values: ModelError, exit 2
+    if args.scheduler is not None:
+        args.scheduler = check_scheduler_address(args.scheduler, "--scheduler")
     progress = Progress("Monte Carlo")
     try:
         result = run(project, args.samples, args.seed, progress=progress if progress.enabled else None,
-                     keep_samples=args.samples_json)
+                     keep_samples=args.samples_json, scheduler=args.scheduler)
     finally:
         progress.done()
     if args.json is not None:  # streamed: the PSD envelopes of many points are large

@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 
 from ..core.errors import ModelError
+from ..core.executor import check_scheduler_address
 from ..io.project import load_project, save_project
 from ..io.results_json import to_json_text
 from ._output import OUTPUT_RULE, Progress, check_outputs, output_errors, write_text
@@ -26,6 +27,9 @@ def register(sub) -> None:
     p.add_argument("--save", metavar="OUT.isoproj", help="save the project with the optimised isolators")
     p.add_argument("--report", metavar="OUT.pdf",
                    help="write a PDF report of the project with the optimization section (before/after)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="evaluate the populations on the Dask cluster of this scheduler (overrides "
+                        "optimization.settings.scheduler; none: in this process); same seed, same result")
     p.add_argument("--quiet", action="store_true", help="no summary on the terminal")
     p.set_defaults(func=_cmd_optimize)
 
@@ -37,14 +41,17 @@ def _cmd_optimize(args) -> int:
         raise ModelError(f"--seed: expected a non-negative integer, got {args.seed}")
     if args.time_limit is not None and not args.time_limit > 0:
         raise ModelError(f"--time-limit: expected a positive number of seconds, got {args.time_limit:g}")
+    if args.scheduler is not None:
+        args.scheduler = check_scheduler_address(args.scheduler, "--scheduler")
     check_outputs((args.json, "--json", "stdout"), (args.save, "--save", "file"), (args.report, "--report", "file"))
     project = load_project(args.project)
     problem = OptimizationProblem.from_project(project)
     settings = SolverSettings.from_model(project.model.optimization.settings, seed=args.seed,
-                                         time_limit_s=args.time_limit)
+                                         time_limit_s=args.time_limit, scheduler=args.scheduler)
     progress = Progress("optimize")
     try:
-        result = optimize(problem, settings, progress=progress)
+        result = optimize(problem, settings, progress=progress,
+                          scheduler_key="--scheduler" if args.scheduler is not None else "optimization.settings.scheduler")
     finally:
         progress.done()
     if args.json is not None:

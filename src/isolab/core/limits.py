@@ -451,6 +451,9 @@ class Limits:
     def __setattr__(self, name, value):
         raise AttributeError("Limits are immutable")
 
+    def __reduce__(self):  # pickled for a cluster's workers (isolab.core.executor)
+        return (_limits_from_values, (dict(self._values),))
+
     def __eq__(self, other):
         return isinstance(other, Limits) and self._values == other._values
 
@@ -620,3 +623,8 @@ def evaluate_limits(
         if measured is not None:
             checks.append(_check(spec, limit, measured, inputs, gradual))
     return checks
+
+
+def _limits_from_values(values: dict) -> Limits:
+    """:class:`Limits` from its SI values (unpickling)."""
+    return Limits(**values)

@@ -169,6 +169,19 @@ LossFactor = Annotated[Number, Field(ge=0, le=2)]
 Temperature = Annotated[Number, Field(gt=-273.15, le=1000.0)]
 
 
+def _scheduler_address(v):
+    from ..core.executor import ClusterError, check_scheduler_address
+
+    try:
+        return check_scheduler_address(v, "scheduler")
+    except ClusterError:
+        raise ValueError(f"expected a Dask scheduler address like tcp://host:8786, got {v!r}") from None
+
+
+#: a Dask scheduler's address, ``scheme://host:port`` (SPEC §10 scale-out)
+SchedulerAddress = Annotated[str, BeforeValidator(_scheduler_address)]
+
+
 def _temperature_rows(v):
     """[[temperature_c, value], ...] rows of two finite numbers (order checked by the core)."""
     if not isinstance(v, (list, tuple)) or len(v) < 2:
@@ -530,6 +543,8 @@ class MonteCarloModel(_Strict):
     distribution: Literal["uniform", "normal"] = "uniform"
     #: operating temperature of the samples [°C]; default: the first of analysis.temperatures_c
     temperature_c: Optional[Temperature] = None
+    #: a Dask scheduler's address (tcp://host:8786): the samples are evaluated on its cluster
+    scheduler: Optional[SchedulerAddress] = None
 
 
 class ObjectiveModel(_Strict):
@@ -609,6 +624,8 @@ class SettingsModel(_Strict):
     restarts: Annotated[int, Field(ge=0, le=100)] = 0
     #: distinct designs the SLSQP polish starts from (multistart)
     polish_starts: Annotated[int, Field(ge=1, le=100)] = 4
+    #: a Dask scheduler's address (tcp://host:8786): the populations are evaluated on its cluster
+    scheduler: Optional[SchedulerAddress] = None
 
 
 class OptimizationModel(_Strict):

@@ -25,12 +25,12 @@ Designs with a rigid-body mode score ``P (L + 2)`` for L limits.
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..core.analysis import MountModel, random_grid
+from ..core.executor import Executor, InProcessExecutor, split_evenly
 from ..core.limits import evaluate_limits
 from .problem import OptimizationProblem
 
@@ -38,6 +38,9 @@ __all__ = ["Evaluation", "Evaluator", "FEASIBILITY_TOLERANCE"]
 
 #: a limit holds when its margin is at least -this (as LimitCheck.ok)
 FEASIBILITY_TOLERANCE = 1e-9
+
+#: designs per chunk at least when a batch is spread over an executor's slots
+_CHUNK_MIN = {False: 2, True: 16}  # in-process threads, cluster workers (a round trip costs more)
 
 
 @dataclass
@@ -88,13 +91,20 @@ class Evaluator:
     density : float — random-analysis grid density (1 = :func:`isolab.core.analyze`'s);
         0.5 keeps RMS values within ~1e-4 for the search, polish and final analysis use
         finer grids
-    workers : int — threads that evaluate slices of a batch
+    workers : int — threads that evaluate chunks of a batch (when no ``executor`` is given)
+    executor : :class:`~isolab.core.executor.Executor`, optional — where chunks of a batch
+        are evaluated (a :class:`~isolab.core.executor.DaskExecutor`: on a cluster); the
+        caller closes it. A batch is planned whole (its random-analysis grids and its
+        groups of similar frequencies, as one evaluation here would make them) before it
+        is cut into chunks, so the scores do not depend on the chunks: the same as one
+        evaluation in this process, bit for bit
     max_grid : int — a batch whose common grid would be longer (default: twice the grid of
         one design) is split into groups of similar natural frequencies, each with its own
         grid, so that lightly damped populations with spread frequencies stay cheap
     """
 
-    def __init__(self, problem: OptimizationProblem, density=0.5, workers=1, max_grid=None):
+    def __init__(self, problem: OptimizationProblem, density=0.5, workers=1, max_grid=None,
+                 executor: Executor | None = None):
         self.problem = problem
         self.density = float(density)
         self.workers = int(workers)
@@ -103,12 +113,19 @@ class Evaluator:
         self.loss_min = float(np.min(problem.base.loss_factor)) if problem.base.loss_factor.size else 0.1
         self.max_grid = max_grid
         self.designs_evaluated = 0
-        self._pool = ThreadPoolExecutor(self.workers) if self.workers > 1 else None
+        self._own_executor = executor is None and self.workers > 1
+        self.executor: Executor | None = InProcessExecutor(self.workers) if self._own_executor else executor
 
     def close(self):
-        if self._pool is not None:
-            self._pool.shutdown(wait=True)
-            self._pool = None
+        """Stop the threads of its own executor (a given executor is the caller's to close)."""
+        if self._own_executor and self.executor is not None:
+            self.executor.close()
+        self.executor = None
+
+    def __getstate__(self):  # the context of the chunks on a cluster: no executor
+        state = dict(self.__dict__)
+        state["executor"], state["_own_executor"] = None, False
+        return state
 
     # ---------------------------------------------------------------------------------------------
 
@@ -152,11 +169,69 @@ class Evaluator:
         X = self.problem.repair(np.atleast_2d(np.asarray(X, dtype=float)))
         S = X.shape[0]
         self.designs_evaluated += S
-        if self._pool is not None and S >= 2 * self.workers and grid is None:
-            parts = np.array_split(np.arange(S), self.workers)
-            results = list(self._pool.map(lambda idx: self._evaluate(X[idx], None, density), parts))
-            return _concatenate(X, results)
+        ex = self.executor
+        if ex is not None and ex.slots > 1 and S >= 2 * _CHUNK_MIN[ex.remote]:
+            return self._evaluate_chunked(X, grid, density, ex)
         return self._evaluate(X, grid, density)
+
+    # ------------------------------------------------------------------ chunks on an executor
+
+    def _leaves(self, X, idx, k, grid, density, out) -> None:
+        """Append (rows of X, grid) of the groups one evaluation at temperature k would make
+        (:meth:`_evaluate_at` and :meth:`_split`), so that each can be cut into chunks."""
+        if grid is not None or not self.needs_random:
+            out.append((idx, grid))
+            return
+        p = self.problem
+        assert p.random is not None  # needs_random
+        density = self.density if density is None else density
+        with np.errstate(all="ignore"):
+            model = MountModel.build(p.decode(X[idx], temperature=k))
+            stable = np.asarray(model.modal.stable).copy()
+            f = model.modal.frequencies_hz[stable]
+            loss = self._loss_min(model)
+            grid = random_grid(p.random, f, loss, density=density)
+            limit = self.max_grid or 2 * random_grid(p.random, f[:1] if f.size else f, loss, density=density).size
+        if grid.size > limit and idx.size > 8:
+            fm = model.modal.frequencies_hz
+            key = np.where(np.isfinite(fm), fm, 0.0).mean(axis=-1)
+            order = np.argsort(key, kind="stable")
+            for half in np.array_split(order, 2):
+                self._leaves(X, idx[half], k, None, density, out)
+            return
+        out.append((idx, grid))
+
+    def _evaluate_chunked(self, X, grid, density, executor) -> Evaluation:
+        """The batch planned whole, its groups cut into chunks evaluated on ``executor``, reassembled."""
+        temps = self.problem.temperatures_c
+        grids = grid if isinstance(grid, tuple) else (grid,) * len(temps)
+        S = X.shape[0]
+        plans = []  # per temperature: the rows of X in the order of its chunks
+        items = []
+        n_chunks = max(1, min(executor.slots, S // _CHUNK_MIN[executor.remote]))
+        for k in range(len(temps)):
+            leaves: list = []
+            self._leaves(X, np.arange(S), k, grids[k], density, leaves)
+            order = []
+            for idx, g in leaves:
+                share = max(1, round(n_chunks * idx.size / S))
+                for r in split_evenly(idx.size, share):
+                    rows = idx[r.start: r.stop]
+                    order.append(rows)
+                    items.append((k, X[rows], g, density))
+            plans.append(np.concatenate(order))
+        results = list(executor.map(_evaluate_chunk, self, items))
+        parts, at = [], 0
+        for k, perm in enumerate(plans):
+            count = sum(1 for item in items if item[0] == k)
+            ev = _concatenate(X[perm], results[at: at + count])
+            at += count
+            inverse = np.empty_like(perm)
+            inverse[perm] = np.arange(perm.size)
+            parts.append(_take(ev, inverse) if not np.array_equal(perm, np.arange(S)) else ev)
+        if len(temps) == 1:
+            return parts[0]
+        return _worst_over(self, X, parts)
 
     @property
     def needs_isolators(self) -> bool:
@@ -235,6 +310,12 @@ class Evaluator:
         objective = np.where(stable, objective, np.inf)
         score = np.where(stable, objective + penalties.sum(axis=1), self.penalty_scale * (L + 2))
         return Evaluation(X, objective, checks, stable, penalties, violation, score, grid_size)
+
+
+def _evaluate_chunk(evaluator: Evaluator, item) -> Evaluation:
+    """One chunk (temperature index, designs, grid, density) of a planned batch (the executor's block function)."""
+    k, X, grid, density = item
+    return evaluator._evaluate_at(X, k, grid, density)
 
 
 def _worst_over(evaluator, X, parts) -> Evaluation:

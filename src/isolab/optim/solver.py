@@ -34,6 +34,7 @@ from scipy.stats import qmc
 from ..core.analysis import analyze
 from ..core.cancel import report_progress
 from ..core.errors import ModelError
+from ..core.executor import Executor, executor_for
 from .objective import Evaluator
 from .problem import OptimizationProblem
 from .result import BestSoFar, OptimizationResult, limit_status
@@ -71,6 +72,9 @@ class SolverSettings:
     restarts : int — further global runs, each with its own random stream from the seed;
         their best designs all compete in the polish
     polish_starts : int — distinct designs the polish starts from (multistart)
+    scheduler : str or None — address of a Dask scheduler (``tcp://host:8786``): the
+        populations are evaluated in chunks on its cluster (same result as in-process);
+        None: in this process (with ``workers`` threads)
     """
 
     seed: int = 1
@@ -84,6 +88,7 @@ class SolverSettings:
     polish: bool = True
     restarts: int = 0
     polish_starts: int = 4
+    scheduler: str | None = None
 
     @classmethod
     def from_model(cls, model, **overrides) -> "SolverSettings":
@@ -607,7 +612,8 @@ def _seed_designs(problem, initial):
 
 
 def optimize(problem: OptimizationProblem, settings: SolverSettings | None = None, *, initial=(),
-             progress=None, cancel=None, on_best=None) -> OptimizationResult:
+             progress=None, cancel=None, on_best=None, executor: Executor | None = None,
+             scheduler_key: str = "optimization.settings.scheduler") -> OptimizationResult:
     """Minimise Eq. 70/71 subject to the limits; the hybrid method of the module docstring.
 
     Parameters
@@ -625,6 +631,11 @@ def optimize(problem: OptimizationProblem, settings: SolverSettings | None = Non
         would be returned now improves: at most ten a second, and always at the end of
         each phase. The last snapshot's design is the result's design. (Nothing is sent
         when no design was evaluated, e.g. cancelled before the first generation.)
+    executor : :class:`~isolab.core.executor.Executor`, optional — where the populations'
+        chunks are evaluated (the caller closes it); default: a Dask cluster when
+        ``settings.scheduler`` is set (connected here, closed at the end; an unusable
+        address raises :class:`~isolab.core.executor.ClusterError` naming
+        ``scheduler_key``), else this process with ``settings.workers`` threads
 
     Returns
     -------
@@ -632,7 +643,10 @@ def optimize(problem: OptimizationProblem, settings: SolverSettings | None = Non
     """
     settings = settings or SolverSettings()
     t0 = time.perf_counter()
-    evaluator = Evaluator(problem, density=0.5, workers=settings.workers)
+    own = None
+    if executor is None and settings.scheduler is not None:
+        executor = own = executor_for(settings.scheduler, where=scheduler_key)
+    evaluator = Evaluator(problem, density=0.5, workers=settings.workers, executor=executor)
     tracker = _Tracker(problem, evaluator, settings, progress, cancel, t0, on_best=on_best)
     seeds = _seed_designs(problem, initial)
     state = _LocalState(tracker)
@@ -654,6 +668,8 @@ def optimize(problem: OptimizationProblem, settings: SolverSettings | None = Non
             tracker.report_best(force=True)
     finally:
         evaluator.close()
+        if own is not None:
+            own.close()
     current = tracker.current()
     if current is not None:
         x_best = current[1]

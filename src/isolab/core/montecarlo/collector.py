@@ -49,9 +49,11 @@ class _Collector:
         self.has_random = has_random
         self.done = 0
 
-    def add(self, start, stop, arrays, points, valid, values, power, checks, selection):
-        """One batch of samples start..stop-1: quantities ``values``, |T|² ``power`` (B, 3P, F) or None,
-        the batch's LimitChecks, the selection numbers of the reservoir."""
+    def add(self, start, stop, designs, valid, values, power, checks, selection):
+        """One batch of samples start..stop-1: the deviated ``designs`` (arrays, points; with
+        ``keep`` only), quantities ``values``, the |T|² summary ``power`` (min (3P, F), max,
+        the first valid samples' |T|² (K, 3P, F), of the valid samples) or None, the batch's
+        LimitChecks, the selection numbers of the reservoir."""
         b = stop - start
         rows = np.empty((b, self.width))
         for key, cols in self.columns.items():
@@ -70,6 +72,7 @@ class _Collector:
         self.moments.add(start, rows, valid)
         self.store.add(start, rows, valid, selection)
         if self.keep:
+            arrays, points = designs
             sl = slice(start, stop)
             self.designs["stiffness_n_per_m"][sl] = arrays.stiffness_n_per_m
             self.designs["loss_factor"][sl] = arrays.loss_factor
@@ -78,16 +81,15 @@ class _Collector:
             self.designs["points_m"][sl] = points
         # envelopes of |T|² (the PSD is |T|² S with S >= 0 per frequency, so min,
         # median and max commute with the scaling applied at the end)
-        if power is not None and valid.any():
-            good = power if valid.all() else power[valid]
-            lo, hi = good.min(axis=0), good.max(axis=0)
+        if power is not None:
+            lo, hi, head = power
             self.psd_min = lo if self.psd_min is None else np.minimum(self.psd_min, lo)
             self.psd_max = hi if self.psd_max is None else np.maximum(self.psd_max, hi)
             room = self.median_samples - self.median_count
             if room > 0:
-                take = good[:room]
+                take = head[:room]
                 if self.median_rows is None:
-                    self.median_rows = np.empty((self.median_samples,) + good.shape[1:])
+                    self.median_rows = np.empty((self.median_samples,) + head.shape[1:])
                 self.median_rows[self.median_count: self.median_count + take.shape[0]] = take
                 self.median_count += take.shape[0]
         self.done = stop

@@ -6,10 +6,19 @@
 3. the memory plan (:func:`~.budget.plan_memory`): batch size, exact or reservoir;
 4. the second pass, batch by batch (:meth:`_Run.evaluate` → :class:`~.collector._Collector`);
 5. the result (:meth:`_Run.finish`), also for a cancelled run.
+
+The batches of both passes are computed by the pure block functions
+:func:`_frequency_block` and :func:`_sample_block` over the read-only :class:`_Blocks`
+through an :class:`~isolab.core.executor.Executor`: in this process one batch at a
+time, or on a Dask cluster several consecutive batches per block. The results are
+merged in sample order, and a batch's deviates depend only on the seed and the sample
+indices (:mod:`.sampling`), so a run gives the same numbers wherever its batches run.
 """
 
 from __future__ import annotations
 
+import math
+import threading
 import time
 
 import numpy as np
@@ -18,6 +27,7 @@ from ..analysis import AnalysisResult, MountModel, analyze, random_grid
 from ..assembly import assemble
 from ..cancel import report_progress
 from ..errors import Cancelled, ModelError
+from ..executor import Executor, InProcessExecutor
 from ..excitation import HarmonicExcitation, RandomExcitation
 from ..frequency_response import ModalReceptance
 from ..limits import LimitCheck, Limits, evaluate_limits
@@ -29,7 +39,7 @@ from .collector import _Collector
 from .engine import _harmonic_deflection, _isolator_modal, _nominal_psd, _quadrature, _random
 from .quantities import quantity_shapes
 from .result import MonteCarloResult, PsdEnvelope
-from .sampling import _deviate, _layout, _physical, _selection_uniforms
+from .sampling import BLOCK_SAMPLES, _deviate, _layout, _physical, _selection_uniforms
 from .settings import MonteCarloSettings
 
 __all__ = ["run_montecarlo", "keep_samples_limit"]
@@ -74,104 +84,59 @@ def _nominal_values(nominal: AnalysisResult) -> dict:
     return out
 
 
-class _Run:
-    """One run's fixed inputs: the nominal analysis, the layout of the deviates, the sizes."""
+class _Blocks:
+    """The read-only inputs of every batch of samples: the context of the block functions.
 
-    def __init__(self, system, settings, harmonic, random, limits, *, keep_samples, isolators, batch_size,
-                 median_samples, memory_budget_bytes):
-        self.started = time.perf_counter()
-        if settings.temperature_c is not None:
-            system = system.at_temperature(settings.temperature_c)
-        #: frequency-dependent isolators: every batch is a direct solve per frequency (no modal receptance)
-        self.direct = system.arrays().frequency_dependence is not None
-        self.system, self.settings, self.harmonic, self.random = system, settings, harmonic, random
-        self.limits = limits or Limits()
-        self.keep, self.isolators = bool(keep_samples), bool(isolators)
-        self.batch_size, self.median_samples, self.budget = batch_size, median_samples, memory_budget_bytes
-        self.nominal = nominal = analyze(system, harmonic, random)
-        self.names, self.points = nominal.point_names, nominal.point_positions_m
-        self.arrays = system.arrays()
-        self.nominal_checks = nominal.check(self.limits)
-        #: rating deflections need the dynamic isolator deflections along own axes: the full response
-        self.rated_deflection = self.arrays.ratings is not None and any(
-            s.key == "rating_deflection" for s in self.limits.specs())
-        self.layout = _layout(system, self.points)
-        self.tones = 0 if harmonic is None else len(harmonic.tones)
-        self.shapes = quantity_shapes(self.layout.n, self.layout.p, self.tones, random is not None, self.isolators)
-        self.width = row_width(self.shapes, len(self.nominal_checks))
-        self.deviates: dict = {}  # unit deviates of the current blocks (batches share blocks)
-        self.selection: dict = {}  # the reservoir's selection numbers of the current blocks
-        # refuse what cannot fit before any sample is computed (the samples' grid is at
-        # least about the nominal one)
-        self.plan(0 if nominal.random is None else nominal.random.frequencies_hz.size)
+    Picklable (sent to a cluster once per pass); the caches of the deviates and the
+    random response's work arrays are per thread and never sent.
+    """
 
-    @property
-    def samples(self) -> int:
-        return self.settings.samples
+    def __init__(self, run: "_Run"):
+        self.arrays, self.points, self.settings, self.layout = run.arrays, run.points, run.settings, run.layout
+        self.direct, self.harmonic, self.random, self.limits = run.direct, run.harmonic, run.random, run.limits
+        self.isolators, self.rated_deflection = run.isolators, run.rated_deflection
+        self.check_limits = bool(run.nominal_checks)
+        self.temperature_c = run.system.temperature_c
+        self.psd = run.limits.psd_envelope is not None
+        self.grid = self.quadrature = None
+        #: first-pass batches {start: (stop, arrays, points, matrices, modal)} kept for the second
+        #: pass (in-process only: a cluster's workers compute them again)
+        self.reuse = False
+        self.kept: dict = {}
+        self._local = threading.local()
 
-    def plan(self, grid_size: int) -> MemoryPlan:
-        return plan_memory(samples=self.samples, width=self.width, isolators=self.layout.n, points=self.layout.p,
-                           tones=self.tones, grid=grid_size, psd_limit=self.limits.psd_envelope is not None,
-                           keep_samples=self.keep, batch_size=self.batch_size, median_samples=self.median_samples,
-                           budget_bytes=self.budget, first_pass_bytes=_first_pass_bytes(self.layout))
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state.pop("_local")
+        state["kept"] = {}
+        return state
 
-    def batches(self, size: int):
-        return [(a, min(a + size, self.samples)) for a in range(0, self.samples, size)]
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._local = threading.local()
+
+    def on_grid(self, grid, quadrature) -> "_Blocks":
+        """A copy for the second pass, on the common grid (a new object: an executor sends a
+        context once per object); it shares the kept first-pass batches and the caches."""
+        out = object.__new__(_Blocks)
+        out.__dict__.update(self.__dict__)
+        out.grid, out.quadrature = grid, quadrature
+        return out
+
+    def cache(self, name: str) -> dict:
+        """A dict of this thread (the deviate blocks, the work arrays), kept from batch to batch."""
+        got = getattr(self._local, name, None)
+        if got is None:
+            got = {}
+            setattr(self._local, name, got)
+        return got
 
     def deviate(self, start, stop):
-        return _deviate(self.arrays, self.points, self.settings, self.layout, start, stop, self.deviates)
+        return _deviate(self.arrays, self.points, self.settings, self.layout, start, stop, self.cache("deviates"))
 
-    # ------------------------------------------------------------------ pass 1: the common grid
-
-    def common_grid(self, progress, cancel, kept: dict):
-        """The random grid from every sample's natural frequencies; ``kept`` receives the
-        first pass' batches {start: (arrays, points, matrices, modal)} when the plan allows."""
-        plan = self.plan(0)
-        reuse = (plan.reuse_first_pass and not self.direct
-                 and self.samples * _first_pass_bytes(self.layout) <= _REUSE_BUDGET_BYTES)
-        f_lo, f_hi, eta_min = np.full(6, np.inf), np.zeros(6), np.inf
-        for a, b in self.batches(plan.batch_size):
-            if cancel is not None and cancel.cancelled:
-                grid = self.nominal_grid()
-                raise Cancelled("Monte Carlo cancelled", self.finish(self.collector(grid, self.plan(grid.size)), False))
-            batched, pts = self.deviate(a, b)
-            if self.direct:  # self-consistent frequencies and the loss factors at them
-                model = MountModel.build(batched)
-                modal, eta_batch = model.modal, model.loss_factor_min
-            else:
-                matrices = assemble(batched)
-                modal = modal_analysis(matrices.mass, matrices.stiffness)
-                eta_batch = None
-                if reuse:
-                    kept[a] = (b, batched, pts, matrices, modal)
-            ok = modal.stable & _physical(batched)
-            if np.any(ok):
-                fr = modal.frequencies_hz[ok]
-                f_lo = np.minimum(f_lo, fr.min(axis=0))
-                f_hi = np.maximum(f_hi, fr.max(axis=0))
-                eta_min = min(eta_min, float(np.min(batched.loss_factor[ok])) if eta_batch is None else eta_batch)
-            report_progress(progress, _PASS1_SHARE * b / self.samples, f"natural frequencies {b}/{self.samples}")
-        if not np.isfinite(eta_min):  # not one valid sample
-            return self.nominal_grid()
-        # only each mode's extremes over the samples shape the grid (see resolving_grid)
-        return random_grid(self.random, np.stack([f_lo, f_hi]), eta_min)
-
-    def nominal_grid(self):
-        return random_grid(self.random, self.nominal.modal.frequencies_hz, self.nominal.model.loss_factor_min)
-
-    # ------------------------------------------------------------------ pass 2: the samples
-
-    def collector(self, grid, plan: MemoryPlan) -> _Collector:
-        self.grid, self.memory_plan = grid, plan
-        self.nominal_psd = None if grid is None else _nominal_psd(self.arrays, self.points, self.random, grid)
-        self.quadrature = None if grid is None else _quadrature(self.random, grid)
-        self.work: dict = {}  # work arrays of the random response, reused from batch to batch
-        return _Collector(self.samples, self.shapes, [c.name for c in self.nominal_checks], plan, keep=self.keep,
-                          layout=self.layout, grid=grid, has_random=self.random is not None)
-
-    def model(self, a, b, kept):
+    def model(self, a, b):
         """The batch's deviated arrays, points and MountModel (from the first pass when kept)."""
-        got = kept.pop(a, None)
+        got = self.kept.pop(a, None)
         if got is not None and got[0] == b:
             _, batched, pts, matrices, modal = got
             return batched, pts, MountModel(batched, matrices, modal, ModalReceptance.from_matrices(matrices, modal))
@@ -205,34 +170,187 @@ class _Run:
                 values.update(harmonic_isolator_deflection_m=defl, harmonic_isolator_deflection_sum_m=defl.sum(axis=-3))
         if random is not None:
             with np.errstate(all="ignore"):  # invalid samples may overflow; they are masked
-                r = _random(model, pts, random, self.grid, self.quadrature, self.work, li, isolators=deflections)
+                r = _random(model, pts, random, self.grid, self.quadrature, self.cache("work"), li,
+                            isolators=deflections)
             values.update(random_acceleration_grms=r.acceleration_grms, random_displacement_rms_m=r.displacement_rms_m,
                           isolation_performance_pct=isolation_performance_pct(
                               random.psd.grms(), random.mask, r.acceleration_grms))
             if self.isolators:
                 values.update(random_isolator_deflection_rms_m=r.isolator_deflection_rms_m,
                               random_isolator_deflection_3sigma_m=3.0 * r.isolator_deflection_rms_m)
-        rr = None if r is None else r.result(with_psd=self.limits.psd_envelope is not None)
+        rr = None if r is None else r.result(with_psd=self.psd)
         if r is not None and self.rated_deflection:
             with np.errstate(all="ignore"):
                 rr = model.random(pts, random, self.grid, isolators=True)
         checks = []
-        if self.nominal_checks:
+        if self.check_limits:
             checks = evaluate_limits(self.limits, model.modal, static, h, rr, ratings=model.arrays.ratings,
-                                     temperature_c=self.system.temperature_c)
+                                     temperature_c=self.temperature_c)
         return values, None if r is None else r.power_kf, checks
 
-    def second_pass(self, collector: _Collector, progress, cancel, kept: dict) -> None:
+
+def _frequency_block(blocks: _Blocks, batches) -> list:
+    """First pass over consecutive batches [(a, b), ...]: per batch the valid samples'
+    (lowest, highest) natural frequencies per mode and smallest loss factor, or None."""
+    out: list = []
+    for a, b in batches:
+        batched, pts = blocks.deviate(a, b)
+        if blocks.direct:  # self-consistent frequencies and the loss factors at them
+            model = MountModel.build(batched)
+            modal, eta_batch = model.modal, model.loss_factor_min
+        else:
+            matrices = assemble(batched)
+            modal = modal_analysis(matrices.mass, matrices.stiffness)
+            eta_batch = None
+            if blocks.reuse:
+                blocks.kept[a] = (b, batched, pts, matrices, modal)
+        ok = modal.stable & _physical(batched)
+        if np.any(ok):
+            fr = modal.frequencies_hz[ok]
+            eta = float(np.min(batched.loss_factor[ok])) if eta_batch is None else eta_batch
+            out.append((fr.min(axis=0), fr.max(axis=0), eta))
+        else:
+            out.append(None)
+    return out
+
+
+def _sample_block(blocks: _Blocks, job) -> list:
+    """Second pass over consecutive batches: ``job`` = ([(a, b), ...], PSD rows wanted for the median).
+
+    Per batch (designs (arrays, points) or None, valid, values, |T|² summary or None,
+    LimitChecks); the |T|² summary is (min, max, the first ``rows`` valid samples' |T|²).
+    """
+    batches, rows, keep = job
+    out = []
+    for i, (a, b) in enumerate(batches):
+        if i:  # the results of the batches before hold views of the work arrays: new ones
+            blocks.cache("work").clear()
+        batched, pts, model = blocks.model(a, b)
+        valid = model.modal.stable & _physical(batched)
+        values, power, checks = blocks.evaluate(model, pts)
+        summary = None
+        if power is not None and valid.any():
+            good = power if valid.all() else power[valid]
+            summary = (good.min(axis=0), good.max(axis=0), good[:rows])
+        out.append(((batched, pts) if keep else None, valid, values, summary, checks))
+    return out
+
+
+class _Run:
+    """One run's fixed inputs: the nominal analysis, the layout of the deviates, the sizes."""
+
+    def __init__(self, system, settings, harmonic, random, limits, *, keep_samples, isolators, batch_size,
+                 median_samples, memory_budget_bytes, executor=None):
+        self.started = time.perf_counter()
+        if settings.temperature_c is not None:
+            system = system.at_temperature(settings.temperature_c)
+        #: frequency-dependent isolators: every batch is a direct solve per frequency (no modal receptance)
+        self.direct = system.arrays().frequency_dependence is not None
+        self.system, self.settings, self.harmonic, self.random = system, settings, harmonic, random
+        self.limits = limits or Limits()
+        self.keep, self.isolators = bool(keep_samples), bool(isolators)
+        self.batch_size, self.median_samples, self.budget = batch_size, median_samples, memory_budget_bytes
+        self.executor: Executor = InProcessExecutor() if executor is None else executor
+        self.nominal = nominal = analyze(system, harmonic, random)
+        self.names, self.points = nominal.point_names, nominal.point_positions_m
+        self.arrays = system.arrays()
+        self.nominal_checks = nominal.check(self.limits)
+        #: rating deflections need the dynamic isolator deflections along own axes: the full response
+        self.rated_deflection = self.arrays.ratings is not None and any(
+            s.key == "rating_deflection" for s in self.limits.specs())
+        self.layout = _layout(system, self.points)
+        self.tones = 0 if harmonic is None else len(harmonic.tones)
+        self.shapes = quantity_shapes(self.layout.n, self.layout.p, self.tones, random is not None, self.isolators)
+        self.width = row_width(self.shapes, len(self.nominal_checks))
+        self.selection: dict = {}  # the reservoir's selection numbers of the current blocks
+        self.blocks = _Blocks(self)
+        # refuse what cannot fit before any sample is computed (the samples' grid is at
+        # least about the nominal one)
+        self.plan(0 if nominal.random is None else nominal.random.frequencies_hz.size)
+
+    @property
+    def samples(self) -> int:
+        return self.settings.samples
+
+    def plan(self, grid_size: int) -> MemoryPlan:
+        return plan_memory(samples=self.samples, width=self.width, isolators=self.layout.n, points=self.layout.p,
+                           tones=self.tones, grid=grid_size, psd_limit=self.limits.psd_envelope is not None,
+                           keep_samples=self.keep, batch_size=self.batch_size, median_samples=self.median_samples,
+                           budget_bytes=self.budget, first_pass_bytes=_first_pass_bytes(self.layout))
+
+    def batches(self, size: int):
+        return [(a, min(a + size, self.samples)) for a in range(0, self.samples, size)]
+
+    def jobs(self, size: int) -> list:
+        """The batches of ``size`` samples grouped into blocks for the executor: one batch per block
+        in this process; on a cluster a few consecutive ones (up to a deviate block's samples),
+        enough blocks to keep every worker busy."""
+        batches = self.batches(size)
+        if not self.executor.remote:
+            return [[ab] for ab in batches]
+        per = max(1, min(BLOCK_SAMPLES // size, math.ceil(len(batches) / (2 * self.executor.slots))))
+        return [batches[i: i + per] for i in range(0, len(batches), per)]
+
+    # ------------------------------------------------------------------ pass 1: the common grid
+
+    def common_grid(self, progress, cancel):
+        """The random grid from every sample's natural frequencies; the first pass' batches are
+        kept for the second (``blocks.kept``) when the plan allows and the batches run here."""
+        plan = self.plan(0)
+        self.blocks.reuse = (plan.reuse_first_pass and not self.direct and not self.executor.remote
+                             and self.samples * _first_pass_bytes(self.layout) <= _REUSE_BUDGET_BYTES)
+        f_lo, f_hi, eta_min = np.full(6, np.inf), np.zeros(6), np.inf
+        jobs = self.jobs(plan.batch_size)
+        done = 0
+        for results in self.executor.map(_frequency_block, self.blocks, jobs, cancel=cancel):
+            for got in results:
+                if got is not None:
+                    lo, hi, eta = got
+                    f_lo, f_hi, eta_min = np.minimum(f_lo, lo), np.maximum(f_hi, hi), min(eta_min, eta)
+            b = jobs[done][-1][1]
+            done += 1
+            report_progress(progress, _PASS1_SHARE * b / self.samples, f"natural frequencies {b}/{self.samples}")
+        if done < len(jobs):  # cancelled
+            self.blocks.kept.clear()
+            grid = self.nominal_grid()
+            raise Cancelled("Monte Carlo cancelled", self.finish(self.collector(grid, self.plan(grid.size)), False))
+        if not np.isfinite(eta_min):  # not one valid sample
+            return self.nominal_grid()
+        # only each mode's extremes over the samples shape the grid (see resolving_grid)
+        return random_grid(self.random, np.stack([f_lo, f_hi]), eta_min)
+
+    def nominal_grid(self):
+        return random_grid(self.random, self.nominal.modal.frequencies_hz, self.nominal.model.loss_factor_min)
+
+    # ------------------------------------------------------------------ pass 2: the samples
+
+    def collector(self, grid, plan: MemoryPlan) -> _Collector:
+        self.grid, self.memory_plan = grid, plan
+        self.nominal_psd = None if grid is None else _nominal_psd(self.arrays, self.points, self.random, grid)
+        self.blocks = self.blocks.on_grid(grid, None if grid is None else _quadrature(self.random, grid))
+        return _Collector(self.samples, self.shapes, [c.name for c in self.nominal_checks], plan, keep=self.keep,
+                          layout=self.layout, grid=grid, has_random=self.random is not None)
+
+    def second_pass(self, collector: _Collector, progress, cancel) -> None:
         share = _PASS1_SHARE if self.random is not None else 0.0
-        for a, b in self.batches(self.memory_plan.batch_size):
-            if cancel is not None and cancel.cancelled:
-                raise Cancelled("Monte Carlo cancelled", self.finish(collector, False))
-            batched, pts, model = self.model(a, b, kept)
-            valid = model.modal.stable & _physical(batched)
-            values, power, checks = self.evaluate(model, pts)
-            selection = None if self.memory_plan.exact else _selection_uniforms(self.settings, a, b, self.selection)
-            collector.add(a, b, batched, pts, valid, values, power, checks, selection)
+        all_jobs = self.jobs(self.memory_plan.batch_size)
+
+        def jobs():  # the PSD rows still wanted for the median when a block is handed out
+            for batches in all_jobs:
+                yield batches, max(collector.median_samples - collector.median_count, 0), self.keep
+
+        done = 0
+        for results in self.executor.map(_sample_block, self.blocks, jobs(), cancel=cancel):
+            for (a, b), (designs, valid, values, summary, checks) in zip(all_jobs[done], results):
+                selection = None if self.memory_plan.exact else _selection_uniforms(self.settings, a, b,
+                                                                                    self.selection)
+                collector.add(a, b, designs, valid, values, summary, checks, selection)
+            b = all_jobs[done][-1][1]
+            done += 1
             report_progress(progress, share + (1 - share) * b / self.samples, f"samples {b}/{self.samples}")
+        if done < len(all_jobs):
+            self.blocks.kept.clear()
+            raise Cancelled("Monte Carlo cancelled", self.finish(collector, False))
 
     # ------------------------------------------------------------------ the result
 
@@ -334,6 +452,7 @@ def run_montecarlo(
     median_samples: int = 1000,
     isolators: bool = False,
     memory_budget_bytes: int = DEFAULT_MEMORY_BUDGET_BYTES,
+    executor: Executor | None = None,
 ) -> MonteCarloResult:
     """Monte Carlo tolerance analysis of a mount system, in memory bounded by ``memory_budget_bytes``.
 
@@ -364,6 +483,12 @@ def run_montecarlo(
         (see :mod:`.budget`): statistics are streamed; percentiles are exact while every
         sample's row fits half of what the envelopes leave, else from a uniform random
         reservoir of that many samples (``result.percentile_method``)
+    executor : :class:`~isolab.core.executor.Executor`, optional — where the batches run
+        (default: here, one after the other); a :class:`~isolab.core.executor.DaskExecutor`
+        spreads blocks of consecutive batches over a cluster's workers. The results are
+        merged in sample order: the same seed gives the same result wherever the batches
+        run; progress and ``cancel`` work the same (a cancelled run's partial result holds
+        the samples merged so far). The caller closes it.
 
     Raises
     ------
@@ -378,13 +503,13 @@ def run_montecarlo(
     batch_size = _whole(batch_size, "batch_size")
     budget = _whole(memory_budget_bytes, "memory_budget_bytes", MIN_MEMORY_BUDGET_BYTES)
     run = _Run(system, settings, harmonic, random, limits, keep_samples=keep_samples, isolators=isolators,
-               batch_size=batch_size, median_samples=max(int(median_samples), 1), memory_budget_bytes=budget)
+               batch_size=batch_size, median_samples=max(int(median_samples), 1), memory_budget_bytes=budget,
+               executor=executor)
     report_progress(progress, 0.0, "Monte Carlo: starting")
-    kept: dict = {}  # first-pass batches kept for the second pass
-    grid = None if random is None else run.common_grid(progress, cancel, kept)
+    grid = None if random is None else run.common_grid(progress, cancel)
     plan = run.plan(0 if grid is None else grid.size)
     collector = run.collector(grid, plan)
-    run.second_pass(collector, progress, cancel, kept)
+    run.second_pass(collector, progress, cancel)
     return run.finish(collector, True)
 
 
