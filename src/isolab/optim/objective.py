@@ -182,21 +182,11 @@ class Evaluator:
         if grid is not None or not self.needs_random:
             out.append((idx, grid))
             return
-        p = self.problem
-        assert p.random is not None  # needs_random
-        density = self.density if density is None else density
         with np.errstate(all="ignore"):
-            model = MountModel.build(p.decode(X[idx], temperature=k))
-            stable = np.asarray(model.modal.stable).copy()
-            f = model.modal.frequencies_hz[stable]
-            loss = self._loss_min(model)
-            grid = random_grid(p.random, f, loss, density=density)
-            limit = self.max_grid or 2 * random_grid(p.random, f[:1] if f.size else f, loss, density=density).size
-        if grid.size > limit and idx.size > 8:
-            fm = model.modal.frequencies_hz
-            key = np.where(np.isfinite(fm), fm, 0.0).mean(axis=-1)
-            order = np.argsort(key, kind="stable")
-            for half in np.array_split(order, 2):
+            model = MountModel.build(self.problem.decode(X[idx], temperature=k))
+            grid = self._batch_grid(model, idx.size, self.density if density is None else density)
+        if grid is None:
+            for half in _halves(model)[1]:
                 self._leaves(X, idx[half], k, None, density, out)
             return
         out.append((idx, grid))
@@ -258,12 +248,8 @@ class Evaluator:
             random = harmonic = None
             if self.needs_random:
                 if grid is None:
-                    f = model.modal.frequencies_hz[stable]
-                    loss = self._loss_min(model)
-                    grid = random_grid(p.random, f, loss, density=density)
-                    limit = self.max_grid or 2 * random_grid(
-                        p.random, f[:1] if f.size else f, loss, density=density).size
-                    if grid.size > limit and X.shape[0] > 8:
+                    grid = self._batch_grid(model, X.shape[0], density)
+                    if grid is None:
                         return self._split(X, model, k, density)
                 random = model.random(p.point_positions_m, p.random, grid, isolators=isolators)
             if self.needs_harmonic:
@@ -277,12 +263,25 @@ class Evaluator:
             objective = self._objective(random, harmonic, shock)
         return self._score(X, objective, checks, stable, 0 if grid is None else len(grid))
 
+    def _batch_grid(self, model, size, density):
+        """The random-analysis grid of a batch of ``size`` designs (``model``), or None when the
+        batch is to be split into groups of similar natural frequencies (:meth:`_split`).
+
+        The one place that decides a batch's grid: one evaluation here and the planned chunks
+        on an executor (:meth:`_leaves`) both ask it."""
+        p = self.problem
+        assert p.random is not None  # needs_random
+        f = model.modal.frequencies_hz[np.asarray(model.modal.stable)]
+        loss = self._loss_min(model)
+        grid = random_grid(p.random, f, loss, density=density)
+        limit = self.max_grid or 2 * random_grid(p.random, f[:1] if f.size else f, loss, density=density).size
+        if grid.size > limit and size > 8:
+            return None
+        return grid
+
     def _split(self, X, model, k, density):
         """Evaluate groups of similar natural frequencies, each on its own (short) grid."""
-        f = model.modal.frequencies_hz
-        key = np.where(np.isfinite(f), f, 0.0).mean(axis=-1)
-        order = np.argsort(key, kind="stable")
-        halves = np.array_split(order, 2)
+        order, halves = _halves(model)
         parts = [self._evaluate_at(X[idx], k, None, density) for idx in halves]
         ev = _concatenate(X[order], parts)
         inverse = np.empty_like(order)
@@ -310,6 +309,14 @@ class Evaluator:
         objective = np.where(stable, objective, np.inf)
         score = np.where(stable, objective + penalties.sum(axis=1), self.penalty_scale * (L + 2))
         return Evaluation(X, objective, checks, stable, penalties, violation, score, grid_size)
+
+
+def _halves(model):
+    """(order, its two halves): a batch's designs by mean natural frequency, split in two groups."""
+    f = model.modal.frequencies_hz
+    key = np.where(np.isfinite(f), f, 0.0).mean(axis=-1)
+    order = np.argsort(key, kind="stable")
+    return order, np.array_split(order, 2)
 
 
 def _evaluate_chunk(evaluator: Evaluator, item) -> Evaluation:

@@ -1,0 +1,62 @@
+"""Chunked population evaluation (the optimizer's blocks on an executor) scores exactly like
+one evaluation: the batch's random-analysis grids and frequency groups are planned whole."""
+
+import numpy as np
+import pytest
+
+from isolab.core.executor import InProcessExecutor, split_evenly
+from isolab.io import EXAMPLES_DIR, load_project, parse_project
+from isolab.optim import OptimizationProblem
+from isolab.optim.objective import Evaluator
+
+CASE8 = EXAMPLES_DIR / "thesis_case8_continuous_free.isoproj"
+NEOPRENE = EXAMPLES_DIR / "oh6a_neoprene_temperatures.isoproj"
+
+
+def _temperatures_problem():
+    """The neoprene example (three operating temperatures) with its orientation free, under
+    the thesis' random vibration."""
+    text = NEOPRENE.read_text()
+    data = load_project(NEOPRENE).model.model_dump(mode="python", exclude_none=True)
+    thesis = load_project(CASE8).model.model_dump(mode="python", exclude_none=True)
+    data["excitation"]["random"] = thesis["excitation"]["random"]
+    data["optimization"] = {"variables": {"orientation_deg": [-30, 30]},
+                            "limits": {"static_deflection_mm": 3.0}}
+    assert "temperatures_c" in text
+    return OptimizationProblem.from_project(parse_project(data))
+
+
+def _same(a, b):
+    for field in ("X", "objective", "stable", "penalties", "violation", "score"):
+        assert np.array_equal(getattr(a, field), getattr(b, field)), field
+    assert a.grid_size == b.grid_size
+    for c, d in zip(a.checks, b.checks, strict=True):
+        assert c.name == d.name and np.array_equal(c.value, d.value)
+
+
+@pytest.mark.parametrize("max_grid", [None, 60], ids=["one-grid", "frequency-groups"])
+def test_chunks_score_like_one_evaluation(max_grid):
+    problem = OptimizationProblem.from_project(load_project(CASE8))
+    rng = np.random.default_rng(5)
+    X = problem.lower + rng.random((48, problem.size)) * (problem.upper - problem.lower)
+    whole = Evaluator(problem, max_grid=max_grid).evaluate(X)
+    with InProcessExecutor(3) as threads:
+        chunked = Evaluator(problem, max_grid=max_grid, executor=threads)
+        _same(whole, chunked.evaluate(X))
+        # a fixed grid (the polish's) too
+        grid = whole.grid_size and Evaluator(problem).grid_for(X[:1], density=1.0)
+        _same(Evaluator(problem).evaluate(X, grid=grid), chunked.evaluate(X, grid=grid))
+
+
+def test_chunks_at_several_temperatures():
+    problem = _temperatures_problem()
+    assert len(problem.temperatures_c) == 3
+    rng = np.random.default_rng(1)
+    X = problem.lower + rng.random((20, problem.size)) * (problem.upper - problem.lower)
+    with InProcessExecutor(2) as threads:
+        _same(Evaluator(problem).evaluate(X), Evaluator(problem, executor=threads).evaluate(X))
+
+
+def test_split_evenly():
+    assert [list(r) for r in split_evenly(7, 3)] == [[0, 1, 2], [3, 4], [5, 6]]
+    assert [list(r) for r in split_evenly(2, 5)] == [[0], [1]]
