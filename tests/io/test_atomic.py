@@ -202,8 +202,30 @@ def test_streamed_json_reads_back_as_the_plain_writer_writes(tmp_path):
     plain = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in doc.items()}
     plain["c"] = {k: v.tolist() for k, v in doc["c"].items()}
     plain["h"] = 2.0
-    expected = json.loads(to_json_text(plain))
-    assert json.loads("".join(iter_json(doc))) == expected
-    write_json(tmp_path / "x.json", doc)
+    expected = json.loads(to_json_text(plain, non_finite="null"))
+    assert json.loads("".join(iter_json(doc, non_finite="null"))) == expected
+    write_json(tmp_path / "x.json", doc, non_finite="null")
     assert json.loads((tmp_path / "x.json").read_text()) == expected
-    assert json.loads("".join(iter_json(doc)))["long"] == doc["long"].tolist()  # exact round trip
+    assert json.loads("".join(iter_json(doc, non_finite="null")))["long"] == doc["long"].tolist()  # exact round trip
+
+
+def test_json_writers_refuse_non_finite_numbers_by_key_path(tmp_path):
+    import numpy as np
+    import pytest
+
+    from isolab.io.json_stream import iter_json, write_json
+    from isolab.io.results_json import NonFiniteJsonError, to_json_text
+
+    with pytest.raises(NonFiniteJsonError, match=r"^b\[2\]: nan is not a finite number"):
+        to_json_text({"a": 1.0, "b": [1, 2.5, float("nan")]})
+    with pytest.raises(NonFiniteJsonError, match=r"^c\.d: inf is not a finite number"):
+        to_json_text({"c": {"d": np.float64(np.inf)}})
+    long = np.zeros(70000)
+    long[69999] = -np.inf
+    with pytest.raises(NonFiniteJsonError, match=r"^x\.y\[1\]\[69999\]: -inf is not a finite number"):
+        "".join(iter_json({"x": {"y": np.stack([np.zeros(70000), long])}}))
+    target = tmp_path / "old.json"
+    target.write_text("{}")
+    with pytest.raises(NonFiniteJsonError, match=r"^v: nan"):
+        write_json(target, {"v": float("nan")})
+    assert target.read_text() == "{}"  # the refused document never replaced the old file

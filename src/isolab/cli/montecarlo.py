@@ -60,8 +60,9 @@ def _cmd_montecarlo(args) -> int:
         progress.done()
     if args.json is not None:  # streamed: the PSD envelopes of many points are large
         with output_errors():
+            # NaN there means "no value": statistics of a quantity without a valid sample, invalid samples
             write_json(args.json, montecarlo_to_dict(result, project.name, per_sample=args.samples_json, arrays=True),
-                       "--json")
+                       "--json", non_finite="null")
     if args.report is not None:
         try:
             from ..report.pdf_report import write_pdf_report

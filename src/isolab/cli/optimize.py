@@ -48,7 +48,8 @@ def _cmd_optimize(args) -> int:
     finally:
         progress.done()
     if args.json is not None:
-        write_text(args.json, to_json_text(result.to_dict()), "--json")
+        # inf there means "no value": the score of an unstable design in the history
+        write_text(args.json, to_json_text(result.to_dict(), non_finite="null"), "--json")
     if args.save is not None:
         with output_errors():
             save_project(result.apply_to(project.model), args.save, what="--save")

@@ -7,7 +7,7 @@ the optimizer use, so that their nominal results are identical.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, is_dataclass, replace
 
 import numpy as np
 
@@ -26,7 +26,7 @@ from .random_response import RandomResult, random_response
 from .shock import ShockExcitation, ShockModes, ShockResult, shock_response
 from .static import StaticResult, static_deflection
 
-__all__ = ["AnalysisResult", "analyze", "response_points", "random_grid", "MountModel"]
+__all__ = ["AnalysisResult", "analyze", "response_points", "random_grid", "MountModel", "require_finite"]
 
 
 def response_points(system: MountSystem):
@@ -281,18 +281,71 @@ def analyze(system: MountSystem, harmonic: HarmonicExcitation | None = None,
     return replace(result, checks=result.check(limits))
 
 
+#: the inputs each stage of an analysis depends on, as the project file names them (a stage whose
+#: result is not finite, or whose linear algebra fails, names these)
+_STAGE_INPUTS = {
+    "modal analysis": "body.mass_kg, body.inertia_kgm2 and the isolators' stiffness_n_per_m, position_mm, "
+                      "orientation_deg",
+    "static deflection": "gravity_ms2 and the isolators' stiffness_n_per_m",
+    "harmonic response": "excitation.harmonic.tones (frequency_hz, acceleration_g, displacement_mm) and the "
+                         "isolators' loss_factor",
+    "random response": "excitation.random.psd_g2_per_hz and the isolators' loss_factor",
+    "shock response": "excitation.shock (peak_g, duration_ms, time_history) and analysis.frequency_range_hz",
+}
+
+
+def require_finite(stage: str, result) -> None:
+    """Raise ModelError naming the inputs of ``stage`` when a float array of ``result`` (an array or a
+    result dataclass, its nested dataclasses too) holds NaN or an infinity: a non-finite number never
+    leaves the core's analysis."""
+    bad = _non_finite_field(result, "")
+    if bad is not None:
+        raise ModelError(f"{_STAGE_INPUTS[stage]}: the {stage} is not finite{f' ({bad})' if bad else ''}: an "
+                         "overflow from inputs of extreme magnitude (check their values and units)")
+
+
+def _non_finite_field(value, name: str, depth: int = 0):
+    if isinstance(value, np.ndarray):
+        return name if value.dtype.kind in "fc" and not np.all(np.isfinite(value)) else None
+    if isinstance(value, float):
+        return None if np.isfinite(value) else name
+    if is_dataclass(value) and not isinstance(value, type) and depth < 3:
+        for f in fields(value):
+            found = _non_finite_field(getattr(value, f.name), f"{name}.{f.name}" if name else f.name, depth + 1)
+            if found is not None:
+                return found
+    return None
+
+
 def _analyze_at(system, harmonic, random, limits, shock, progress=None) -> AnalysisResult:
-    """:func:`analyze` at the system's own temperature."""
-    model = MountModel.build(system.arrays())
-    model.modal.require_stable()
-    names, positions = response_points(system)
-    static = model.static()
-    harmonic_result = model.harmonic(positions, harmonic) if harmonic is not None else None
-    random_result = model.random(positions, random, progress=progress) if random is not None else None
-    shock_result = None
-    if shock is not None:
-        shock_result = replace(model.shock(positions, shock, system.corners_m), point_names=tuple(names),
-                               isolator_names=tuple(iso.name for iso in system.isolators))
+    """:func:`analyze` at the system's own temperature; a stage whose numbers overflow or whose
+    eigen-solver fails is a ModelError naming the inputs of that stage."""
+    stage = "modal analysis"
+    try:
+        model = MountModel.build(system.arrays())
+        model.modal.require_stable()
+        require_finite(stage, model.modal)
+        names, positions = response_points(system)
+        stage = "static deflection"
+        static = model.static()
+        require_finite(stage, static)
+        harmonic_result = random_result = shock_result = None
+        if harmonic is not None:
+            stage = "harmonic response"
+            harmonic_result = model.harmonic(positions, harmonic)
+            require_finite(stage, harmonic_result)
+        if random is not None:
+            stage = "random response"
+            random_result = model.random(positions, random, progress=progress)
+            require_finite(stage, random_result)
+        if shock is not None:
+            stage = "shock response"
+            shock_result = replace(model.shock(positions, shock, system.corners_m), point_names=tuple(names),
+                                   isolator_names=tuple(iso.name for iso in system.isolators))
+            require_finite(stage, shock_result)
+    except (np.linalg.LinAlgError, FloatingPointError, OverflowError) as exc:
+        raise ModelError(f"{_STAGE_INPUTS[stage]}: the {stage} failed ({exc}): inputs of extreme magnitude "
+                         "(check their values and units)") from None
     result = AnalysisResult(
         system=system,
         point_names=names,

@@ -57,6 +57,10 @@ def _ms(value_s: float) -> str:
     return f"{value_s * MS_PER_S:g} ms"
 
 
+#: the most time steps of one pulse's exact piecewise form (memory: a few arrays of this length)
+MAX_PULSE_STEPS = 5e6
+
+
 def _finite(value, where: str, what: str = "a number") -> float:
     try:
         x = float(value)
@@ -260,7 +264,13 @@ class ShockPulse:
         pieces, omega = self._pieces()
         t0, t1, a0, a1, amp = (np.array(c, dtype=float) for c in zip(*pieces))
         length = t1 - t0
-        count = np.maximum(1, np.ceil(length / max_step_s * (1 - 1e-12))).astype(int)
+        steps = np.maximum(1.0, np.ceil(length / max_step_s * (1 - 1e-12)))
+        if not float(steps.sum()) <= MAX_PULSE_STEPS:
+            raise ModelError(
+                f"{self.where}: the pulse needs {float(steps.sum()):.3g} time steps of {max_step_s * 1e3:.3g} ms "
+                f"(its length {float(t1[-1] - t0[0]) * 1e3:.6g} ms against the step the natural frequencies "
+                f"need); at most {MAX_PULSE_STEPS:.0e}: check the duration and its unit (ms)")
+        count = steps.astype(int)
         piece = np.repeat(np.arange(len(t0)), count)
         first = np.cumsum(count) - count
         local = np.arange(piece.size) - first[piece]  # index of the segment inside its piece

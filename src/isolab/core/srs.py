@@ -64,6 +64,10 @@ def srs_frequencies_hz(f_min_hz: float = 1.0, f_max_hz: float = 2000.0, per_octa
     return np.geomspace(f_min_hz, f_max_hz, n)
 
 
+#: the most time samples of one spectrum's search (1 to 100 000 Hz needs about 5e5: seconds of work)
+MAX_SRS_SAMPLES = 2e6
+
+
 def check_srs_settings(frequencies_hz, q) -> np.ndarray:
     """The frequencies as a (F,) array, or ModelError for bad frequencies or Q."""
     f = np.asarray(frequencies_hz, dtype=float).reshape(-1)
@@ -117,7 +121,8 @@ def response_spectrum(response: PulseResponse, poles, states, gamma, delta, freq
     wd = p.imag
     c = 1.0 / (2j * wd)
     period_d = 2 * np.pi / wd
-    states_p = response.node_states(p[None, :])[0]  # (K+1, F)
+    with np.errstate(over="ignore", invalid="ignore"):  # absurd frequencies overflow: refused below, or by the
+        states_p = response.node_states(p[None, :])[0]  # (K+1, F)     analysis's finiteness check
     duration = response.duration_s
     t_end = np.maximum(window_s, duration + period_d)
     s_count, z_count = np.shape(delta)
@@ -126,6 +131,11 @@ def response_spectrum(response: PulseResponse, poles, states, gamma, delta, freq
     for _ in range(_MAX_DOUBLINGS + 1):
         counts = _grid(response, period_d[todo], t_end[todo], zeta * w[todo], tail_step_s, samples_per_period,
                        counts_only=True)
+        if not float(np.sum(counts, dtype=float)) <= MAX_SRS_SAMPLES or np.any(counts < 0):  # < 0: int overflow
+            raise ModelError(
+                f"SRS frequencies (analysis.frequency_range_hz {f.min():.6g} to {f.max():.6g} Hz): the shock response "
+                f"spectra need {float(np.sum(counts, dtype=float)):.3g} time samples, more than {MAX_SRS_SAMPLES:.0e}; "
+                "narrow the range (shock spectra rarely go beyond 0.1 to 20 000 Hz)")
         per_chunk = max(1, int(_CHUNK_ELEMENTS // (s_count * (z_count + 2 * poles.shape[-1] + 2))))
         cut = np.searchsorted(np.cumsum(counts), np.arange(per_chunk, counts.sum(), per_chunk), side="right")
         edges = np.unique(np.concatenate([[0], cut, [todo.size]]))

@@ -9,9 +9,14 @@ import numpy as np
 
 from .. import __version__
 from ..core.analysis import AnalysisResult
+from ..core.errors import IsolabError
 from ..core.units import MM_PER_M
 
-__all__ = ["analysis_to_dict", "to_json_text", "shock_to_dict"]
+__all__ = ["analysis_to_dict", "to_json_text", "shock_to_dict", "NonFiniteJsonError"]
+
+
+class NonFiniteJsonError(IsolabError, ValueError):
+    """A document to be written as JSON holds NaN or an infinity (the message names its key path)."""
 
 
 
@@ -151,18 +156,26 @@ def shock_to_dict(s, point_names, isolator_names) -> dict:
     return out
 
 
-def _clean(obj):
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
+def _clean(obj, non_finite: str, path: str = ""):
     if isinstance(obj, np.generic):
-        return _clean(obj.item())
+        obj = obj.item()
+    if isinstance(obj, float):
+        if math.isfinite(obj):
+            return obj
+        if non_finite == "null":
+            return None
+        raise NonFiniteJsonError(f"{path or '(top level)'}: {obj} is not a finite number; JSON refuses it")
+    if isinstance(obj, dict):
+        return {k: _clean(v, non_finite, f"{path}.{k}" if path else str(k)) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v, non_finite, f"{path}[{i}]") for i, v in enumerate(obj)]
     return obj
 
 
-def to_json_text(doc: dict) -> str:
-    """Strict JSON (non-finite numbers become null)."""
-    return json.dumps(_clean(doc), indent=2, allow_nan=False) + "\n"
+def to_json_text(doc: dict, non_finite: str = "error") -> str:
+    """Strict JSON: a non-finite number raises :class:`NonFiniteJsonError` naming its key path, never
+    ``NaN`` or ``Infinity`` in the text; ``non_finite="null"`` writes it as null instead (for documents
+    where a non-finite number means "no value", e.g. the score of an unstable design)."""
+    if non_finite not in ("error", "null"):
+        raise ValueError(f"non_finite: expected 'error' or 'null', got {non_finite!r}")
+    return json.dumps(_clean(doc, non_finite), indent=2, allow_nan=False) + "\n"
