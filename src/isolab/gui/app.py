@@ -6,6 +6,7 @@ import sys
 
 from PySide6.QtWidgets import QApplication
 
+from .crash_guard import install_crash_guard
 from .main_window import MainWindow, configure_pyqtgraph
 
 __all__ = ["run", "application"]
@@ -26,6 +27,7 @@ def run(project_path=None) -> int:
     """Open the workbench (on ``project_path`` if given) and run the event loop; the exit code."""
     app = application()
     window = MainWindow()
+    install_crash_guard(window)  # an internal error: a dialog and a crash log, the document stays open
     window.show()
     if project_path:
         window.open_path(project_path, confirm=False)
