@@ -23,15 +23,15 @@ def _bomb(levels=10, width=10):
 
 def test_alias_bomb_is_refused_before_expansion():
     t0 = time.perf_counter()
-    with pytest.raises(YamlError, match=r"line 6, column \d+: the file holds more than 500 000 values \(aliases "
-                                        r"expanded\)"):
+    with pytest.raises(YamlError, match=r"^a5\[3\]: the file holds more than 500 000 values \(aliases "
+                                        r"expanded\) \(YAML line 6, column \d+\)"):
         load_yaml(_bomb())
     assert time.perf_counter() - t0 < 0.5
 
 
 def test_too_many_aliases():
     text = "a: &x 1\nb: [" + ", ".join(["*x"] * (safe_yaml.MAX_ALIASES + 1)) + "]\n"
-    with pytest.raises(YamlError, match=f"the file uses more than {safe_yaml.MAX_ALIASES} YAML aliases"):
+    with pytest.raises(YamlError, match=rf"^b\[{safe_yaml.MAX_ALIASES}\]: the file uses more than {safe_yaml.MAX_ALIASES} YAML aliases"):
         load_yaml(text)
 
 
@@ -41,15 +41,15 @@ def test_aliases_within_the_limits_are_read_as_copies():
 
 
 @pytest.mark.parametrize("text, message", [
-    ("a: " + "[" * 40 + "]" * 40, r"line 1, column 35: lists and mappings nested deeper than 32 levels"),
+    ("a: " + "[" * 40 + "]" * 40, r"^a\[0\]\[0\]\[0\]\[0\]\[0\]\.\.\.: lists and mappings nested deeper than 32 levels \(YAML line 1, column 35\)"),
     ("a: " + "{b: " * 40 + "1" + "}" * 40, r"nested deeper than 32 levels"),
     ("a:\n" + "- " * 40 + "1\n", r"nested deeper than 32 levels"),
-    ("a: &x [1, *x]", r"line 1, column 11: the alias \*x is inside its own anchor"),
+    ("a: &x [1, *x]", r"^a\[1\]: the alias \*x is inside its own anchor \(a recursive structure\) \(YAML line 1, column 11\)"),
     ("a: *nothing", r"found undefined alias \*nothing"),
     ("a: " + "9" * 5000, r"\(YAML\) line 1, column 4: cannot read the value '9999.*\.\.\.' \(Exceeds the limit"),
     ("when: 2024-13-45", r"\(YAML\) line 1, column 7: cannot read the value '2024-13-45' \(month must be in 1..12\)"),
     ("? [a]\n: 1", r"found unhashable key"),
-    ("a: [1, 2", r"\(YAML syntax\) line 2, column 1: did not find expected ',' or ']'"),
+    ("a: [1, 2", r"\(YAML syntax\) line 2, column 1: did not find expected ',' or ']' \(while parsing a flow sequence\)"),
     ("a: \x00", r"\(YAML syntax\) character 4: unacceptable character #x0000"),
     ("a: !!python/object:os.system x", r"could not determine a constructor for the tag"),
     ("a: 1\n---\nb: 2\n", r"line 2, column 1: but found another document \(expected a single document in the stream\)"),
@@ -63,7 +63,7 @@ def test_bad_yaml_is_one_line(text, message):
 def test_a_mapping_with_too_many_keys_is_refused_early():
     text = "{" + ", ".join(f"k{i}: {i}" for i in range(200_000)) + "}"
     t0 = time.perf_counter()
-    with pytest.raises(YamlError, match=f"a mapping with more than {safe_yaml.MAX_KEYS} keys"):
+    with pytest.raises(YamlError, match=rf"^\(top level\): a mapping with more than {safe_yaml.MAX_KEYS} keys"):
         load_yaml(text)
     assert time.perf_counter() - t0 < 3.0
     load_yaml("{" + ", ".join(f"k{i}: {i}" for i in range(safe_yaml.MAX_KEYS)) + "}")  # the limit itself is fine

@@ -74,7 +74,8 @@ def random_grid(excitation: RandomExcitation, natural_hz, loss_factor_min, densi
         near = nat[(nat >= psd.f_min / (1 + _UNDAMPED_MARGIN)) & (nat <= psd.f_max * (1 + _UNDAMPED_MARGIN))]
         if near.size:
             raise ModelError(
-                f"random excitation: the smallest isolator loss factor is {float(loss_factor_min):g}, below "
+                f"isolators[*].loss_factor and excitation.random.psd_g2_per_hz: the smallest isolator loss factor "
+                f"is {float(loss_factor_min):g}, below "
                 f"{RESOLVED_LOSS_FACTOR_MIN:g}, and a natural frequency ({float(near.min()):.4g} Hz) lies in or near "
                 f"the PSD's range {psd.f_min:g}-{psd.f_max:g} Hz: the resonance cannot be resolved (undamped it "
                 "is unbounded); give every isolator a loss factor of at least 1e-4 (elastomers: about 0.05-0.3)")

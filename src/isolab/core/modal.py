@@ -50,7 +50,7 @@ class ModalResult:
         if not np.all(self.stable):
             n = int(np.sum(self.eigenvalues <= RIGID_BODY_TOLERANCE * self.eigenvalues[..., -1:]))
             raise UnstableLayoutError(
-                "rigid-body mode / unstable mount layout: the isolators leave "
+                "isolators: rigid-body mode / unstable mount layout: the isolators leave "
                 f"{n} mode(s) without stiffness; add isolators or spread them out "
                 "so that they resist all three translations and rotations"
             )

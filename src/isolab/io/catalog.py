@@ -185,14 +185,14 @@ def _column_name(cell, source, row, index):
     raw = cell.strip()
     key = raw.lower().split("[")[0].split("(")[0].strip().replace(" ", "_")
     if key not in _CSV_COLUMNS:
-        raise CsvError(f"{source}: row {row}, column {index + 1}: header {raw!r} not understood; "
+        raise CsvError(f"{source}: row {row}, column {index + 1}: header {shown(raw)} not understood; "
                        f"expected a header row like {_EXPECTED}")
     return _CSV_COLUMNS[key]
 
 
 def read_dynamic_tables_csv(text: str, source: str = "vendor table") -> dict:
     """``{part: [{frequency_hz, stiffness_ratio, loss_factor}, ...]}`` from a vendor CSV (rows named)."""
-    rows, delimiter = _rows(text)
+    rows, delimiter = _rows(text, source)
     if not rows:
         raise CsvError(f"{source}: the file is empty; expected a header row like {_EXPECTED}")
     n0, head = rows[0]
@@ -200,7 +200,7 @@ def read_dynamic_tables_csv(text: str, source: str = "vendor table") -> dict:
         head = head[:-1]
     columns = [_column_name(c, source, n0, i) for i, c in enumerate(head)]
     if sorted(columns) != sorted(set(_CSV_COLUMNS.values())):
-        raise CsvError(f"{source}: row {n0}: expected the columns {_EXPECTED}, got {','.join(head)!r}")
+        raise CsvError(f"{source}: row {n0}: expected the columns {_EXPECTED}, got {shown(','.join(head))}")
     decimal_comma = delimiter != ","
     tables: dict = {}
     for n, cells in rows[1:]:
@@ -215,7 +215,7 @@ def read_dynamic_tables_csv(text: str, source: str = "vendor table") -> dict:
         values = {k: _number(v, source, n, k, decimal_comma) for k, v in rec.items()}
         rows_of = tables.setdefault(part, [])
         if rows_of and values["frequency_hz"] <= rows_of[-1]["frequency_hz"]:
-            raise CsvError(f"{source}: row {n}, column 'frequency_hz': frequencies of {part!r} must increase, "
+            raise CsvError(f"{source}: row {n}, column 'frequency_hz': frequencies of {shown(part)} must increase, "
                            f"got {values['frequency_hz']:g} Hz after {rows_of[-1]['frequency_hz']:g} Hz")
         rows_of.append(values)
     if not tables:

@@ -26,12 +26,14 @@ import math
 import re
 from pathlib import Path
 
+from pydantic import ValidationError
+
 from ..core.errors import IsolabError
 from ..core.excitation import Tone
 from ..core.psd import AccelerationPsd
 from ..core.units import MM_PER_M
 from .atomic import write_text_atomically
-from .schema import ToneModel
+from .schema import ToneModel, shown
 
 __all__ = [
     "CsvError",
@@ -79,8 +81,13 @@ class CsvError(IsolabError, ValueError):
 # --------------------------------------------------------------------------- reading
 
 
-def _rows(text: str):
-    """(line number, cells) of the non-empty, non-comment lines, and the delimiter."""
+#: the longest cell of a CSV file (Python's csv module refuses longer ones)
+MAX_CELL_CHARS = 131072
+
+
+def _rows(text: str, source: str = "CSV file"):
+    """(line number, cells) of the non-empty, non-comment lines, and the delimiter (CsvError naming the
+    row for a line the csv module cannot split: a NUL character, an over-long cell)."""
     lines = [(i + 1, line) for i, line in enumerate(text.removeprefix("\ufeff").splitlines())]
     content = [(n, line) for n, line in lines if line.strip() and not line.lstrip().startswith("#")]
     if not content:
@@ -89,7 +96,14 @@ def _rows(text: str):
     delimiter = "\t" if "\t" in head else ";" if head.count(";") > head.count(",") else ","
     out = []
     for n, line in content:
-        cells = next(csv.reader([line], delimiter=delimiter))
+        if "\x00" in line:
+            raise CsvError(f"{source}: row {n}: a NUL character (the file is not a text CSV file)")
+        if len(line) > MAX_CELL_CHARS:
+            raise CsvError(f"{source}: row {n}: a line of {len(line)} characters, more than {MAX_CELL_CHARS}")
+        try:
+            cells = next(csv.reader([line], delimiter=delimiter), [])
+        except csv.Error as exc:
+            raise CsvError(f"{source}: row {n}: cannot be split into cells ({exc})") from None
         out.append((n, [c.strip() for c in cells]))
     return out, delimiter
 
@@ -99,17 +113,17 @@ def _column(cell: str, source: str, row: int, index: int, expected: str) -> str:
     norm = raw.lower().replace("²", "^2").replace(" ", "")
     m = re.fullmatch(r"([a-z_0-9]+)(?:[\[(](.*)[\])])?", norm)
     if not m or m.group(1) not in _NAMES:
-        raise CsvError(f"{source}: row {row}, column {index + 1}: header {raw!r} not understood; "
+        raise CsvError(f"{source}: row {row}, column {index + 1}: header {shown(raw)} not understood; "
                        f"expected a header row like {expected}")
     name, unit = m.group(1), m.group(2)
     canonical = _NAMES[name]
     if unit is None:
         unit = _KEY_UNITS.get(name, "" if canonical == LABEL else None)
     if unit is None:
-        raise CsvError(f"{source}: row {row}, column {index + 1}: header {raw!r} needs its unit; "
+        raise CsvError(f"{source}: row {row}, column {index + 1}: header {shown(raw)} needs its unit; "
                        f"expected {canonical!r}")
     if unit not in _UNITS[canonical]:
-        raise CsvError(f"{source}: row {row}, column {index + 1}: header {raw!r} has the wrong unit; "
+        raise CsvError(f"{source}: row {row}, column {index + 1}: header {shown(raw)} has the wrong unit; "
                        f"expected {canonical!r}")
     return canonical
 
@@ -122,7 +136,7 @@ def _header(rows, source, allowed, expected):
         cells = cells[:-1]
     if cells and _looks_numeric(cells[0]):
         raise CsvError(f"{source}: row {n}: expected a header row like {expected} (with units), "
-                       f"got numbers {','.join(cells)!r}")
+                       f"got numbers {shown(','.join(cells))}")
     columns = [_column(c, source, n, i, expected) for i, c in enumerate(cells)]
     for i, c in enumerate(columns):
         if c not in allowed:
@@ -148,10 +162,10 @@ def _number(cell, source, row, column, decimal_comma):
     try:
         x = float(text)
     except ValueError:
-        what = "an empty cell" if not text else repr(cell)
+        what = "an empty cell" if not text else shown(cell)
         raise CsvError(f"{source}: row {row}, column {column!r}: expected a number, got {what}") from None
     if not math.isfinite(x):
-        raise CsvError(f"{source}: row {row}, column {column!r}: expected a finite number, got {cell!r}")
+        raise CsvError(f"{source}: row {row}, column {column!r}: expected a finite number, got {shown(cell)}")
     return x
 
 
@@ -168,11 +182,11 @@ def _cells(cells, columns, source, row):
 
 def psd_from_csv(text: str, source: str = "PSD table") -> AccelerationPsd:
     """Parse a PSD table (``frequency [Hz]``, ``psd [g^2/Hz]``) into an :class:`AccelerationPsd`."""
-    rows, delimiter = _rows(text)
+    rows, delimiter = _rows(text, source)
     expected = f"'{FREQUENCY},{PSD}'"
     columns = _header(rows, source, {FREQUENCY, PSD}, expected)
     if set(columns) != {FREQUENCY, PSD}:
-        raise CsvError(f"{source}: row {rows[0][0]}: expected the columns {expected}, got {','.join(columns)!r}")
+        raise CsvError(f"{source}: row {rows[0][0]}: expected the columns {expected}, got {shown(','.join(columns))}")
     decimal_comma = delimiter != ","
     f, s = [], []
     for n, cells in rows[1:]:
@@ -198,11 +212,11 @@ def tones_from_csv(text: str, source: str = "tone list") -> list[ToneModel]:
 
     Frequencies must be positive and distinct (any order); amplitudes non-negative.
     """
-    rows, delimiter = _rows(text)
+    rows, delimiter = _rows(text, source)
     expected = f"'{FREQUENCY},{ACCELERATION},{LABEL}' or '{FREQUENCY},{DISPLACEMENT}'"
     columns = _header(rows, source, {FREQUENCY, ACCELERATION, DISPLACEMENT, LABEL}, expected)
     if FREQUENCY not in columns or not ({ACCELERATION, DISPLACEMENT} & set(columns)):
-        raise CsvError(f"{source}: row {rows[0][0]}: expected the columns {expected}, got {','.join(columns)!r}")
+        raise CsvError(f"{source}: row {rows[0][0]}: expected the columns {expected}, got {shown(','.join(columns))}")
     decimal_comma = delimiter != ","
     tones, seen = [], {}
     for n, cells in rows[1:]:
@@ -223,10 +237,14 @@ def tones_from_csv(text: str, source: str = "tone list") -> list[ToneModel]:
         if amp < 0:
             raise CsvError(f"{source}: row {n}, column {col!r}: amplitude must be non-negative, got {amp:g}")
         label = values.get(LABEL) or None
-        if col == ACCELERATION:
-            tones.append(ToneModel(frequency_hz=fi, acceleration_g=amp, label=label))
-        else:
-            tones.append(ToneModel(frequency_hz=fi, displacement_mm=amp, label=label))
+        amplitude = {"acceleration_g": amp} if col == ACCELERATION else {"displacement_mm": amp}
+        try:
+            tones.append(ToneModel(frequency_hz=fi, label=label, **amplitude))
+        except ValidationError as exc:  # the project file's rules (e.g. the largest magnitude)
+            err = exc.errors()[0]
+            column = {"frequency_hz": FREQUENCY, "label": LABEL}.get(str(err["loc"][0]) if err["loc"] else "", col)
+            message = str(err["msg"]).removeprefix("Value error, ")
+            raise CsvError(f"{source}: row {n}, column {column!r}: {message}") from None
     if not tones:
         raise CsvError(f"{source}: expected at least one tone below the header")
     return tones

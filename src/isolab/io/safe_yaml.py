@@ -58,19 +58,39 @@ _BASE_LOADER: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 class _Frame:
-    __slots__ = ("is_mapping", "children", "values", "anchor")
+    __slots__ = ("is_mapping", "children", "values", "anchor", "key", "part")
 
     def __init__(self, is_mapping: bool, anchor):
         self.is_mapping = is_mapping
         self.children = 0
         self.values = 1
         self.anchor = anchor
+        self.key = "?"
+        self.part = ""
+
+    def enter(self, event) -> None:
+        """A child event (scalar, alias or collection start) begins: note its place in the key path."""
+        position = self.children
+        self.children += 1
+        if not self.is_mapping:
+            self.part = f"[{position}]"
+            return
+        if position % 2 == 0:  # a key
+            value = getattr(event, "value", None)
+            self.key = value if isinstance(value, str) and len(value) <= 40 else "?"
+        self.part = f".{self.key}"
+
+
+def _problem(stack: list, event, text: str) -> YamlError:
+    parts = [frame.part for frame in stack]
+    path = ("".join(parts[:6]) + ("..." if len(parts) > 6 else "")).lstrip(".") or "(top level)"
+    return YamlError(f"{path}: {text} (YAML {_where(event.start_mark)})")
 
 
 def check_yaml_events(text: str) -> None:
     """Check the limits of the module docstring on the event stream of ``text`` (nothing is built).
 
-    Raises YamlError naming the limit and the line where it was passed, or the YAML syntax error.
+    Raises YamlError naming the key path and the line where a limit was passed, or the YAML syntax error.
     """
     loader = _BASE_LOADER(text)
     anchors: dict[str, int | None] = {}  # anchor -> expanded values (None while its collection is open)
@@ -82,17 +102,18 @@ def check_yaml_events(text: str) -> None:
             event = loader.get_event()
             kind = type(event)
             if kind is yaml.ScalarEvent or kind is yaml.AliasEvent:
+                if stack:
+                    stack[-1].enter(event)
                 if kind is yaml.AliasEvent:
                     aliases += 1
                     if aliases > MAX_ALIASES:
-                        raise YamlError(f"{_where(event.start_mark)}: the file uses more than {MAX_ALIASES} "
-                                        "YAML aliases (*name)")
+                        raise _problem(stack, event, f"the file uses more than {MAX_ALIASES} YAML aliases (*name)")
                     if event.anchor not in anchors:
-                        raise YamlError(f"{_where(event.start_mark)}: found undefined alias *{event.anchor}")
+                        raise _problem(stack, event, f"found undefined alias *{event.anchor}")
                     size = anchors[event.anchor]
                     if size is None:
-                        raise YamlError(f"{_where(event.start_mark)}: the alias *{event.anchor} is inside its own "
-                                        "anchor (a recursive structure)")
+                        raise _problem(stack, event, f"the alias *{event.anchor} is inside its own anchor "
+                                                     "(a recursive structure)")
                 else:
                     size = 1
                     if event.anchor is not None:
@@ -100,16 +121,14 @@ def check_yaml_events(text: str) -> None:
                 total += size
                 if stack:
                     frame = stack[-1]
-                    frame.children += 1
                     frame.values += size
                     if frame.is_mapping and frame.children > 2 * MAX_KEYS:
-                        raise YamlError(f"{_where(event.start_mark)}: a mapping with more than {MAX_KEYS} keys")
+                        raise _problem(stack[:-1], event, f"a mapping with more than {MAX_KEYS} keys")
             elif kind is yaml.SequenceStartEvent or kind is yaml.MappingStartEvent:
-                if len(stack) >= MAX_DEPTH:
-                    raise YamlError(f"{_where(event.start_mark)}: lists and mappings nested deeper than "
-                                    f"{MAX_DEPTH} levels")
                 if stack:
-                    stack[-1].children += 1
+                    stack[-1].enter(event)
+                if len(stack) >= MAX_DEPTH:
+                    raise _problem(stack, event, f"lists and mappings nested deeper than {MAX_DEPTH} levels")
                 if event.anchor is not None:
                     anchors[event.anchor] = None
                 stack.append(_Frame(kind is yaml.MappingStartEvent, event.anchor))
@@ -121,12 +140,12 @@ def check_yaml_events(text: str) -> None:
                 if stack:
                     stack[-1].values += frame.values
                     if stack[-1].is_mapping and stack[-1].children > 2 * MAX_KEYS:
-                        raise YamlError(f"{_where(event.start_mark)}: a mapping with more than {MAX_KEYS} keys")
+                        raise _problem(stack[:-1], event, f"a mapping with more than {MAX_KEYS} keys")
             elif kind is yaml.DocumentEndEvent:
                 anchors.clear()  # anchors do not reach into the next document
             if total > MAX_VALUES:
-                raise YamlError(f"{_where(event.start_mark)}: the file holds more than {MAX_VALUES:_} values "
-                                "(aliases expanded)".replace("_", " "))
+                raise _problem(stack, event, f"the file holds more than {MAX_VALUES:_} values (aliases "
+                                             "expanded)".replace("_", " "))
     except yaml.YAMLError as exc:
         raise YamlError(_syntax_problem(exc)) from None
     finally:

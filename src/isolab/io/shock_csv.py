@@ -29,6 +29,7 @@ from ..core.errors import ModelError
 from ..core.pulses import ShockPulse
 from ..core.units import S_PER_MS, STANDARD_GRAVITY
 from .profile_csv import CsvError, _cells, _fmt, _looks_numeric, _number, _read, _rows, _write, _write_rows
+from .schema import shown
 
 __all__ = [
     "TIME_HISTORY_HEADER",
@@ -58,22 +59,22 @@ def _column(cell, source, row, index):
     norm = raw.lower().replace("²", "^2").replace(" ", "")
     m = re.fullmatch(r"([a-z_]+)(?:[\[(](.*)[\])])?", norm)
     if not m or m.group(1) not in _NAMES:
-        raise CsvError(f"{source}: row {row}, column {index + 1}: header {raw!r} not understood; "
+        raise CsvError(f"{source}: row {row}, column {index + 1}: header {shown(raw)} not understood; "
                        f"expected a header row like {_EXPECTED}")
     canonical = _NAMES[m.group(1)]
     unit = m.group(2) if m.group(2) is not None else _KEY_UNITS.get(m.group(1))
     if unit is None:
-        raise CsvError(f"{source}: row {row}, column {index + 1}: header {raw!r} needs its unit; "
+        raise CsvError(f"{source}: row {row}, column {index + 1}: header {shown(raw)} needs its unit; "
                        f"expected {canonical!r}")
     if unit not in _FACTORS[canonical]:
-        raise CsvError(f"{source}: row {row}, column {index + 1}: header {raw!r} has an unknown unit; "
+        raise CsvError(f"{source}: row {row}, column {index + 1}: header {shown(raw)} has an unknown unit; "
                        f"expected one of {', '.join(_FACTORS[canonical])}")
     return canonical, _FACTORS[canonical][unit]
 
 
 def time_history_from_csv(text: str, source: str = "time history") -> list:
     """Parse a time history into rows ``[[t_s, a_g], ...]`` (times increasing from >= 0)."""
-    rows, delimiter = _rows(text)
+    rows, delimiter = _rows(text, source)
     if not rows:
         raise CsvError(f"{source}: the file is empty; expected a header row like {_EXPECTED}")
     n, cells = rows[0]
@@ -81,14 +82,14 @@ def time_history_from_csv(text: str, source: str = "time history") -> list:
         cells = cells[:-1]
     if cells and _looks_numeric(cells[0]):
         raise CsvError(f"{source}: row {n}: expected a header row like {_EXPECTED} (with units), "
-                       f"got numbers {','.join(cells)!r}")
+                       f"got numbers {shown(','.join(cells))}")
     parsed = [_column(c, source, n, i) for i, c in enumerate(cells)]
     columns = [c for c, _ in parsed]
     for i, c in enumerate(columns):
         if columns.index(c) != i:
             raise CsvError(f"{source}: row {n}, column {i + 1}: column {c!r} appears twice")
     if set(columns) != {TIME, ACCELERATION}:
-        raise CsvError(f"{source}: row {n}: expected the columns {_EXPECTED}, got {','.join(cells)!r}")
+        raise CsvError(f"{source}: row {n}: expected the columns {_EXPECTED}, got {shown(','.join(cells))}")
     factor = dict(parsed)
     decimal_comma = delimiter != ","
     out: list = []
