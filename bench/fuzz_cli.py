@@ -416,6 +416,7 @@ def run(args) -> dict:
     folder = Path(tempfile.mkdtemp(prefix="isolab_fuzz_"))
     worst = Path(args.worst) if args.worst else Path(tempfile.mkdtemp(prefix="isolab_fuzz_worst_"))
     worst.mkdir(parents=True, exist_ok=True)
+    os.environ.setdefault("ISOLAB_CRASH_DIR", str(worst / "crash"))  # the children's crash logs, if any
     runner = Runner(folder, args.timeout, int(args.memory_gb * 2**30), args.spawn)
     queue = []
     for i in range(args.mutants):
