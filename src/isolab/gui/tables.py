@@ -188,6 +188,17 @@ class RecordTableModel(QAbstractTableModel):
             self._set_rejected({})
             self.endResetModel()
 
+    def set_path(self, path) -> None:
+        """Show another list of the project (e.g. the time history of the selected pulse)."""
+        path = tuple(path)
+        if path == self.path:
+            return
+        self.beginResetModel()
+        self._set_rejected({})
+        self.path = path
+        self._records = self._read()
+        self.endResetModel()
+
     def set_columns(self, columns) -> None:
         """Another set of columns (e.g. with the isolator type once the project has types)."""
         if [c.header for c in columns] == [c.header for c in self.columns]:
@@ -386,13 +397,13 @@ class RecordTable(QWidget):
     """
 
     def __init__(self, document, path, columns, *, new_record, title="", edit_text="Edit",
-                 min_rows=0, rename=None, compact=False, stretch_last=False, parent=None):
+                 min_rows=0, rename=None, compact=False, stretch_last=False, model_class=None, parent=None):
         super().__init__(parent)
         self.document = document
         self.new_record = new_record
         self.rename = rename
         self.min_rows = min_rows
-        self.model = RecordTableModel(document, path, columns, edit_text, self)
+        self.model = (model_class or RecordTableModel)(document, path, columns, edit_text, self)
         self.view = self._build_view(stretch_last)
         self.error = ErrorLabel()
         self.note = NoteLabel()

@@ -27,7 +27,7 @@ from ..core.psd import AccelerationPsd
 from .atomic import check_output_path, write_text_atomically
 from .records import isolator_from_record, isolator_type_from_record
 from .safe_yaml import YamlError, load_yaml, read_yaml_text
-from .schema import FORMAT, ProjectModel, shown
+from .schema import FORMAT, ProjectModel, ToneModel, shown
 from ..core.pulses import ShockPulse, shock_cases
 from ..core.shock import ShockExcitation, box_corners
 from ..core.srs import srs_frequencies_hz
@@ -42,6 +42,7 @@ __all__ = [
     "save_project",
     "dumps_project",
     "MIGRATIONS",
+    "shock_pulse_from_record",
     "EXAMPLES_DIR",
     "example_paths",
 ]
@@ -62,6 +63,26 @@ def example_paths() -> list[Path]:
     """The bundled example projects, sorted by file name."""
     return sorted(EXAMPLES_DIR.glob("*.isoproj"))
 
+
+
+def _tone(t: ToneModel) -> Tone:
+    """A core :class:`Tone` of a file tone (given by acceleration or by displacement, mm -> m)."""
+    if t.displacement_mm is not None:
+        return Tone.from_displacement(t.frequency_hz, t.displacement_mm * M_PER_MM)
+    assert t.acceleration_g is not None  # the schema requires exactly one of the two
+    return Tone(t.frequency_hz, t.acceleration_g)
+
+
+def shock_pulse_from_record(rec, where: str = "shock pulse") -> ShockPulse:
+    """The core :class:`~isolab.core.pulses.ShockPulse` of an ``excitation.shock`` record (ms -> s)."""
+    return ShockPulse(
+        name=rec.name, kind=rec.pulse, peak_g=rec.peak_g,
+        # None for a table, whose duration ShockPulse derives from its last row
+        duration_s=None if rec.duration_ms is None else rec.duration_ms * S_PER_MS,  # type: ignore[arg-type]
+        rise_s=None if rec.rise_ms is None else rec.rise_ms * S_PER_MS,
+        fall_s=None if rec.fall_ms is None else rec.fall_ms * S_PER_MS,
+        time_history=rec.time_history, where=where,
+    )
 
 class ProjectError(IsolabError, ValueError):
     """A project file cannot be used; ``problems`` lists ``"key.path: what is wrong"``."""
@@ -379,6 +400,41 @@ class Project:
         return {rec.name: isolator_type_from_record(rec, f"isolator_types[{j}]")
                 for j, rec in enumerate(self.model.isolator_types)}
 
+    def part_types(self) -> list:
+        """The candidate parts of ``optimization.variables.part`` as (file record, core type) pairs.
+
+        Each entry of ``part.types`` names one of the project's ``isolator_types`` or a catalog
+        file (a path relative to the project file, or ``bundled``: isolab's typical
+        catalog), which contributes all of its types. A part named twice counts once.
+        """
+        from .catalog import BUNDLED_CATALOG, CatalogError, load_catalog
+
+        opt = self.model.optimization
+        part = None if opt is None else opt.variables.part
+        if part is None:
+            return []
+        where = "optimization.variables.part.types"
+        own = {rec.name: rec for rec in self.model.isolator_types}
+        records: dict = {}
+        for i, entry in enumerate(part.types):
+            if entry in own:
+                records.setdefault(entry, own[entry])
+                continue
+            path = BUNDLED_CATALOG if entry == "bundled" else Path(entry)
+            if not path.is_absolute() and self.path is not None:
+                path = Path(self.path).parent / path
+            if not path.is_file():
+                known = ", ".join(repr(n) for n in own) if own else "none"
+                raise ModelError(f"{where}[{i}]: {entry!r} is neither one of the project's isolator_types "
+                                 f"({known}) nor a catalog file (or 'bundled')")
+            try:
+                catalog = load_catalog(path)
+            except CatalogError as exc:
+                raise ModelError(f"{where}[{i}]: {exc}") from None
+            for rec in catalog.types:
+                records.setdefault(rec.name, rec)
+        return [(rec, isolator_type_from_record(rec, f"{where}: {name}")) for name, rec in records.items()]
+
     @property
     def temperatures_c(self) -> list | None:
         """``analysis.temperatures_c`` (None: each isolator type at its reference temperature)."""
@@ -389,12 +445,7 @@ class Project:
         h = self.model.excitation.harmonic
         if h is None:
             return None
-        tones = tuple(
-            Tone(t.frequency_hz, t.acceleration_g)
-            if t.acceleration_g is not None
-            else Tone.from_displacement(t.frequency_hz, t.displacement_mm * M_PER_MM)
-            for t in h.tones
-        )
+        tones = tuple(_tone(t) for t in h.tones)
         return HarmonicExcitation(tones, tuple(h.axes))
 
     def random(self) -> RandomExcitation | None:
@@ -410,16 +461,9 @@ class Project:
         pulses = self.model.excitation.shock
         if pulses is None:
             return None
-        cases = []
+        cases: list = []
         for i, rec in enumerate(pulses):
-            where = f"excitation.shock[{i}]"
-            pulse = ShockPulse(
-                name=rec.name, kind=rec.pulse, peak_g=rec.peak_g,
-                duration_s=None if rec.duration_ms is None else rec.duration_ms * S_PER_MS,
-                rise_s=None if rec.rise_ms is None else rec.rise_ms * S_PER_MS,
-                fall_s=None if rec.fall_ms is None else rec.fall_ms * S_PER_MS,
-                time_history=rec.time_history, where=where,
-            )
+            pulse = shock_pulse_from_record(rec, f"excitation.shock[{i}]")
             cases += shock_cases(pulse, tuple(rec.axes), rec.polarity)
         names = [c.name for c in cases]
         for i, name in enumerate(names):
@@ -432,7 +476,7 @@ class Project:
         """The project's limits (``optimization.limits``) in SI; with rated isolator types also the
         rating checks, which are on unless the file turns them off."""
         opt = self.model.optimization
-        rated = self.system().arrays().ratings is not None
+        rated = self.system().arrays().ratings is not None or (opt is not None and opt.variables.part is not None)
         return Limits.from_file({} if opt is None else opt.limits.model_dump(), defaults=rated)
 
     def analyze(self, progress=None):

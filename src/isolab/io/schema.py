@@ -13,7 +13,7 @@ import numbers
 import reprlib
 from ..core.limits import LIMITS
 from ..core.units import STANDARD_GRAVITY
-from typing import Annotated, Literal, Optional, Union
+from typing import TYPE_CHECKING, Annotated, Final, Literal, Optional, Union
 
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, create_model, field_validator, model_validator
 from pydantic.functional_validators import AfterValidator, BeforeValidator
@@ -41,13 +41,14 @@ __all__ = [
     "LimitsModel",
     "RegionModel",
     "LocationModel",
+    "PartModel",
     "VariablesModel",
     "SettingsModel",
     "OptimizationModel",
     "ReportModel",
 ]
 
-FORMAT = "isolab-project/1"
+FORMAT: Final = "isolab-project/1"
 
 
 def shown(v, limit: int = 60) -> str:
@@ -162,7 +163,8 @@ NonNegativeNumber = Annotated[Number, Field(ge=0)]
 Integer = Annotated[int, BeforeValidator(integer)]
 
 
-def _vector(n, *, positive=False, nonnegative=False):
+def _vector_check(n: int, *, positive: bool = False, nonnegative: bool = False):
+    """The validator of a list of ``n`` finite reals (optionally positive or non-negative)."""
     adjective = "positive " if positive else "non-negative " if nonnegative else ""
 
     def check(v):
@@ -172,12 +174,12 @@ def _vector(n, *, positive=False, nonnegative=False):
                 raise ValueError(f"expected {n} {adjective}numbers, got {x:g} at [{i}]")
         return out
 
-    return Annotated[list, BeforeValidator(check)]
+    return check
 
 
-Vector3 = _vector(3)
-PositiveVector3 = _vector(3, positive=True)
-PositivePair = _vector(2, positive=True)
+Vector3 = Annotated[list, BeforeValidator(_vector_check(3))]
+PositiveVector3 = Annotated[list, BeforeValidator(_vector_check(3, positive=True))]
+PositivePair = Annotated[list, BeforeValidator(_vector_check(2, positive=True))]
 
 
 def _range(v):
@@ -234,6 +236,19 @@ LossFactor = Annotated[Number, Field(ge=0, le=2)]
 Temperature = Annotated[Number, Field(gt=-273.15, le=1000.0)]
 
 
+def _scheduler_address(v):
+    from ..core.executor import ClusterError, check_scheduler_address
+
+    try:
+        return check_scheduler_address(v, "scheduler")
+    except ClusterError:
+        raise ValueError(f"expected a Dask scheduler address like tcp://host:8786, got {v!r}") from None
+
+
+#: a Dask scheduler's address, ``scheme://host:port`` (SPEC §10 scale-out)
+SchedulerAddress = Annotated[str, BeforeValidator(_scheduler_address)]
+
+
 def _temperature_rows(v):
     """[[temperature_c, value], ...] rows of two finite numbers (order checked by the core)."""
     return _rows(v, 2, "temperature_c, value", at_least=2)
@@ -287,6 +302,8 @@ class IsolatorTypeModel(_Strict):
     """A catalogue isolator (SPEC §8); the same record forms a catalog file."""
 
     name: str = Field(min_length=1)
+    #: the part number of the part one buys (informative)
+    part_number: Optional[str] = None
     #: kp, kq, kr at the reference temperature; or axial_n_per_m + axial_to_radial + axial_axis
     static_stiffness_n_per_m: Optional[PositiveVector3] = None
     axial_n_per_m: Optional[PositiveNumber] = None
@@ -565,6 +582,8 @@ class MonteCarloModel(_Strict):
     distribution: Literal["uniform", "normal"] = "uniform"
     #: operating temperature of the samples [°C]; default: the first of analysis.temperatures_c
     temperature_c: Optional[Temperature] = None
+    #: a Dask scheduler's address (tcp://host:8786): the samples are evaluated on its cluster
+    scheduler: Optional[SchedulerAddress] = None
 
 
 class ObjectiveModel(_Strict):
@@ -584,12 +603,16 @@ def _limit_field(spec):
 
 
 #: ``optimization.limits``: one optional key per limit of the registry (isolab.core.limits.LIMITS)
-LimitsModel = create_model(
-    "LimitsModel",
-    __base__=_Strict,
-    __doc__="Every limit optional; keys, units and signs from the limit registry.",
-    **{spec.key: _limit_field(spec) for spec in LIMITS},
-)
+if TYPE_CHECKING:
+    class LimitsModel(_Strict):
+        """Every limit optional; its fields come from the limit registry at run time."""
+else:
+    LimitsModel = create_model(
+        "LimitsModel",
+        __base__=_Strict,
+        __doc__="Every limit optional; keys, units and signs from the limit registry.",
+        **{spec.key: _limit_field(spec) for spec in LIMITS},
+    )
 
 
 class RegionModel(_Strict):
@@ -615,6 +638,21 @@ class LocationModel(_Strict):
         return self
 
 
+class PartModel(_Strict):
+    """Catalog part choice (SPEC §10): which isolator type, from a list of candidates."""
+
+    #: the candidate parts: names of the project's isolator_types and/or catalog files (a path,
+    #: relative to the project file, or ``bundled`` for isolab's typical catalog): all of its types
+    types: Annotated[list[Annotated[str, Field(min_length=1)]], Field(min_length=1)]
+    #: ``single``: one part for every isolator; ``individual``: each isolator its own
+    choose: Literal["single", "individual"] = "single"
+
+    @field_validator("types", mode="before")
+    @classmethod
+    def _one_file(cls, v):
+        return [v] if isinstance(v, str) else v
+
+
 class VariablesModel(_Strict):
     isolator_type: Literal["single", "individual"] = "single"
     axial_axis: Literal["p", "q", "r"] = "q"
@@ -622,6 +660,8 @@ class VariablesModel(_Strict):
     axial_to_radial: Union[PositiveNumber, Range] = 1.0
     orientation_deg: Optional[Range] = None
     location: Optional[LocationModel] = None
+    #: choose the isolator type from candidate parts (then no axial_stiffness_n_per_m)
+    part: Optional[PartModel] = None
 
     @field_validator("axial_stiffness_n_per_m", "axial_to_radial")
     @classmethod
@@ -644,6 +684,8 @@ class SettingsModel(_Strict):
     restarts: Annotated[Integer, Field(ge=0, le=100)] = 0
     #: distinct designs the SLSQP polish starts from (multistart)
     polish_starts: Annotated[Integer, Field(ge=1, le=100)] = 4
+    #: a Dask scheduler's address (tcp://host:8786): the populations are evaluated on its cluster
+    scheduler: Optional[SchedulerAddress] = None
 
 
 class OptimizationModel(_Strict):
