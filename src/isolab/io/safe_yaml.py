@@ -58,7 +58,7 @@ _BASE_LOADER: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 class _Frame:
-    __slots__ = ("is_mapping", "children", "values", "anchor", "key", "part")
+    __slots__ = ("is_mapping", "children", "values", "anchor", "key")
 
     def __init__(self, is_mapping: bool, anchor):
         self.is_mapping = is_mapping
@@ -66,23 +66,22 @@ class _Frame:
         self.values = 1
         self.anchor = anchor
         self.key = "?"
-        self.part = ""
 
-    def enter(self, event) -> None:
-        """A child event (scalar, alias or collection start) begins: note its place in the key path."""
-        position = self.children
-        self.children += 1
-        if not self.is_mapping:
-            self.part = f"[{position}]"
-            return
-        if position % 2 == 0:  # a key
-            value = getattr(event, "value", None)
-            self.key = value if isinstance(value, str) and len(value) <= 40 else "?"
-        self.part = f".{self.key}"
+    def part(self) -> str:
+        """This collection's part of the key path of its current child."""
+        return f".{self.key}" if self.is_mapping else f"[{max(self.children - 1, 0)}]"
+
+
+def _enter(frame: _Frame, event) -> None:
+    """A child event (scalar, alias or collection start) of ``frame`` begins: count it, note a key."""
+    if frame.is_mapping and not frame.children & 1:  # a key
+        value = getattr(event, "value", None)
+        frame.key = value if isinstance(value, str) and len(value) <= 40 else "?"
+    frame.children += 1
 
 
 def _problem(stack: list, event, text: str) -> YamlError:
-    parts = [frame.part for frame in stack]
+    parts = [frame.part() for frame in stack]
     path = ("".join(parts[:6]) + ("..." if len(parts) > 6 else "")).lstrip(".") or "(top level)"
     return YamlError(f"{path}: {text} (YAML {_where(event.start_mark)})")
 
@@ -103,7 +102,7 @@ def check_yaml_events(text: str) -> None:
             kind = type(event)
             if kind is yaml.ScalarEvent or kind is yaml.AliasEvent:
                 if stack:
-                    stack[-1].enter(event)
+                    _enter(stack[-1], event)
                 if kind is yaml.AliasEvent:
                     aliases += 1
                     if aliases > MAX_ALIASES:
@@ -126,7 +125,7 @@ def check_yaml_events(text: str) -> None:
                         raise _problem(stack[:-1], event, f"a mapping with more than {MAX_KEYS} keys")
             elif kind is yaml.SequenceStartEvent or kind is yaml.MappingStartEvent:
                 if stack:
-                    stack[-1].enter(event)
+                    _enter(stack[-1], event)
                 if len(stack) >= MAX_DEPTH:
                     raise _problem(stack, event, f"lists and mappings nested deeper than {MAX_DEPTH} levels")
                 if event.anchor is not None:
