@@ -60,3 +60,19 @@ def test_chunks_at_several_temperatures():
 def test_split_evenly():
     assert [list(r) for r in split_evenly(7, 3)] == [[0, 1, 2], [3, 4], [5, 6]]
     assert [list(r) for r in split_evenly(2, 5)] == [[0], [1]]
+
+
+def test_montecarlo_on_threads_equals_one_after_the_other():
+    """Blocks computed ahead (their results wait while the next block runs) keep their own arrays."""
+    from isolab.core.montecarlo import run_montecarlo
+
+    project = load_project(EXAMPLES_DIR / "oh6a_helicopter_sine_on_random.isoproj")
+    settings = project.montecarlo_settings(samples=1200, seed=2)
+    inputs = (project.system(), settings, project.harmonic(), project.random(), project.limits())
+    one = run_montecarlo(*inputs, isolators=True)
+    with InProcessExecutor(2) as threads:
+        two = run_montecarlo(*inputs, isolators=True, executor=threads)
+    for key in one.stats:
+        assert np.array_equal(one.stats[key].median, two.stats[key].median, equal_nan=True), key
+    for field in ("acceleration_min_g2_per_hz", "acceleration_median_g2_per_hz", "acceleration_max_g2_per_hz"):
+        assert np.array_equal(getattr(one.psd_envelope, field), getattr(two.psd_envelope, field)), field

@@ -25,7 +25,7 @@ imported only when an address is given.
 from __future__ import annotations
 
 import math
-import threading
+import time
 from collections import deque
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Callable, Iterable, Iterator, Protocol, Sequence
@@ -177,14 +177,20 @@ class DaskExecutor:
                 f"{where}: the Dask scheduler at {self.address} has no workers ({exc}); start some with "
                 f"'dask worker {self.address}'") from None
         self._scattered: tuple | None = None  # (context, its future)
+        self._slots = (0.0, 1)  # (when asked, worker threads)
 
     @property
     def slots(self) -> int:
-        """Worker threads of the cluster (at least 1)."""
-        try:
-            return max(sum(self.client.nthreads().values()), 1)
-        except Exception:  # the scheduler went away: map reports it
-            return 1
+        """Worker threads of the cluster (at least 1; asked of the scheduler at most once a second)."""
+        asked, slots = self._slots
+        now = time.monotonic()
+        if now - asked > 1.0:
+            try:
+                slots = max(sum(self.client.nthreads().values()), 1)
+            except (OSError, TimeoutError):  # the scheduler went away: map reports it
+                slots = 1
+            self._slots = (now, slots)
+        return slots
 
     def _context(self, context):
         if self._scattered is None or self._scattered[0] is not context:
@@ -208,11 +214,12 @@ class DaskExecutor:
                 if not pending:
                     return
                 head = pending[0]
-                finished = threading.Event()
-                head.add_done_callback(lambda _future, finished=finished: finished.set())
-                while not finished.wait(_POLL_S):
+                pause = 0.001
+                while not head.done():  # a local check; the wait grows to _POLL_S
                     if cancel is not None and cancel.cancelled:
                         return
+                    time.sleep(pause)
+                    pause = min(2 * pause, _POLL_S)
                 if cancel is not None and cancel.cancelled:
                     return
                 try:

@@ -33,6 +33,7 @@ from PySide6.QtWidgets import (
 
 from ..core.errors import Cancelled, IsolabError
 from ..core.units import MM_PER_M
+from ..core.executor import executor_for
 from ..core.montecarlo import QUANTITY_DISPLAY, MonteCarloResult, MonteCarloSettings, run_montecarlo
 from ..io.schema import MonteCarloModel
 from ..report.montecarlo_tables import entry_labels, limits_probability_table, montecarlo_tables
@@ -294,15 +295,17 @@ class MonteCarloPanel(StudyPanel):
             return 0
         self.error.show_problems([])
         keep = settings.samples <= KEEP_SAMPLES_MAX
+        scheduler = None if project.model.montecarlo is None else project.model.montecarlo.scheduler
         self._run_model = project.model
         self._requested = settings.samples
         self.progress.setValue(0)
         self.message.setText(f"Running {settings.samples} samples…")
 
         def task(progress, cancel):
-            try:
-                result = run_montecarlo(system, settings, harmonic, random, limits, keep_samples=keep,
-                                        cancel=cancel, isolators=True, progress=progress)
+            try:  # montecarlo.scheduler: the samples on a Dask cluster (connecting happens here, off the GUI thread)
+                with executor_for(scheduler, where="montecarlo.scheduler") as executor:
+                    result = run_montecarlo(system, settings, harmonic, random, limits, keep_samples=keep,
+                                            cancel=cancel, isolators=True, progress=progress, executor=executor)
             except Cancelled as exc:
                 raise Cancelled(str(exc), None if exc.partial is None else prepare_view(exc.partial)) from None
             return prepare_view(result)

@@ -103,6 +103,9 @@ class _Blocks:
         #: pass (in-process only: a cluster's workers compute them again)
         self.reuse = False
         self.kept: dict = {}
+        #: every batch gets new work arrays when a block's results (views of them) may
+        #: still wait (to be sent, to be merged) while the next block is computed
+        self.fresh_work = run.executor.remote or run.executor.slots > 1
         self._local = threading.local()
 
     def __getstate__(self):
@@ -223,7 +226,7 @@ def _sample_block(blocks: _Blocks, job) -> list:
     batches, rows, keep = job
     out = []
     for i, (a, b) in enumerate(batches):
-        if i:  # the results of the batches before hold views of the work arrays: new ones
+        if i or blocks.fresh_work:  # results sent later hold views of the work arrays: new ones
             blocks.cache("work").clear()
         batched, pts, model = blocks.model(a, b)
         valid = model.modal.stable & _physical(batched)
