@@ -39,8 +39,9 @@ __all__ = ["Evaluation", "Evaluator", "FEASIBILITY_TOLERANCE"]
 #: a limit holds when its margin is at least -this (as LimitCheck.ok)
 FEASIBILITY_TOLERANCE = 1e-9
 
-#: designs per chunk at least when a batch is spread over an executor's slots
-_CHUNK_MIN = {False: 2, True: 16}  # in-process threads, cluster workers (a round trip costs more)
+#: systems (designs x systems per design) per chunk at least when a batch is spread over an
+#: executor's slots: in-process threads, cluster workers (a round trip costs more)
+_CHUNK_MIN = {False: 2, True: 16}
 
 
 @dataclass
@@ -170,7 +171,7 @@ class Evaluator:
         S = X.shape[0]
         self.designs_evaluated += S
         ex = self.executor
-        if ex is not None and ex.slots > 1 and S >= 2 * _CHUNK_MIN[ex.remote]:
+        if ex is not None and ex.slots > 1 and S > 1 and S * self.systems_per_design >= 2 * _CHUNK_MIN[ex.remote]:
             return self._evaluate_chunked(X, grid, density, ex)
         return self._evaluate(X, grid, density)
 
@@ -183,10 +184,10 @@ class Evaluator:
             out.append((idx, grid))
             return
         with np.errstate(all="ignore"):
-            model = MountModel.build(self.problem.decode(X[idx], temperature=k))
+            _, _, model = self._batch_model(X[idx], k)
             grid = self._batch_grid(model, idx.size, self.density if density is None else density)
         if grid is None:
-            for half in _halves(model)[1]:
+            for half in _halves(model, idx.size)[1]:
                 self._leaves(X, idx[half], k, None, density, out)
             return
         out.append((idx, grid))
@@ -198,7 +199,7 @@ class Evaluator:
         S = X.shape[0]
         plans = []  # per temperature: the rows of X in the order of its chunks
         items = []
-        n_chunks = max(1, min(executor.slots, S // _CHUNK_MIN[executor.remote]))
+        n_chunks = max(1, min(executor.slots, S, S * self.systems_per_design // _CHUNK_MIN[executor.remote]))
         for k in range(len(temps)):
             leaves: list = []
             self._leaves(X, np.arange(S), k, grids[k], density, leaves)
@@ -242,8 +243,7 @@ class Evaluator:
         density = self.density if density is None else density
         isolators = self.needs_isolators
         with np.errstate(all="ignore"):
-            arrays = p.decode(X, temperature=k)
-            model = MountModel.build(arrays)
+            arrays, points, model = self._batch_model(X, k)
             stable = np.asarray(model.modal.stable).copy()
             random = harmonic = None
             if self.needs_random:
@@ -251,17 +251,28 @@ class Evaluator:
                     grid = self._batch_grid(model, X.shape[0], density)
                     if grid is None:
                         return self._split(X, model, k, density)
-                random = model.random(p.point_positions_m, p.random, grid, isolators=isolators)
+                random = model.random(points, p.random, grid, isolators=isolators)
             if self.needs_harmonic:
-                harmonic = model.harmonic(p.point_positions_m, p.harmonic, isolators=isolators)
+                harmonic = model.harmonic(points, p.harmonic, isolators=isolators)
             shock = None
             if self.needs_shock:
-                shock = model.shock(p.point_positions_m, p.shock, p.system.corners_m)
+                shock = model.shock(points, p.shock, p.system.corners_m)
             static = model.static()
             checks = evaluate_limits(p.limits, model.modal, static, harmonic, random, shock=shock,
                                      ratings=arrays.ratings, temperature_c=p.temperatures_c[k], gradual=True)
             objective = self._objective(random, harmonic, shock)
         return self._score(X, objective, checks, stable, 0 if grid is None else len(grid))
+
+    @property
+    def systems_per_design(self) -> int:
+        """Mount systems one design's evaluation analyses (robust: its samples); sizes the chunks."""
+        return 1
+
+    def _batch_model(self, X, k):
+        """(arrays, points, MountModel) of designs X at temperature k: what one evaluation
+        analyses (one evaluation here and the planned chunks both ask it)."""
+        arrays = self.problem.decode(X, temperature=k)
+        return arrays, self.problem.point_positions_m, MountModel.build(arrays)
 
     def _batch_grid(self, model, size, density):
         """The random-analysis grid of a batch of ``size`` designs (``model``), or None when the
@@ -281,7 +292,7 @@ class Evaluator:
 
     def _split(self, X, model, k, density):
         """Evaluate groups of similar natural frequencies, each on its own (short) grid."""
-        order, halves = _halves(model)
+        order, halves = _halves(model, X.shape[0])
         parts = [self._evaluate_at(X[idx], k, None, density) for idx in halves]
         ev = _concatenate(X[order], parts)
         inverse = np.empty_like(order)
@@ -311,10 +322,11 @@ class Evaluator:
         return Evaluation(X, objective, checks, stable, penalties, violation, score, grid_size)
 
 
-def _halves(model):
-    """(order, its two halves): a batch's designs by mean natural frequency, split in two groups."""
+def _halves(model, size):
+    """(order, its two halves): a batch's ``size`` designs by mean natural frequency (over
+    all the model's systems of a design), split in two groups."""
     f = model.modal.frequencies_hz
-    key = np.where(np.isfinite(f), f, 0.0).mean(axis=-1)
+    key = np.where(np.isfinite(f), f, 0.0).reshape(size, -1).mean(axis=-1)
     order = np.argsort(key, kind="stable")
     return order, np.array_split(order, 2)
 

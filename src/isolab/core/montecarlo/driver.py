@@ -235,6 +235,7 @@ def _sample_block(blocks: _Blocks, job) -> list:
         if power is not None and valid.any():
             good = power if valid.all() else power[valid]
             summary = (good.min(axis=0), good.max(axis=0), good[:rows])
+            rows = max(rows - good.shape[0], 0)  # the batches before in this block take their share
         out.append(((batched, pts) if keep else None, valid, values, summary, checks))
     return out
 
