@@ -72,7 +72,7 @@ def summary_text(project, result) -> str:
     out = [project.name, f"  {result.problem.scenario}; {len(result.problem.variables)} design variables",
            f"  {result.message}"]
     tables = {t.key: t for t in optimization_tables(project, project.analyze(), result)}
-    for key in ("optimization_summary", "optimization_limits", "optimization_design"):
+    for key in ("optimization_summary", "optimization_robust", "optimization_limits", "optimization_design"):
         if key in tables:
             out += ["", table_text(tables[key])]
     out.append("")

@@ -43,6 +43,7 @@ __all__ = [
     "VariablesModel",
     "SettingsModel",
     "OptimizationModel",
+    "RobustModel",
     "ReportModel",
 ]
 
@@ -629,11 +630,29 @@ class SettingsModel(_Strict):
     polish_starts: Annotated[int, Field(ge=1, le=100)] = 4
 
 
+class RobustModel(_Strict):
+    """Robust optimization (SPEC §10) over the tolerances of the project's ``montecarlo`` section."""
+
+    #: Monte Carlo samples every design is scored on (the same deviates for every design)
+    samples: Annotated[int, Field(ge=2, le=100_000)] = 64
+    #: the objective: mean, mean + 3 standard deviations, or 99th percentile over the samples
+    statistic: Literal["mean", "mean_plus_3sigma", "p99"] = "mean_plus_3sigma"
+    #: every limit may be violated by at most this share of the samples (chance constraint)
+    max_violation_probability: Annotated[Number, Field(ge=0, lt=1)] = 0.05
+    #: confidence that a limit's true violation probability is below the bound (sets how many of the
+    #: samples may violate it; see isolab.optim.robust)
+    confidence: Annotated[Number, Field(gt=0, lt=1)] = 0.9
+    #: fresh samples (other deviates) of the Monte Carlo check of the final design
+    check_samples: Annotated[int, Field(ge=2, le=1_000_000)] = 1000
+
+
 class OptimizationModel(_Strict):
     objective: ObjectiveModel = ObjectiveModel()
     limits: LimitsModel = LimitsModel()
     variables: VariablesModel = VariablesModel()
     settings: SettingsModel = SettingsModel()
+    #: score every design over Monte Carlo samples (see RobustModel)
+    robust: Optional[RobustModel] = None
 
 
 class ReportModel(_Strict):

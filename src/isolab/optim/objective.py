@@ -32,7 +32,9 @@ import numpy as np
 
 from ..core.analysis import MountModel, random_grid
 from ..core.limits import evaluate_limits
+from ..core.montecarlo import batch_random_response
 from .problem import OptimizationProblem
+from .robust import quantile_checks, statistic_of, violation_probability
 
 __all__ = ["Evaluation", "Evaluator", "FEASIBILITY_TOLERANCE"]
 
@@ -54,6 +56,9 @@ class Evaluation:
     violation : (S, L) relative violation max(0, -margin) (zero exactly where it holds)
     score : (S,) objective + penalties — what the global search minimises
     grid_size : int — random-analysis frequencies used (0 without random)
+    violation_probability : (S, L) or None — robust: the share of the samples that violate
+        each limit (objective and checks are then the statistic and the quantile margins of
+        :mod:`isolab.optim.robust`)
     """
 
     X: np.ndarray
@@ -64,6 +69,7 @@ class Evaluation:
     violation: np.ndarray
     score: np.ndarray
     grid_size: int = 0
+    violation_probability: np.ndarray | None = None
 
     @property
     def limit_names(self) -> list:
@@ -92,10 +98,18 @@ class Evaluator:
     max_grid : int — a batch whose common grid would be longer (default: twice the grid of
         one design) is split into groups of similar natural frequencies, each with its own
         grid, so that lightly damped populations with spread frequencies stay cheap
+    robust : bool — with the problem's ``robust`` settings score every design over its
+        Monte Carlo samples (:mod:`isolab.optim.robust`); False: the nominal designs
+    samples : (start, stop) or None — robust: the samples to score on (default the fixed
+        sample ``0..M-1``; the final check uses fresh ones)
     """
 
-    def __init__(self, problem: OptimizationProblem, density=0.5, workers=1, max_grid=None):
+    def __init__(self, problem: OptimizationProblem, density=0.5, workers=1, max_grid=None, robust=True,
+                 samples=None):
         self.problem = problem
+        self.robust = problem.robust if robust else None
+        if self.robust is not None:
+            self.samples = tuple(samples) if samples is not None else (0, self.robust.samples)
         self.density = float(density)
         self.workers = int(workers)
         self.penalty_scale = problem.unisolated_objective()
@@ -133,7 +147,10 @@ class Evaluator:
         p = self.problem
         grids = []
         for k in range(len(p.temperatures_c)):
-            model = MountModel.build(p.decode(np.atleast_2d(X), temperature=k))
+            arrays = p.decode(np.atleast_2d(X), temperature=k)
+            if self.robust is not None:  # every sample's resonances
+                arrays, _ = self.robust.deviate(arrays, p.point_positions_m, *self.samples)
+            model = MountModel.build(arrays)
             f = model.modal.frequencies_hz[model.modal.stable]
             grids.append(random_grid(p.random, f, self._loss_min(model),
                                      density=self.density if density is None else density))
@@ -158,6 +175,45 @@ class Evaluator:
             return _concatenate(X, results)
         return self._evaluate(X, grid, density)
 
+    def sampled(self, X):
+        """Robust: the sampled objective (S * M,) and margins (S * M, L) of designs X at this evaluator's
+        samples, before any statistic (the fresh-sample check of a design)."""
+        robust, self.robust = self.robust, None
+        p = self.problem
+        try:
+            X = p.repair(np.atleast_2d(np.asarray(X, dtype=float)))
+            arrays = [p.decode(X, temperature=k) for k in range(len(p.temperatures_c))]
+            parts = []
+            for k, a in enumerate(arrays):
+                dev, points = robust.deviate(a, p.point_positions_m, *self.samples)
+                parts.append(self._sampled_at(dev, points, k))
+        finally:
+            self.robust = robust
+        objective = np.max([q[0] for q in parts], axis=0)
+        margins = np.min([q[1] for q in parts], axis=0)
+        return objective, margins
+
+    def _sampled_at(self, arrays, points, k):
+        p = self.problem
+        with np.errstate(all="ignore"):
+            model = MountModel.build(arrays)
+            stable = np.asarray(model.modal.stable)
+            random = harmonic = shock = None
+            if self.needs_random:
+                f = model.modal.frequencies_hz[stable]
+                grid = random_grid(p.random, f, self._loss_min(model), density=1.0)
+                random = model.random(points, p.random, grid, isolators=self.needs_isolators)
+            if self.needs_harmonic:
+                harmonic = model.harmonic(points, p.harmonic, isolators=self.needs_isolators)
+            if self.needs_shock:
+                shock = model.shock(points, p.shock, p.system.corners_m)
+            checks = evaluate_limits(p.limits, model.modal, model.static(), harmonic, random, shock=shock,
+                                     ratings=arrays.ratings, temperature_c=p.temperatures_c[k], gradual=True)
+            objective = np.where(stable, self._objective(random, harmonic, shock), np.inf)
+        margins = np.stack([np.asarray(c.margin, dtype=float) for c in checks], axis=-1) if checks else \
+            np.zeros(objective.shape + (0,))
+        return objective, np.where(stable[:, None], margins, -np.inf)
+
     @property
     def needs_isolators(self) -> bool:
         """Rating deflections need the dynamic isolator deflections."""
@@ -176,8 +232,12 @@ class Evaluator:
         p = self.problem
         density = self.density if density is None else density
         isolators = self.needs_isolators
+        robust = self.robust
         with np.errstate(all="ignore"):
             arrays = p.decode(X, temperature=k)
+            points = p.point_positions_m
+            if robust is not None:  # every design at the same samples: one flat batch (S * M)
+                arrays, points = robust.deviate(arrays, points, *self.samples)
             model = MountModel.build(arrays)
             stable = np.asarray(model.modal.stable).copy()
             random = harmonic = None
@@ -190,22 +250,45 @@ class Evaluator:
                         p.random, f[:1] if f.size else f, loss, density=density).size
                     if grid.size > limit and X.shape[0] > 8:
                         return self._split(X, model, k, density)
-                random = model.random(p.point_positions_m, p.random, grid, isolators=isolators)
+                if robust is not None and model.direct is None and not isolators:
+                    # the Monte Carlo engine's partial fractions: the same quadrature, several times faster
+                    random = batch_random_response(model, points, p.random, grid,
+                                                   with_psd=p.limits.psd_envelope is not None)
+                else:
+                    random = model.random(points, p.random, grid, isolators=isolators)
             if self.needs_harmonic:
-                harmonic = model.harmonic(p.point_positions_m, p.harmonic, isolators=isolators)
+                harmonic = model.harmonic(points, p.harmonic, isolators=isolators)
             shock = None
             if self.needs_shock:
-                shock = model.shock(p.point_positions_m, p.shock, p.system.corners_m)
+                shock = model.shock(points, p.shock, p.system.corners_m)
             static = model.static()
             checks = evaluate_limits(p.limits, model.modal, static, harmonic, random, shock=shock,
                                      ratings=arrays.ratings, temperature_c=p.temperatures_c[k], gradual=True)
             objective = self._objective(random, harmonic, shock)
-        return self._score(X, objective, checks, stable, 0 if grid is None else len(grid))
+        grid_size = 0 if grid is None else len(grid)
+        if robust is None:
+            return self._score(X, objective, checks, stable, grid_size)
+        return self._robust_score(X, objective, checks, stable, grid_size)
+
+    def _robust_score(self, X, objective, checks, stable, grid_size) -> Evaluation:
+        """Statistic, quantile margins and violation probabilities over the samples of each design."""
+        robust = self.robust
+        assert robust is not None
+        S = X.shape[0]
+        M = self.samples[1] - self.samples[0]
+        k = min(robust.allowed_violations, M - 1)
+        probability = np.stack([violation_probability(np.asarray(c.margin).reshape(S, M), FEASIBILITY_TOLERANCE)
+                                for c in checks], axis=1) if checks else np.zeros((S, 0))
+        stable = np.asarray(stable).reshape(S, M).all(axis=1)
+        value = statistic_of(np.asarray(objective).reshape(S, M), robust.statistic)
+        ev = self._score(X, value, quantile_checks(checks, S, M, k), stable, grid_size)
+        ev.violation_probability = probability
+        return ev
 
     def _split(self, X, model, k, density):
         """Evaluate groups of similar natural frequencies, each on its own (short) grid."""
         f = model.modal.frequencies_hz
-        key = np.where(np.isfinite(f), f, 0.0).mean(axis=-1)
+        key = np.where(np.isfinite(f), f, 0.0).reshape(X.shape[0], -1).mean(axis=-1)  # robust: over samples too
         order = np.argsort(key, kind="stable")
         halves = np.array_split(order, 2)
         parts = [self._evaluate_at(X[idx], k, None, density) for idx in halves]
@@ -251,7 +334,10 @@ def _worst_over(evaluator, X, parts) -> Evaluation:
     assert all([c.name for c in p.checks] == names for p in parts)
     objective = np.stack([p.objective for p in parts]).max(axis=0)
     stable = np.logical_and.reduce([p.stable for p in parts])
-    return evaluator._score(X, objective, checks, stable, max(p.grid_size for p in parts))
+    ev = evaluator._score(X, objective, checks, stable, max(p.grid_size for p in parts))
+    if parts[0].violation_probability is not None:  # robust: the worst temperature's probability
+        ev.violation_probability = np.stack([p.violation_probability for p in parts]).max(axis=0)
+    return ev
 
 
 def _concatenate(X, parts) -> Evaluation:
@@ -272,6 +358,8 @@ def _concatenate(X, parts) -> Evaluation:
         violation=np.concatenate([p.violation for p in parts]),
         score=np.concatenate([p.score for p in parts]),
         grid_size=max(p.grid_size for p in parts),
+        violation_probability=(None if parts[0].violation_probability is None
+                               else np.concatenate([p.violation_probability for p in parts])),
     )
 
 
@@ -279,4 +367,5 @@ def _take(ev: Evaluation, idx) -> Evaluation:
     checks = [c.with_values(c.value[idx], None if c.entries is None else c.entries[idx],
                             gradual=None if c.gradual is None else c.gradual[idx]) for c in ev.checks]
     return Evaluation(ev.X[idx], ev.objective[idx], checks, ev.stable[idx], ev.penalties[idx],
-                      ev.violation[idx], ev.score[idx], ev.grid_size)
+                      ev.violation[idx], ev.score[idx], ev.grid_size,
+                      None if ev.violation_probability is None else ev.violation_probability[idx])

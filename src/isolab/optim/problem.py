@@ -39,6 +39,7 @@ from ..core.model import Isolator, MountArrays, MountSystem
 from ..core.shock import ShockExcitation
 from ..core.units import M_PER_MM, MM_PER_M, STANDARD_GRAVITY
 from .location import LocationSpace
+from .robust import RobustSettings
 from .variables import (AXIS_INDEX, AxialStiffness, DesignArrays, Location, Part, Variable, VariableKind, _Columns,
                         variable_kinds)
 
@@ -88,8 +89,11 @@ class OptimizationProblem:
     """
 
     def __init__(self, system: MountSystem, kinds, *, harmonic=None, random=None, limits=None,
-                 quantity="acceleration", excitation="random", weights=None, shock=None, temperatures_c=None):
+                 quantity="acceleration", excitation="random", weights=None, shock=None, temperatures_c=None,
+                 robust=None):
         self.system = system
+        #: RobustSettings (isolab.optim.robust) or None: score every design over Monte Carlo samples
+        self.robust = robust
         #: the operating temperatures [°C] every design is scored at (the worst counts); [None]: the
         #: types' reference temperatures
         self.temperatures_c: list = list(temperatures_c) if temperatures_c else [None]
@@ -176,6 +180,7 @@ class OptimizationProblem:
             quantity=opt.objective.quantity,
             excitation=opt.objective.excitation,
             weights=dict(opt.objective.weights),
+            robust=RobustSettings.from_project(project),
         )
 
     def _check_excitation(self):

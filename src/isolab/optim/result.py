@@ -131,6 +131,10 @@ class OptimizationResult(OptimizeResult):
     elapsed_s : float
     analysis : AnalysisResult of the design
     problem : OptimizationProblem
+    robust : dict or None — robust optimization (:func:`isolab.optim.solver.robust_summary`):
+        the statistic nominal, on the fixed sample and on fresh samples, and per limit the
+        nominal value, the quantile value and the violation probabilities; ``objective`` and
+        ``limits`` above stay the nominal analysis'
     """
 
     def __repr__(self):
@@ -180,4 +184,5 @@ class OptimizationResult(OptimizeResult):
             "elapsed_s": float(self.elapsed_s),
             "seed": int(self.seed),
             "history": list(self.history),
+            **({} if self.get("robust") is None else {"robust": dict(self.robust)}),
         }

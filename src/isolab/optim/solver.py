@@ -34,7 +34,8 @@ from scipy.stats import qmc
 from ..core.analysis import analyze
 from ..core.cancel import report_progress
 from ..core.errors import ModelError
-from .objective import Evaluator
+from .objective import FEASIBILITY_TOLERANCE, Evaluator
+from .robust import statistic_of, violation_probability
 from .problem import OptimizationProblem
 from .result import BestSoFar, OptimizationResult, limit_status
 from .variables import Part
@@ -683,11 +684,25 @@ def _finish(problem, tracker, evaluator, x, settings, t0) -> OptimizationResult:
         objective = objective_of(problem, analysis)
         limits = [limit_status(c) for c in analysis.checks]
         feasible = all(not s["violated"] for s in limits)
+    robust = None
+    if problem.robust is not None and analysis is not None:
+        robust = robust_summary(problem, x, objective, limits, workers=settings.workers)
+        feasible = robust["feasible"]
     violations = [s for s in limits if s["violated"]]
     active = [s["name"] for s in limits if s["active"]]
     unit = problem.objective_unit
     if tracker.cancelled:
         status, message = 2, "cancelled: the best design found so far"
+    elif robust is not None and feasible:
+        status = 0
+        message = (f"robust design: {robust['label']} {robust['objective_robust']:.5g} {unit} over "
+                   f"{robust['samples']} samples ({objective:.5g} {unit} nominal); every limit violated by at most "
+                   f"{robust['max_violation_probability']:.3g} of the samples")
+    elif robust is not None:
+        status = 1
+        worst = [f"{lim['name']} ({lim['probability']:.3g})" for lim in robust["limits"] if not lim["ok"]]
+        message = ("no robust design found: violated by more than "
+                   f"{robust['max_violation_probability']:.3g} of the samples: {', '.join(worst)}")
     elif feasible:
         status, message = 0, f"feasible design, objective {objective:.5g} {unit}"
     else:
@@ -729,7 +744,69 @@ def _finish(problem, tracker, evaluator, x, settings, t0) -> OptimizationResult:
         settings=settings,
         analysis=analysis,
         problem=problem,
+        robust=robust,
     )
+
+
+#: fresh samples of the final robust check per batch (bounds the memory of a long check)
+_CHECK_BLOCK = 256
+
+
+def robust_summary(problem: OptimizationProblem, x, nominal_objective, nominal_limits, workers=1) -> dict:
+    """Nominal and robust values of one design side by side, and the Monte Carlo check on fresh samples.
+
+    ``nominal_objective`` and ``nominal_limits`` are the nominal analysis' (:func:`limit_status`).
+    The robust values are those the optimizer scored (the fixed sample); the check runs the
+    design at the fresh samples ``M..M+check_samples-1`` (blocks of ``_CHECK_BLOCK``).
+    """
+    rs = problem.robust
+    x = problem.repair(np.asarray(x, dtype=float))[None, :]
+    fixed = Evaluator(problem, density=1.0, workers=workers)
+    try:
+        ev = fixed.evaluate(x, density=1.0)
+    finally:
+        fixed.close()
+    start, stop = rs.fresh
+    values, margins = [], []
+    for a in range(start, stop, _CHECK_BLOCK):
+        b = min(a + _CHECK_BLOCK, stop)
+        per = Evaluator(problem, density=1.0, robust=True, samples=(a, b))
+        sampled = per.sampled(x)
+        values.append(sampled[0])
+        margins.append(sampled[1])
+    objective_samples = np.concatenate(values)
+    margin_samples = np.concatenate(margins, axis=0)  # (N, L)
+    n = objective_samples.size
+    fresh_p = violation_probability(margin_samples.T, FEASIBILITY_TOLERANCE)
+    nominal = {s["name"]: s for s in nominal_limits}
+    alpha = rs.max_violation_probability
+    limits = []
+    probability = ev.violation_probability
+    assert probability is not None
+    for i, c in enumerate(ev.checks):
+        p_fixed = float(probability[0, i])
+        p = float(fresh_p[i])
+        limits.append({
+            "name": c.name, "label": c.label, "unit": c.unit, "sense": c.sense, "limit": float(c.display_limit),
+            "nominal": float(nominal[c.name]["value"]) if c.name in nominal else None,
+            "quantile": float(np.asarray(c.display_value).reshape(-1)[0]),
+            "probability": p_fixed, "fresh_probability": p,
+            "fresh_standard_error": float(np.sqrt(max(p * (1 - p), 1.0 / n) / n)),
+            "ok": p_fixed <= alpha + 1e-12,
+        })
+    finite = objective_samples[np.isfinite(objective_samples)]
+    return {
+        "statistic": rs.statistic, "label": rs.label, "samples": rs.samples, "check_samples": n,
+        "max_violation_probability": alpha, "seed": rs.montecarlo.seed,
+        "objective_nominal": float(nominal_objective), "objective_robust": float(ev.objective[0]),
+        "objective_fresh": float(statistic_of(objective_samples[None, :], rs.statistic)[0]),
+        "fresh_mean": float(finite.mean()) if finite.size else float("inf"),
+        "fresh_std": float(finite.std(ddof=1)) if finite.size > 1 else 0.0,
+        "fresh_unstable": int(n - finite.size),
+        "feasible": bool(ev.stable[0]) and all(lim["ok"] for lim in limits),
+        "fresh_feasible": bool(finite.size == n) and all(lim["fresh_probability"] <= alpha for lim in limits),
+        "limits": limits,
+    }
 
 
 def optimize_project(project, *, seed=None, time_limit_s=None, initial=(), progress=None, cancel=None,

@@ -145,11 +145,42 @@ def _limits(project, result, opt) -> Table | None:
                  rows, "Active: the optimum sits on the limit (margin below 0.1 %).", frozenset(hl))
 
 
+def _robust(opt) -> Table | None:
+    """Robust optimization: nominal and robust values side by side, and the fresh-sample check."""
+    rb = opt.get("robust")
+    if rb is None:
+        return None
+    unit = opt.objective_unit
+    alpha = rb["max_violation_probability"]
+    rows = [(f"objective: {rb['label']}", "", rb["objective_nominal"], rb["objective_robust"], rb["objective_fresh"],
+             None, None, unit, "")]
+    rows.append(("objective: mean / std (fresh)", "", None, None, rb["fresh_mean"], None, None, unit,
+                 f"std {rb['fresh_std']:.4g}"))
+    hl = set()
+    for lim in rb["limits"]:
+        ok = lim["fresh_probability"] <= alpha
+        if not ok:
+            hl.add((len(rows), 8))
+        rows.append((lim["label"], f"{lim['sense']} {lim['limit']:.4g}", lim["nominal"], lim["quantile"], None,
+                     lim["probability"] * 100.0, lim["fresh_probability"] * 100.0, lim["unit"],
+                     "met" if ok else "EXCEEDS BOUND"))
+    note = (f"Nominal: the design without deviations; robust: over the {rb['samples']} fixed samples the optimizer "
+            f"scored (a limit's value at the allowed share {alpha:.3g} of violating samples); fresh: the Monte "
+            f"Carlo check on {rb['check_samples']} other samples (seed {rb['seed']}). P(violation) per limit, bound "
+            f"{alpha * 100:.3g} %.")
+    return Table("optimization_robust", "Optimization: nominal and robust values",
+                 (Column("quantity", "", "s"), Column("limit", "", "s"), Column("nominal", "", ".5g"),
+                  Column("robust", "", ".5g"), Column("fresh samples", "", ".5g"), Column("P(violation)", "%", ".3g"),
+                  Column("P fresh", "%", ".3g"), Column("unit", "", "s"), Column("check", "", "s")),
+                 rows, note, frozenset(hl))
+
+
 def optimization_tables(project, result: AnalysisResult, opt) -> list[Table]:
     if opt is None:
         return []
     out = [_summary(project, result, opt)]
-    for t in (_variables(opt), _design(opt), _comparison(project, result, opt), _limits(project, result, opt)):
+    for t in (_robust(opt), _variables(opt), _design(opt), _comparison(project, result, opt),
+              _limits(project, result, opt)):
         if t is not None:
             out.append(t)
     return out

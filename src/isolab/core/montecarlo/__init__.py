@@ -46,13 +46,16 @@ always and the rest only with ``keep_samples=True``.
 from . import driver  # noqa: F401 - the module, for tests that tune its budgets
 from .budget import DEFAULT_MEMORY_BUDGET_BYTES, MemoryPlan
 from .driver import keep_samples_limit, run_montecarlo
+from .engine import batch_random_response
 from .quantities import ISOLATOR_QUANTITIES, QUANTITIES, QUANTITY_DISPLAY
 from .result import MonteCarloResult, PsdEnvelope
-from .sampling import BLOCK_SAMPLES, sample_designs
+from .sampling import BLOCK_SAMPLES, deviate_population, sample_designs
 from .settings import MonteCarloSettings
 from .statistics import PERCENTILES, SampleStatistics
 
 __all__ = [
+    "deviate_population",
+    "batch_random_response",
     "MonteCarloSettings",
     "MonteCarloResult",
     "SampleStatistics",

@@ -13,7 +13,7 @@ from ..model import STANDARD_GRAVITY
 from ..psd import quadrature_weights
 from ..random_response import RandomResult
 
-__all__: list[str] = []
+__all__ = ["batch_random_response"]
 
 
 def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, work=None, isolator_modal=None,
@@ -215,3 +215,12 @@ def _nominal_psd(arrays, points, random, grid):
                   loss_factor=arrays.loss_factor[None], orientation_rad=arrays.orientation_rad[None])
     power = _random(MountModel.build(one), points[None], random, grid).power[0]
     return np.maximum(power, 0.0) * random.psd(grid)[:, None, None]
+
+
+def batch_random_response(model: MountModel, points_m, excitation: RandomExcitation, frequencies_hz,
+                          with_psd: bool = False) -> RandomResult:
+    """The random response of a flat batch (B, ...) of constant-isolator systems by the fast partial
+    fractions of :func:`_power_batch` (the Monte Carlo engine): RMS values (PSDs only ``with_psd``),
+    no isolator quantities. ``points_m`` (P, 3) or (B, P, 3) [m]; ``frequencies_hz`` the grid (F,)."""
+    f = np.asarray(frequencies_hz, dtype=float)
+    return _random(model, points_m, excitation, f).result(with_psd=with_psd)

@@ -20,7 +20,7 @@ from ..errors import ModelError
 from ..model import MountSystem
 from .settings import MonteCarloSettings
 
-__all__ = ["BLOCK_SAMPLES", "sample_designs"]
+__all__ = ["BLOCK_SAMPLES", "sample_designs", "deviate_population"]
 
 #: the spawn-key suffix of the reservoir's selection stream (the deviates use ``(block,)``)
 _SELECTION_STREAM = 1
@@ -125,6 +125,64 @@ def sample_designs(system: MountSystem, settings: MonteCarloSettings, start: int
         raise ModelError(f"sample_designs: expected 0 <= start < stop, got {start}, {stop}")
     _, points = response_points(system)
     return _deviate(system.arrays(), points, settings, _layout(system, points), start, stop)
+
+
+def deviate_population(arrays, points, settings: MonteCarloSettings, start: int, stop: int, cache=None):
+    """Every design of a population with the same deviates (common random numbers): samples start..stop-1.
+
+    Parameters
+    ----------
+    arrays : MountArrays with a leading batch axis (S, ...) — the designs (their frequency
+        tables and ratings may be batched (S, ...) too, e.g. a part choice)
+    points : (P, 3) reported points, CG first [m]
+    settings : MonteCarloSettings — the tolerances (§4) and the seed; the deviates of
+        sample j are those of :func:`sample_designs` (the same blocks), whatever the design
+
+    Returns
+    -------
+    arrays : MountArrays with the batch (S * M, ...), design-major (row ``s * M + j``)
+    points_m : (S * M, P, 3) [m]
+    """
+    n = arrays.positions_m.shape[-2]
+    S = arrays.positions_m.shape[0]
+    layout = _Layout(n, points.shape[0], np.arange(1, points.shape[0]))
+    u = _unit_deviates(settings, layout.columns, start, stop, cache)
+    m = stop - start
+    u_k = u[:, 0: 3 * n].reshape(m, n, 3)
+    u_eta = u[:, 3 * n: 4 * n]
+    u_pos = u[:, 4 * n: 7 * n].reshape(m, n, 3)
+    u_ori = u[:, 7 * n: 10 * n].reshape(m, n, 3)
+    u_pts = u[:, 10 * n:].reshape(m, layout.moving.size, 3)
+
+    def flat(a):  # (S, M, ...) -> (S * M, ...)
+        return a.reshape((S * m,) + a.shape[2:])
+
+    def per_sample(a, tail):  # a design array (S, ...) to every sample of its design; shared ones stay
+        a = np.asarray(a)
+        return a if a.ndim == tail else flat(np.broadcast_to(a[:, None], (S, m) + a.shape[1:]))
+
+    dep = arrays.frequency_dependence
+    if dep is not None:
+        dep = type(dep)(*(per_sample(getattr(dep, k), 2) for k in
+                          ("log10_frequency_hz", "stiffness_ratio", "loss_shape")))
+    ratings = arrays.ratings
+    if ratings is not None:
+        fields = ("axial_load_min_n", "axial_load_max_n", "radial_load_max_n", "max_deflection_axial_m",
+                  "max_deflection_radial_m", "temperature_min_c", "temperature_max_c")
+        ratings = replace(ratings, **{f: per_sample(getattr(ratings, f), 1) for f in fields})
+    batched = replace(
+        arrays,
+        stiffness_n_per_m=flat(arrays.stiffness_n_per_m[:, None] * (1.0 + settings.stiffness_pct / 100.0 * u_k)),
+        loss_factor=flat(arrays.loss_factor[:, None] * (1.0 + settings.loss_factor_pct / 100.0 * u_eta)),
+        positions_m=flat(arrays.positions_m[:, None] + settings.position_m * u_pos),
+        orientation_rad=flat(arrays.orientation_rad[:, None] + settings.orientation_rad * u_ori),
+        frequency_dependence=dep,
+        ratings=ratings,
+    )
+    pts = np.broadcast_to(points, (m,) + points.shape).copy()
+    if layout.moving.size:
+        pts[:, layout.moving] += settings.point_m * u_pts
+    return batched, flat(np.broadcast_to(pts[None], (S,) + pts.shape))
 
 
 def _physical(arrays):
