@@ -44,6 +44,7 @@ __all__ = [
     "SettingsModel",
     "OptimizationModel",
     "RobustModel",
+    "ParetoModel",
     "ReportModel",
 ]
 
@@ -646,6 +647,17 @@ class RobustModel(_Strict):
     check_samples: Annotated[int, Field(ge=2, le=1_000_000)] = 1000
 
 
+class ParetoModel(_Strict):
+    """A trade-off front (SPEC §10): the objective against a second quantity (a limit key)."""
+
+    #: the second quantity: an upper-bounded limit of the registry (static_deflection_mm = static sag,
+    #: shock_isolator_deflection_mm, shock_acceleration_g, random_displacement_mm_rms, ...)
+    second: Literal[tuple(spec.key for spec in LIMITS  # type: ignore[misc]
+                          if spec.value_kind == "number" and spec.sense == "max")]
+    #: bounds on the second quantity, from its smallest reachable value to the objective's optimum
+    points: Annotated[int, Field(ge=2, le=100)] = 7
+
+
 class OptimizationModel(_Strict):
     objective: ObjectiveModel = ObjectiveModel()
     limits: LimitsModel = LimitsModel()
@@ -653,6 +665,8 @@ class OptimizationModel(_Strict):
     settings: SettingsModel = SettingsModel()
     #: score every design over Monte Carlo samples (see RobustModel)
     robust: Optional[RobustModel] = None
+    #: the trade-off front of the objective against a second quantity (see ParetoModel)
+    pareto: Optional[ParetoModel] = None
 
 
 class ReportModel(_Strict):
