@@ -82,3 +82,21 @@ def test_report_option_writes_the_optimization_section(tmp_path, capsys):
     text = " ".join(page.extract_text() or "" for page in PdfReader(str(out)).pages)
     assert load_project(CASE1).name.split()[0] in text
     assert "Optimization: optimized isolators" in text and "k_axial 10000 20000 12976.6 N/m" in text
+
+
+def test_optimize_runs_the_robust_and_pareto_sections(tmp_path, capsys):
+    data = load_project(CASE1).model.model_dump(mode="python", exclude_none=True)
+    data["optimization"]["robust"] = {"samples": 16, "check_samples": 64}
+    data["optimization"]["pareto"] = {"second": "static_deflection_mm", "points": 3}
+    data["optimization"]["settings"].update(population=8, generations=20, stall_generations=6, polish_starts=1)
+    path = tmp_path / "robust_pareto.isoproj"
+    save_project(type(load_project(CASE1).model).model_validate(data), path)
+    out = tmp_path / "opt.json"
+    assert main(["optimize", str(path), "--time-limit", "12", "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "Optimization: nominal and robust values" in text and "Optimization: trade-off front" in text
+    doc = json.loads(out.read_text())
+    rb = doc["robust"]
+    assert rb["samples"] == 16 and rb["check_samples"] == 64 and rb["statistic"] == "mean_plus_3sigma"
+    assert {lim["name"] for lim in rb["limits"]} == {s["name"] for s in doc["limits"]}
+    assert doc["pareto"]["second"] == "static_deflection_mm" and 1 <= len(doc["pareto"]["points"]) <= 3

@@ -32,6 +32,7 @@ def register(sub) -> None:
 
 def _cmd_optimize(args) -> int:
     from ..optim import OptimizationProblem, SolverSettings, optimize
+    from ..optim.pareto import ParetoSettings, pareto_front
 
     if args.seed is not None and args.seed < 0:
         raise ModelError(f"--seed: expected a non-negative integer, got {args.seed}")
@@ -45,6 +46,9 @@ def _cmd_optimize(args) -> int:
     progress = Progress("optimize")
     try:
         result = optimize(problem, settings, progress=progress)
+        front = ParetoSettings.from_project(project)
+        if front is not None and not result.cancelled:
+            result["pareto"] = pareto_front(problem, settings, front, first=result, progress=progress)
     finally:
         progress.done()
     if args.json is not None:
@@ -72,7 +76,8 @@ def summary_text(project, result) -> str:
     out = [project.name, f"  {result.problem.scenario}; {len(result.problem.variables)} design variables",
            f"  {result.message}"]
     tables = {t.key: t for t in optimization_tables(project, project.analyze(), result)}
-    for key in ("optimization_summary", "optimization_robust", "optimization_limits", "optimization_design"):
+    for key in ("optimization_summary", "optimization_robust", "optimization_pareto", "optimization_limits",
+                "optimization_design"):
         if key in tables:
             out += ["", table_text(tables[key])]
     out.append("")

@@ -135,6 +135,8 @@ class OptimizationResult(OptimizeResult):
         the statistic nominal, on the fixed sample and on fresh samples, and per limit the
         nominal value, the quantile value and the violation probabilities; ``objective`` and
         ``limits`` above stay the nominal analysis'
+    pareto : ParetoFront or None — the trade-off front (:func:`isolab.optim.pareto.pareto_front`)
+        when the project asks for one (set by ``isolab optimize`` / :func:`optimize_project`)
     """
 
     def __repr__(self):
@@ -185,4 +187,5 @@ class OptimizationResult(OptimizeResult):
             "seed": int(self.seed),
             "history": list(self.history),
             **({} if self.get("robust") is None else {"robust": dict(self.robust)}),
+            **({} if self.get("pareto") is None else {"pareto": self.pareto.to_dict()}),
         }

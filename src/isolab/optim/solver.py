@@ -815,9 +815,17 @@ def optimize_project(project, *, seed=None, time_limit_s=None, initial=(), progr
 
     ``seed``, ``time_limit_s`` and other :class:`SolverSettings` fields given here
     override the project's settings; ``progress``, ``cancel`` and ``on_best`` are those
-    of :func:`optimize`.
+    of :func:`optimize`. With ``optimization.pareto`` the result also carries the
+    trade-off front (``result.pareto``, :func:`isolab.optim.pareto.pareto_front`; its
+    objective end is this result).
     """
+    from .pareto import ParetoSettings, pareto_front
+
     problem = OptimizationProblem.from_project(project)
     settings = SolverSettings.from_model(project.model.optimization.settings, seed=seed,
                                          time_limit_s=time_limit_s, **overrides)
-    return optimize(problem, settings, initial=initial, progress=progress, cancel=cancel, on_best=on_best)
+    result = optimize(problem, settings, initial=initial, progress=progress, cancel=cancel, on_best=on_best)
+    front = ParetoSettings.from_project(project)
+    if front is not None and not result.cancelled:
+        result["pareto"] = pareto_front(problem, settings, front, first=result, progress=progress, cancel=cancel)
+    return result

@@ -10,7 +10,7 @@ from ..core.units import MM_PER_M
 from .figures import AXIS_COLORS, new_figure
 from .optimization_tables import objective_before
 
-__all__ = ["optimization_figures"]
+__all__ = ["optimization_figures", "pareto_figure"]
 
 
 def _convergence(opt, width_in):
@@ -109,10 +109,35 @@ def _before_after(project, result, opt, width_in):
     return fig, text + "."
 
 
+def pareto_figure(front, width_in=6.8, selected=None):
+    """The trade-off front: objective against the second quantity, dropped points grey."""
+    fig = new_figure(width_in, 2.6)
+    ax = fig.subplots()
+    q = [p.second for p in front.points]
+    f = [p.objective for p in front.points]
+    ax.plot(q, f, color="#1f5fbf", lw=1.1, marker="o", ms=4, label="non-dominated (re-optimised, checked)")
+    for i, (a, b) in enumerate(zip(q, f)):
+        ax.annotate(f"{i + 1}", (a, b), textcoords="offset points", xytext=(4, 4), fontsize=6, color="0.25")
+    drop = [(p.second, p.objective) for p, _ in front.dropped if np.isfinite(p.objective) and np.isfinite(p.second)]
+    if drop:
+        ax.plot(*zip(*drop), ls="", marker="x", ms=4, color="0.55", label="dropped (dominated or infeasible)")
+    if selected is not None and 0 <= selected < len(q):
+        ax.plot([q[selected]], [f[selected]], ls="", marker="o", ms=9, mfc="none", mec="#c8102e", mew=1.5)
+    ax.set_xlabel(f"{front.second_label} [{front.second_unit}]")
+    ax.set_ylabel(f"objective [{front.objective_unit}]")
+    ax.set_title("trade-off front", loc="left")
+    ax.legend(loc="upper right", fontsize=6)
+    return fig
+
+
 def optimization_figures(project, result, opt, width_in=6.8) -> list:
     if opt is None:
         return []
     out = []
+    if opt.get("pareto") is not None and opt.pareto.points:
+        front = opt.pareto
+        out.append((pareto_figure(front, width_in), f"Trade-off front: the objective against {front.second_label}, "
+                    "each point the optimum under a bound on it (numbers: the rows of the front's table)."))
     for item in (_convergence(opt, width_in), _before_after(project, result, opt, width_in)):
         if item is not None:
             out.append(item)

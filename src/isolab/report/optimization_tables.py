@@ -175,11 +175,29 @@ def _robust(opt) -> Table | None:
                  rows, note, frozenset(hl))
 
 
+def _pareto(opt) -> Table | None:
+    """The trade-off front: every non-dominated point, then the dropped ones."""
+    front = opt.get("pareto")
+    if front is None:
+        return None
+    rows = []
+    for i, p in enumerate(front.points):
+        rows.append((f"{i + 1}", p.epsilon, p.second, p.objective, "front"))
+    for p, why in front.dropped:
+        rows.append(("-", p.epsilon, p.second, p.objective, why))
+    su, ou = front.second_unit, front.objective_unit
+    return Table("optimization_pareto", f"Optimization: trade-off front, objective against {front.second_label}",
+                 (Column("point", "", "s"), Column("bound", su, ".5g"), Column(front.second_label, su, ".5g"),
+                  Column("objective", ou, ".5g"), Column("state", "", "s")), rows,
+                 f"Each point minimises the objective with {front.second_label} at most the bound (inf: the "
+                 "project's own limits) and is checked by the analysis; points no better in both are dropped.")
+
+
 def optimization_tables(project, result: AnalysisResult, opt) -> list[Table]:
     if opt is None:
         return []
     out = [_summary(project, result, opt)]
-    for t in (_robust(opt), _variables(opt), _design(opt), _comparison(project, result, opt),
+    for t in (_robust(opt), _pareto(opt), _variables(opt), _design(opt), _comparison(project, result, opt),
               _limits(project, result, opt)):
         if t is not None:
             out.append(t)
