@@ -29,6 +29,7 @@ def main(argv=None):
     ap.add_argument("--cases", type=int, nargs="*", default=list(range(1, 9)))
     ap.add_argument("--seeds", type=int, nargs="*", default=[1, 2, 3, 4, 5])
     ap.add_argument("--time-limit", type=float, default=None, help="override each case's time limit [s]")
+    ap.add_argument("--rounds", type=int, default=None, help="override each case's settings.rounds")
     args = ap.parse_args(argv)
     print("| case | best [g-rms] | per seed [g-rms] | worst seed vs best [%] | all feasible | slowest [s] |")
     print("|---|---|---|---|---|---|")
@@ -37,7 +38,7 @@ def main(argv=None):
         values, feasible, times = [], [], []
         for seed in args.seeds:
             t0 = time.perf_counter()
-            r = optimize_project(project, seed=seed, time_limit_s=args.time_limit)
+            r = optimize_project(project, seed=seed, time_limit_s=args.time_limit, rounds=args.rounds)
             times.append(time.perf_counter() - t0)
             values.append(float(r.objective))
             feasible.append(bool(r.feasible))

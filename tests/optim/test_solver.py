@@ -183,3 +183,17 @@ def test_threads_score_like_one_worker():
     finally:
         two.close()
     assert np.array_equal(a.score, b.score) and np.array_equal(a.X, b.X)
+
+
+def test_further_rounds_spend_the_time_left_on_discrete_locations_and_never_end_worse():
+    project = variant(variables=SCENARIOS["candidates-free"][0])
+    problem = OptimizationProblem.from_project(project)
+    base = dict(seed=3, population=8, generations=6, stall_generations=3, time_limit_s=60, polish_starts=1)
+    one = optimize(problem, SolverSettings(**base))
+    more = optimize(problem, SolverSettings(**base, rounds=2))
+    phases = [h["phase"] for h in more.history]
+    starts = [i for i in range(1, len(phases)) if phases[i] == "global" and phases[i - 1] != "global"]
+    assert len(starts) == 2  # two further global runs, each followed by its own local phase
+    assert more.feasible and more.objective <= one.objective * (1 + 1e-9)
+    assert [h["phase"] for h in one.history].count("global") == len(
+        [h for h in more.history[: starts[0]] if h["phase"] == "global"])  # the first round is the same run

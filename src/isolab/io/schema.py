@@ -629,6 +629,9 @@ class SettingsModel(_Strict):
     restarts: Annotated[int, Field(ge=0, le=100)] = 0
     #: distinct designs the SLSQP polish starts from (multistart)
     polish_starts: Annotated[int, Field(ge=1, le=100)] = 4
+    #: discrete locations: further rounds (a fresh global run and its own local phase) while a
+    #: quarter of the time limit remains
+    rounds: Annotated[int, Field(ge=0, le=100)] = 0
 
 
 class RobustModel(_Strict):

@@ -72,6 +72,8 @@ class SolverSettings:
     polish : bool — run the SLSQP polish and neighbourhood search
     restarts : int — further global runs, each with its own random stream from the seed;
         their best designs all compete in the polish
+    rounds : int — discrete locations: at most this many further rounds (a fresh global run
+        and its own local phase) while a quarter of the time limit remains
     polish_starts : int — distinct designs the polish starts from (multistart)
     """
 
@@ -86,6 +88,7 @@ class SolverSettings:
     polish: bool = True
     restarts: int = 0
     polish_starts: int = 4
+    rounds: int = 0
 
     @classmethod
     def from_model(cls, model, **overrides) -> "SolverSettings":
@@ -581,6 +584,44 @@ def _local_phase(tracker, problem, evaluator, settings, seeds, state):
     return state.x
 
 
+#: a further round starts only while at least this share of the time limit remains
+_ROUND_MIN_SHARE = 0.25
+
+
+def _further_rounds(tracker, problem, evaluator, settings, seeds, state, n_runs):
+    """Discrete locations: spend the time left on fresh rounds (a global run with its own stream,
+    then the local phase from its own best designs), keeping the best design of all.
+
+    Different seeds tend to end in different basins of the grid; independent rounds make
+    every seed visit several, so that the results agree. A round starts only while a
+    quarter of the time limit remains; at most ``settings.rounds`` of them.
+    """
+    if not problem.has_discrete_location:
+        return
+    for r in range(settings.rounds):
+        remaining = tracker.deadline - time.perf_counter()
+        if tracker.cancelled or remaining < _ROUND_MIN_SHARE * settings.time_limit_s:
+            return
+        tracker.archive_x, tracker.archive_score = np.zeros((0, problem.size)), np.zeros(0)  # this round's own
+        tracker.timed_out = False
+        _global_search(tracker, problem, settings, seeds[:1], n_runs + r, time.perf_counter() + 0.5 * remaining,
+                       n_runs)
+        if tracker.cancelled:
+            return
+        tracker.phase_deadline = tracker.deadline
+        local = _LocalState()
+        try:
+            _local_phase(tracker, problem, evaluator, settings, [], local)
+        except _Stop:
+            pass
+        finally:
+            if local.x is not None:
+                tracker.phase_deadline = np.inf  # one more evaluation to offer the round's best
+                state.offer(tracker.evaluate(local.x[None, :], density=1.0))
+                tracker.phase_deadline = tracker.deadline
+        tracker.report_best(force=True)
+
+
 def objective_of(problem: OptimizationProblem, result) -> float:
     """Eq. 70/71 from an :class:`~isolab.core.analysis.AnalysisResult` (CG first); with several
     operating temperatures the worst of them, as the optimizer scores it."""
@@ -658,6 +699,7 @@ def optimize(problem: OptimizationProblem, settings: SolverSettings | None = Non
             except _Stop:
                 pass
             tracker.report_best(force=True)
+            _further_rounds(tracker, problem, evaluator, settings, seeds, state, n_runs)
     finally:
         evaluator.close()
     current = tracker.current()
