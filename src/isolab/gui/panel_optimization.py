@@ -24,6 +24,7 @@ from PySide6.QtWidgets import (
     QProgressBar,
     QPushButton,
     QSplitter,
+    QTableWidget,
     QTabWidget,
     QVBoxLayout,
     QWidget,
@@ -34,7 +35,7 @@ from ..core.units import MM_PER_M
 from ..io.project import Project
 from ..io.schema import SettingsModel, VariablesModel
 from ..optim import BestSoFar, OptimizationProblem, OptimizationResult, objective_of, optimize_project
-from ..report.optimization_tables import optimization_tables
+from ..report.optimization_tables import optimization_tables, optimization_tables_robust
 from .document import DELETE, compute_results
 from .messages import NONNEGATIVE, POSITIVE, WHOLE_POSITIVE, Check
 from .study_panel import StudyPanel
@@ -300,6 +301,9 @@ class OptimizationPanel(StudyPanel):
         self.compare_table = CopyTable()
         self.tabs.addTab(self.compare_table, "Before / after")
         self.tabs.addTab(self._build_compare_page(), "Before / after plot")
+        self.robust_table = CopyTable()
+        self.tabs.addTab(self.robust_table, "Robust")
+        self.tabs.addTab(self._build_pareto_page(), "Trade-off front")
         self.tabs.setMinimumHeight(250)
         self.add(self.tabs, 1)
 
@@ -325,6 +329,112 @@ class OptimizationPanel(StudyPanel):
         for c in (self.compare_point, self.compare_axis):
             c.currentIndexChanged.connect(lambda *_: self.draw_compare())
         return page
+
+    def _build_pareto_page(self) -> QWidget:
+        """The trade-off front (optimization.pareto): plot, points table, apply the selected point."""
+        page = QWidget()
+        lay = QVBoxLayout(page)
+        lay.setContentsMargins(4, 4, 4, 4)
+        self.pareto_plot = PlotView("Trade-off front", "second quantity", "objective")
+        self.pareto_plot.plot_widget.setMinimumHeight(150)
+        lay.addWidget(self.pareto_plot, 1)
+        self.pareto_table = CopyTable()
+        self.pareto_table.setSelectionBehavior(QTableWidget.SelectionBehavior.SelectRows)
+        self.pareto_table.setSelectionMode(QTableWidget.SelectionMode.SingleSelection)
+        self.pareto_table.setMaximumHeight(160)
+        lay.addWidget(self.pareto_table)
+        bar = QHBoxLayout()
+        self.pareto_note = QLabel("No front: add optimization.pareto (second quantity, points) to the project.")
+        self.pareto_note.setWordWrap(True)
+        bar.addWidget(self.pareto_note, 1)
+        self.pareto_apply = QPushButton("Apply selected point")
+        self.pareto_apply.setEnabled(False)
+        self.pareto_apply.setToolTip("Replace the project's isolators by the selected front point's design "
+                                     "(Edit ▸ Undo reverts it)")
+        bar.addWidget(self.pareto_apply)
+        lay.addLayout(bar)
+        self.pareto_table.itemSelectionChanged.connect(self._pareto_selected)
+        self.pareto_apply.clicked.connect(self.apply_pareto_point)
+        return page
+
+    def pareto_index(self) -> int | None:
+        """The selected front point (row of the front), or None."""
+        front = None if self.result is None else self.result.get("pareto")
+        rows = {i.row() for i in self.pareto_table.selectedIndexes()}
+        if front is None or len(rows) != 1:
+            return None
+        row = rows.pop()
+        return row if row < len(front.points) else None
+
+    def _pareto_selected(self):
+        i = self.pareto_index()
+        self.pareto_apply.setEnabled(i is not None and not self.runner.running)
+        self.draw_pareto(i)
+
+    def fill_pareto(self):
+        front = None if self.result is None else self.result.get("pareto")
+        if front is None:
+            self.pareto_table.fill([], [])
+            self.pareto_plot.clear()
+            self.pareto_note.setText("No front: add optimization.pareto (second quantity, points) to the project.")
+            self.pareto_apply.setEnabled(False)
+            return
+        headers = ["Point", f"{front.second_label} [{front.second_unit}]", f"objective [{front.objective_unit}]",
+                   f"bound [{front.second_unit}]"]
+        rows = [[f"{i + 1}", fmt_num(p.second), fmt_num(p.objective), fmt_num(p.epsilon)]
+                for i, p in enumerate(front.points)]
+        rows += [[f"({why})", fmt_num(p.second), fmt_num(p.objective), fmt_num(p.epsilon)]
+                 for p, why in front.dropped]
+        self.pareto_table.fill(headers, rows)
+        self.pareto_note.setText(f"{len(front.points)} non-dominated points, {len(front.dropped)} dropped, "
+                                 f"{front.elapsed_s:.1f} s. Select a point to apply its design.")
+        self.draw_pareto(None)
+
+    def draw_pareto(self, selected=None):
+        front = None if self.result is None else self.result.get("pareto")
+        pv = self.pareto_plot
+        pv.begin()
+        if front is not None and front.points:
+            q = np.array([p.second for p in front.points])
+            f = np.array([p.objective for p in front.points])
+            pv.add_curve("front", q, f, color="#1f77b4", symbol="o", size=7)
+            if selected is not None:
+                pv.add_curve("selected", q[selected:selected + 1], f[selected:selected + 1], color="#c62828",
+                             width=0, symbol="o", size=12)
+                pv.curves["selected"].setPen(None)
+        pv.end()
+        if front is not None:
+            pv.set_labels(x_label=f"{front.second_label} [{front.second_unit}]",
+                          y_label=f"objective [{front.objective_unit}]")
+        pv.autorange()
+
+    def apply_pareto_point(self) -> list[str]:
+        """Replace the project's isolators by the selected front point's design (one undoable edit)."""
+        i = self.pareto_index()
+        if i is None:
+            problems = ["select a point of the front first"]
+        elif not self.result_current():
+            problems = ["the optimization ran on an earlier design: the project has changed since — the design "
+                        "was not applied"]
+        else:
+            point = self.result.pareto.points[i]
+            try:
+                model = point.result.apply_to(self.document.model)
+            except (ValueError, IsolabError) as exc:
+                problems = [str(exc)]
+            else:
+                problems = self.document.apply(model, f"Apply trade-off point {i + 1}")
+        self.error.show_problems(problems)
+        return problems
+
+    def fill_robust(self):
+        """The report's nominal / robust / fresh-sample table (optimization.robust)."""
+        r = self.result
+        table = None if r is None else next((t for t in optimization_tables_robust(r)), None)
+        if table is None:
+            self.robust_table.fill(["robust"], [["(no robust optimization: add optimization.robust)"]])
+            return
+        self.robust_table.show_table(table, self.document.units)
 
     # -- problem ---------------------------------------------------------------------------
     def problem(self) -> OptimizationProblem:
@@ -385,8 +495,10 @@ class OptimizationPanel(StudyPanel):
         self.convergence.clear()
         self.compare_plot.clear()
         self.design_summary.setText("No design yet: run the optimization.")
-        for t in (self.design_table, self.limits_table, self.compare_table):
+        for t in (self.design_table, self.limits_table, self.compare_table, self.robust_table, self.pareto_table):
             t.fill([], [])
+        self.pareto_plot.clear()
+        self.pareto_apply.setEnabled(False)
 
     def study_state_changed(self, stale: bool) -> None:
         r = self.result
@@ -459,6 +571,8 @@ class OptimizationPanel(StudyPanel):
         self.fill_design(result.design)
         self.fill_limits()
         self.fill_compare()
+        self.fill_robust()
+        self.fill_pareto()
         names = list(result.analysis.point_names) if result.analysis is not None else []
         cur = self.compare_point.currentText()
         self.compare_point.blockSignals(True)

@@ -14,7 +14,8 @@ from ..core.analysis import AnalysisResult
 from ..core.units import MM_PER_M
 from .tables import Column, Table, limit_checks
 
-__all__ = ["objective_before", "optimization_tables", "optimization_curves", "optimized_project"]
+__all__ = ["objective_before", "optimization_tables", "optimization_tables_robust", "optimization_curves",
+           "optimized_project"]
 
 XYZ = ("x", "y", "z")
 PQR = ("p", "q", "r")
@@ -191,6 +192,12 @@ def _pareto(opt) -> Table | None:
                   Column("objective", ou, ".5g"), Column("state", "", "s")), rows,
                  f"Each point minimises the objective with {front.second_label} at most the bound (inf: the "
                  "project's own limits) and is checked by the analysis; points no better in both are dropped.")
+
+
+def optimization_tables_robust(opt) -> list[Table]:
+    """The robust table alone (it needs no analysis of the project before): empty without robust."""
+    t = _robust(opt)
+    return [] if t is None else [t]
 
 
 def optimization_tables(project, result: AnalysisResult, opt) -> list[Table]:

@@ -1,0 +1,32 @@
+"""The optimization page's Robust and Trade-off front tabs (issue 14): a front point applied as the design."""
+
+from .test_editing import type_into
+
+
+def test_a_front_point_is_selectable_and_applicable(window, qtbot, opened, screenshots):
+    opened("thesis_case1_single_fixed")
+    doc = window.document
+    assert not doc.edit(("optimization", "pareto"), {"second": "static_deflection_mm", "points": 3}, "Edit front")
+    assert not doc.edit(("optimization", "robust"), {"samples": 8, "check_samples": 32}, "Edit robust")
+    opt = window.show_panel("optimization")
+    type_into(qtbot, opt.population.line, "6")
+    type_into(qtbot, opt.generations.line, "15")
+    type_into(qtbot, opt.time_limit.line, "9")
+    with qtbot.waitSignal(opt.runner.finished, timeout=120000):
+        opt.run()
+    front = opt.result.pareto
+    assert front is not None and front.points
+    assert opt.pareto_table.rowCount() == len(front.points) + len(front.dropped)
+    assert opt.robust_table.rowCount() == 2 + len(opt.result.robust["limits"])
+    assert not opt.pareto_apply.isEnabled()
+    opt.tabs.setCurrentIndex(opt.tabs.indexOf(opt.pareto_table.parentWidget()))
+    opt.pareto_table.selectRow(0)
+    assert opt.pareto_index() == 0 and opt.pareto_apply.isEnabled()
+    assert "selected" in opt.pareto_plot.curves
+    for size in ((1280, 720), (1920, 1080)):
+        window.resize(*size)
+        qtbot.wait(50)
+        assert window.grab().save(str(screenshots / f"optimization_front_{size[0]}.png"))
+    assert opt.apply_pareto_point() == []
+    stiff = doc.model.isolators[0].stiffness_n_per_m[1]
+    assert stiff == front.points[0].design[0]["stiffness_n_per_m"][1]
