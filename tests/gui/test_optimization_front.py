@@ -6,9 +6,16 @@ from .test_editing import type_into
 def test_a_front_point_is_selectable_and_applicable(window, qtbot, opened, screenshots):
     opened("thesis_case1_single_fixed")
     doc = window.document
-    assert not doc.edit(("optimization", "pareto"), {"second": "static_deflection_mm", "points": 3}, "Edit front")
-    assert not doc.edit(("optimization", "robust"), {"samples": 8, "check_samples": 32}, "Edit robust")
     opt = window.show_panel("optimization")
+    assert not opt.robust_on.isChecked() and not opt.robust_samples.isEnabled()
+    opt.robust_on.setChecked(True)  # the page's switches add the sections
+    opt.pareto_on.setChecked(True)
+    assert doc.model.optimization.robust is not None and opt.robust_samples.isEnabled()
+    assert doc.model.optimization.pareto.second == "static_deflection_mm"
+    type_into(qtbot, opt.robust_samples.line, "8")
+    type_into(qtbot, opt.robust_check.line, "32")
+    type_into(qtbot, opt.pareto_points.line, "3")
+    assert (doc.model.optimization.robust.samples, doc.model.optimization.pareto.points) == (8, 3)
     type_into(qtbot, opt.population.line, "6")
     type_into(qtbot, opt.generations.line, "15")
     type_into(qtbot, opt.time_limit.line, "9")
@@ -27,6 +34,11 @@ def test_a_front_point_is_selectable_and_applicable(window, qtbot, opened, scree
         window.resize(*size)
         qtbot.wait(50)
         assert window.grab().save(str(screenshots / f"optimization_front_{size[0]}.png"))
+    opt.setup_tabs.setCurrentIndex(3)
+    qtbot.wait(50)
+    assert window.grab().save(str(screenshots / "optimization_robust_settings.png"))
     assert opt.apply_pareto_point() == []
     stiff = doc.model.isolators[0].stiffness_n_per_m[1]
     assert stiff == front.points[0].design[0]["stiffness_n_per_m"][1]
+    opt.robust_on.setChecked(False)
+    assert doc.model.optimization.robust is None and not opt.robust_samples.isEnabled()

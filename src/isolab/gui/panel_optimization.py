@@ -18,6 +18,7 @@ import math
 import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (
+    QCheckBox,
     QComboBox,
     QHBoxLayout,
     QLabel,
@@ -36,7 +37,7 @@ from ..io.project import Project
 from ..io.schema import SettingsModel, VariablesModel
 from ..optim import BestSoFar, OptimizationProblem, OptimizationResult, objective_of, optimize_project
 from ..report.optimization_tables import optimization_tables, optimization_tables_robust
-from .document import DELETE, compute_results
+from .document import DELETE, compute_results, get_in
 from .messages import NONNEGATIVE, POSITIVE, WHOLE_POSITIVE, Check
 from .study_panel import StudyPanel
 from .tables import RecordTable, pair_column, vector_column
@@ -58,6 +59,8 @@ __all__ = ["OptimizationPanel", "LocationEditor"]
 
 VAR = ("optimization", "variables")
 SET = ("optimization", "settings")
+ROB = ("optimization", "robust")
+PAR = ("optimization", "pareto")
 #: BestSoFar.phase as the Best design tab names it
 PHASES = {"global": "global search", "polish": "SLSQP polish", "neighbourhood": "neighbourhood search"}
 _CHANGED = "Values changed from the project's are blue."
@@ -175,6 +178,7 @@ class OptimizationPanel(StudyPanel):
         self.location = LocationEditor(document)
         self.setup_tabs.addTab(self.location, "Isolator locations")
         self.setup_tabs.addTab(self._build_solver(), "Solver (differential evolution + SLSQP)")
+        self.setup_tabs.addTab(self._build_robust_pareto(), "Robust / trade-off")
         self.add(self.setup_tabs)
         self.scenario = QLabel()
         self.scenario.setWordWrap(True)
@@ -257,6 +261,68 @@ class OptimizationPanel(StudyPanel):
         row.addLayout(left, 1)
         row.addLayout(right, 1)
         return box
+
+    def _build_robust_pareto(self):
+        """optimization.robust (Monte Carlo scoring, chance constraints) and optimization.pareto (front)."""
+        from ..io.schema import RobustModel
+        from ..optim.pareto import PARETO_QUANTITIES
+
+        d, rb = self.document, RobustModel()
+        box = QWidget()
+        row = QHBoxLayout(box)
+        left, right = form(), form()
+        self.robust_on = QCheckBox("score every design over Monte Carlo samples (tolerances: Monte Carlo page)")
+        self.robust_samples = IntField(d, ROB + ("samples",), "", default=rb.samples, label="Samples",
+                                       check=Check(lo=2, hi=100_000, whole=True), text="Edit robust samples")
+        self.robust_statistic = ChoiceField(d, ROB + ("statistic",), [("mean", "mean"),
+                                            ("mean_plus_3sigma", "mean + 3 sigma"), ("p99", "99th percentile")],
+                                            default=rb.statistic, text="Edit robust statistic")
+        self.robust_probability = NumberField(d, ROB + ("max_violation_probability",), "",
+                                              default=rb.max_violation_probability,
+                                              label="Max. violation probability", check=Check(lo=0.0, hi=0.999),
+                                              text="Edit violation probability")
+        self.robust_check = IntField(d, ROB + ("check_samples",), "", default=rb.check_samples,
+                                     label="Check samples", check=Check(lo=2, hi=1_000_000, whole=True),
+                                     text="Edit check samples")
+        left.addRow("Robust", self.robust_on)
+        for label, w in (("Samples", self.robust_samples), ("Objective statistic", self.robust_statistic),
+                         ("Max. violation probability", self.robust_probability),
+                         ("Fresh check samples", self.robust_check)):
+            left.addRow(label, w)
+        self.pareto_on = QCheckBox("trade-off front of the objective against a second quantity")
+        labels = {spec_key: spec_key.replace("_", " ") for spec_key in PARETO_QUANTITIES}
+        self.pareto_second = ChoiceField(d, PAR + ("second",), [(k, labels[k]) for k in PARETO_QUANTITIES],
+                                         default="static_deflection_mm", text="Edit front quantity")
+        self.pareto_points = IntField(d, PAR + ("points",), "", default=7, label="Points",
+                                      check=Check(lo=2, hi=100, whole=True), text="Edit front points")
+        right.addRow("Trade-off front", self.pareto_on)
+        right.addRow("Second quantity", self.pareto_second)
+        right.addRow("Points", self.pareto_points)
+        row.addLayout(left, 1)
+        row.addLayout(right, 1)
+        self.robust_on.toggled.connect(lambda on: self._toggle_section(ROB, on, {}, "robust optimization"))
+        self.pareto_on.toggled.connect(lambda on: self._toggle_section(
+            PAR, on, {"second": "static_deflection_mm", "points": 7}, "trade-off front"))
+        d.project_changed.connect(self._refresh_sections)
+        self._refresh_sections()
+        return box
+
+    def _toggle_section(self, path, on, value, what):
+        present = get_in(self.document.snapshot(), path, None) is not None
+        if on != present:
+            self.document.edit(path, value if on else DELETE, f"{'Add' if on else 'Remove'} {what}")
+
+    def _refresh_sections(self):
+        snap = self.document.snapshot()
+        for box, path, fields in ((self.robust_on, ROB, (self.robust_samples, self.robust_statistic,
+                                                         self.robust_probability, self.robust_check)),
+                                  (self.pareto_on, PAR, (self.pareto_second, self.pareto_points))):
+            on = get_in(snap, path, None) is not None
+            box.blockSignals(True)
+            box.setChecked(on)
+            box.blockSignals(False)
+            for f in fields:
+                f.setEnabled(on)
 
     def _build_run_bar(self):
         run = QHBoxLayout()
