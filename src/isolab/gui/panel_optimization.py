@@ -18,12 +18,14 @@ import math
 import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (
+    QCheckBox,
     QComboBox,
     QHBoxLayout,
     QLabel,
     QProgressBar,
     QPushButton,
     QSplitter,
+    QTableWidget,
     QTabWidget,
     QVBoxLayout,
     QWidget,
@@ -34,8 +36,8 @@ from ..core.units import MM_PER_M
 from ..io.project import Project
 from ..io.schema import SettingsModel, VariablesModel
 from ..optim import BestSoFar, OptimizationProblem, OptimizationResult, objective_of, optimize_project
-from ..report.optimization_tables import optimization_tables
-from .document import DELETE, compute_results
+from ..report.optimization_tables import optimization_tables, optimization_tables_robust
+from .document import DELETE, compute_results, get_in
 from .messages import NONNEGATIVE, POSITIVE, WHOLE_POSITIVE, Check
 from .study_panel import StudyPanel
 from .tables import RecordTable, pair_column, vector_column
@@ -57,6 +59,8 @@ __all__ = ["OptimizationPanel", "LocationEditor"]
 
 VAR = ("optimization", "variables")
 SET = ("optimization", "settings")
+ROB = ("optimization", "robust")
+PAR = ("optimization", "pareto")
 #: BestSoFar.phase as the Best design tab names it
 PHASES = {"global": "global search", "polish": "SLSQP polish", "neighbourhood": "neighbourhood search"}
 _CHANGED = "Values changed from the project's are blue."
@@ -174,6 +178,7 @@ class OptimizationPanel(StudyPanel):
         self.location = LocationEditor(document)
         self.setup_tabs.addTab(self.location, "Isolator locations")
         self.setup_tabs.addTab(self._build_solver(), "Solver (differential evolution + SLSQP)")
+        self.setup_tabs.addTab(self._build_robust_pareto(), "Robust / trade-off")
         self.add(self.setup_tabs)
         self.scenario = QLabel()
         self.scenario.setWordWrap(True)
@@ -257,6 +262,68 @@ class OptimizationPanel(StudyPanel):
         row.addLayout(right, 1)
         return box
 
+    def _build_robust_pareto(self):
+        """optimization.robust (Monte Carlo scoring, chance constraints) and optimization.pareto (front)."""
+        from ..io.schema import RobustModel
+        from ..optim.pareto import PARETO_QUANTITIES
+
+        d, rb = self.document, RobustModel()
+        box = QWidget()
+        row = QHBoxLayout(box)
+        left, right = form(), form()
+        self.robust_on = QCheckBox("score every design over Monte Carlo samples (tolerances: Monte Carlo page)")
+        self.robust_samples = IntField(d, ROB + ("samples",), "", default=rb.samples, label="Samples",
+                                       check=Check(lo=2, hi=100_000, whole=True), text="Edit robust samples")
+        self.robust_statistic = ChoiceField(d, ROB + ("statistic",), [("mean", "mean"),
+                                            ("mean_plus_3sigma", "mean + 3 sigma"), ("p99", "99th percentile")],
+                                            default=rb.statistic, text="Edit robust statistic")
+        self.robust_probability = NumberField(d, ROB + ("max_violation_probability",), "",
+                                              default=rb.max_violation_probability,
+                                              label="Max. violation probability", check=Check(lo=0.0, hi=0.999),
+                                              text="Edit violation probability")
+        self.robust_check = IntField(d, ROB + ("check_samples",), "", default=rb.check_samples,
+                                     label="Check samples", check=Check(lo=2, hi=1_000_000, whole=True),
+                                     text="Edit check samples")
+        left.addRow("Robust", self.robust_on)
+        for label, w in (("Samples", self.robust_samples), ("Objective statistic", self.robust_statistic),
+                         ("Max. violation probability", self.robust_probability),
+                         ("Fresh check samples", self.robust_check)):
+            left.addRow(label, w)
+        self.pareto_on = QCheckBox("trade-off front of the objective against a second quantity")
+        labels = {spec_key: spec_key.replace("_", " ") for spec_key in PARETO_QUANTITIES}
+        self.pareto_second = ChoiceField(d, PAR + ("second",), [(k, labels[k]) for k in PARETO_QUANTITIES],
+                                         default="static_deflection_mm", text="Edit front quantity")
+        self.pareto_points = IntField(d, PAR + ("points",), "", default=7, label="Points",
+                                      check=Check(lo=2, hi=100, whole=True), text="Edit front points")
+        right.addRow("Trade-off front", self.pareto_on)
+        right.addRow("Second quantity", self.pareto_second)
+        right.addRow("Points", self.pareto_points)
+        row.addLayout(left, 1)
+        row.addLayout(right, 1)
+        self.robust_on.toggled.connect(lambda on: self._toggle_section(ROB, on, {}, "robust optimization"))
+        self.pareto_on.toggled.connect(lambda on: self._toggle_section(
+            PAR, on, {"second": "static_deflection_mm", "points": 7}, "trade-off front"))
+        d.project_changed.connect(self._refresh_sections)
+        self._refresh_sections()
+        return box
+
+    def _toggle_section(self, path, on, value, what):
+        present = get_in(self.document.snapshot(), path, None) is not None
+        if on != present:
+            self.document.edit(path, value if on else DELETE, f"{'Add' if on else 'Remove'} {what}")
+
+    def _refresh_sections(self):
+        snap = self.document.snapshot()
+        for box, path, fields in ((self.robust_on, ROB, (self.robust_samples, self.robust_statistic,
+                                                         self.robust_probability, self.robust_check)),
+                                  (self.pareto_on, PAR, (self.pareto_second, self.pareto_points))):
+            on = get_in(snap, path, None) is not None
+            box.blockSignals(True)
+            box.setChecked(on)
+            box.blockSignals(False)
+            for f in fields:
+                f.setEnabled(on)
+
     def _build_run_bar(self):
         run = QHBoxLayout()
         self.run_button = QPushButton("Run optimization")
@@ -300,6 +367,9 @@ class OptimizationPanel(StudyPanel):
         self.compare_table = CopyTable()
         self.tabs.addTab(self.compare_table, "Before / after")
         self.tabs.addTab(self._build_compare_page(), "Before / after plot")
+        self.robust_table = CopyTable()
+        self.tabs.addTab(self.robust_table, "Robust")
+        self.tabs.addTab(self._build_pareto_page(), "Trade-off front")
         self.tabs.setMinimumHeight(250)
         self.add(self.tabs, 1)
 
@@ -325,6 +395,112 @@ class OptimizationPanel(StudyPanel):
         for c in (self.compare_point, self.compare_axis):
             c.currentIndexChanged.connect(lambda *_: self.draw_compare())
         return page
+
+    def _build_pareto_page(self) -> QWidget:
+        """The trade-off front (optimization.pareto): plot, points table, apply the selected point."""
+        page = QWidget()
+        lay = QVBoxLayout(page)
+        lay.setContentsMargins(4, 4, 4, 4)
+        self.pareto_plot = PlotView("Trade-off front", "second quantity", "objective")
+        self.pareto_plot.plot_widget.setMinimumHeight(150)
+        lay.addWidget(self.pareto_plot, 1)
+        self.pareto_table = CopyTable()
+        self.pareto_table.setSelectionBehavior(QTableWidget.SelectionBehavior.SelectRows)
+        self.pareto_table.setSelectionMode(QTableWidget.SelectionMode.SingleSelection)
+        self.pareto_table.setMaximumHeight(160)
+        lay.addWidget(self.pareto_table)
+        bar = QHBoxLayout()
+        self.pareto_note = QLabel("No front: add optimization.pareto (second quantity, points) to the project.")
+        self.pareto_note.setWordWrap(True)
+        bar.addWidget(self.pareto_note, 1)
+        self.pareto_apply = QPushButton("Apply selected point")
+        self.pareto_apply.setEnabled(False)
+        self.pareto_apply.setToolTip("Replace the project's isolators by the selected front point's design "
+                                     "(Edit ▸ Undo reverts it)")
+        bar.addWidget(self.pareto_apply)
+        lay.addLayout(bar)
+        self.pareto_table.itemSelectionChanged.connect(self._pareto_selected)
+        self.pareto_apply.clicked.connect(self.apply_pareto_point)
+        return page
+
+    def pareto_index(self) -> int | None:
+        """The selected front point (row of the front), or None."""
+        front = None if self.result is None else self.result.get("pareto")
+        rows = {i.row() for i in self.pareto_table.selectedIndexes()}
+        if front is None or len(rows) != 1:
+            return None
+        row = rows.pop()
+        return row if row < len(front.points) else None
+
+    def _pareto_selected(self):
+        i = self.pareto_index()
+        self.pareto_apply.setEnabled(i is not None and not self.runner.running)
+        self.draw_pareto(i)
+
+    def fill_pareto(self):
+        front = None if self.result is None else self.result.get("pareto")
+        if front is None:
+            self.pareto_table.fill([], [])
+            self.pareto_plot.clear()
+            self.pareto_note.setText("No front: add optimization.pareto (second quantity, points) to the project.")
+            self.pareto_apply.setEnabled(False)
+            return
+        headers = ["Point", f"{front.second_label} [{front.second_unit}]", f"objective [{front.objective_unit}]",
+                   f"bound [{front.second_unit}]"]
+        rows = [[f"{i + 1}", fmt_num(p.second), fmt_num(p.objective), fmt_num(p.epsilon)]
+                for i, p in enumerate(front.points)]
+        rows += [[f"({why})", fmt_num(p.second), fmt_num(p.objective), fmt_num(p.epsilon)]
+                 for p, why in front.dropped]
+        self.pareto_table.fill(headers, rows)
+        self.pareto_note.setText(f"{len(front.points)} non-dominated points, {len(front.dropped)} dropped, "
+                                 f"{front.elapsed_s:.1f} s. Select a point to apply its design.")
+        self.draw_pareto(None)
+
+    def draw_pareto(self, selected=None):
+        front = None if self.result is None else self.result.get("pareto")
+        pv = self.pareto_plot
+        pv.begin()
+        if front is not None and front.points:
+            q = np.array([p.second for p in front.points])
+            f = np.array([p.objective for p in front.points])
+            pv.add_curve("front", q, f, color="#1f77b4", symbol="o", size=7)
+            if selected is not None:
+                pv.add_curve("selected", q[selected:selected + 1], f[selected:selected + 1], color="#c62828",
+                             width=0, symbol="o", size=12)
+                pv.curves["selected"].setPen(None)
+        pv.end()
+        if front is not None:
+            pv.set_labels(x_label=f"{front.second_label} [{front.second_unit}]",
+                          y_label=f"objective [{front.objective_unit}]")
+        pv.autorange()
+
+    def apply_pareto_point(self) -> list[str]:
+        """Replace the project's isolators by the selected front point's design (one undoable edit)."""
+        i = self.pareto_index()
+        if i is None:
+            problems = ["select a point of the front first"]
+        elif not self.result_current():
+            problems = ["the optimization ran on an earlier design: the project has changed since — the design "
+                        "was not applied"]
+        else:
+            point = self.result.pareto.points[i]
+            try:
+                model = point.result.apply_to(self.document.model)
+            except (ValueError, IsolabError) as exc:
+                problems = [str(exc)]
+            else:
+                problems = self.document.apply(model, f"Apply trade-off point {i + 1}")
+        self.error.show_problems(problems)
+        return problems
+
+    def fill_robust(self):
+        """The report's nominal / robust / fresh-sample table (optimization.robust)."""
+        r = self.result
+        table = None if r is None else next((t for t in optimization_tables_robust(r)), None)
+        if table is None:
+            self.robust_table.fill(["robust"], [["(no robust optimization: add optimization.robust)"]])
+            return
+        self.robust_table.show_table(table, self.document.units)
 
     # -- problem ---------------------------------------------------------------------------
     def problem(self) -> OptimizationProblem:
@@ -385,8 +561,10 @@ class OptimizationPanel(StudyPanel):
         self.convergence.clear()
         self.compare_plot.clear()
         self.design_summary.setText("No design yet: run the optimization.")
-        for t in (self.design_table, self.limits_table, self.compare_table):
+        for t in (self.design_table, self.limits_table, self.compare_table, self.robust_table, self.pareto_table):
             t.fill([], [])
+        self.pareto_plot.clear()
+        self.pareto_apply.setEnabled(False)
 
     def study_state_changed(self, stale: bool) -> None:
         r = self.result
@@ -459,6 +637,8 @@ class OptimizationPanel(StudyPanel):
         self.fill_design(result.design)
         self.fill_limits()
         self.fill_compare()
+        self.fill_robust()
+        self.fill_pareto()
         names = list(result.analysis.point_names) if result.analysis is not None else []
         cur = self.compare_point.currentText()
         self.compare_point.blockSignals(True)

@@ -45,6 +45,8 @@ __all__ = [
     "VariablesModel",
     "SettingsModel",
     "OptimizationModel",
+    "RobustModel",
+    "ParetoModel",
     "ReportModel",
 ]
 
@@ -686,6 +688,36 @@ class SettingsModel(_Strict):
     polish_starts: Annotated[Integer, Field(ge=1, le=100)] = 4
     #: a Dask scheduler's address (tcp://host:8786): the populations are evaluated on its cluster
     scheduler: Optional[SchedulerAddress] = None
+    #: discrete locations: further rounds (a fresh global run and its own local phase) while a
+    #: quarter of the time limit remains
+    rounds: Annotated[Integer, Field(ge=0, le=100)] = 0
+
+
+class RobustModel(_Strict):
+    """Robust optimization (SPEC §10) over the tolerances of the project's ``montecarlo`` section."""
+
+    #: Monte Carlo samples every design is scored on (the same deviates for every design)
+    samples: Annotated[Integer, Field(ge=2, le=100_000)] = 64
+    #: the objective: mean, mean + 3 standard deviations, or 99th percentile over the samples
+    statistic: Literal["mean", "mean_plus_3sigma", "p99"] = "mean_plus_3sigma"
+    #: every limit may be violated by at most this share of the samples (chance constraint)
+    max_violation_probability: Annotated[Number, Field(ge=0, lt=1)] = 0.05
+    #: confidence that a limit's true violation probability is below the bound (sets how many of the
+    #: samples may violate it; see isolab.optim.robust)
+    confidence: Annotated[Number, Field(gt=0, lt=1)] = 0.9
+    #: fresh samples (other deviates) of the Monte Carlo check of the final design
+    check_samples: Annotated[Integer, Field(ge=2, le=1_000_000)] = 1000
+
+
+class ParetoModel(_Strict):
+    """A trade-off front (SPEC §10): the objective against a second quantity (a limit key)."""
+
+    #: the second quantity: an upper-bounded limit of the registry (static_deflection_mm = static sag,
+    #: shock_isolator_deflection_mm, shock_acceleration_g, random_displacement_mm_rms, ...)
+    second: Literal[tuple(spec.key for spec in LIMITS  # type: ignore[misc]
+                          if spec.value_kind == "number" and spec.sense == "max")]
+    #: bounds on the second quantity, from its smallest reachable value to the objective's optimum
+    points: Annotated[Integer, Field(ge=2, le=100)] = 7
 
 
 class OptimizationModel(_Strict):
@@ -693,6 +725,10 @@ class OptimizationModel(_Strict):
     limits: LimitsModel = LimitsModel()
     variables: VariablesModel = VariablesModel()
     settings: SettingsModel = SettingsModel()
+    #: score every design over Monte Carlo samples (see RobustModel)
+    robust: Optional[RobustModel] = None
+    #: the trade-off front of the objective against a second quantity (see ParetoModel)
+    pareto: Optional[ParetoModel] = None
 
 
 class ReportModel(_Strict):

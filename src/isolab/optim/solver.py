@@ -35,7 +35,8 @@ from ..core.analysis import analyze
 from ..core.cancel import report_progress
 from ..core.errors import ModelError
 from ..core.executor import Executor, executor_for
-from .objective import Evaluator
+from .objective import FEASIBILITY_TOLERANCE, Evaluator
+from .robust import statistic_of, violation_probability
 from .problem import OptimizationProblem
 from .result import BestSoFar, OptimizationResult, limit_status
 from .variables import Part
@@ -72,6 +73,8 @@ class SolverSettings:
     polish : bool — run the SLSQP polish and neighbourhood search
     restarts : int — further global runs, each with its own random stream from the seed;
         their best designs all compete in the polish
+    rounds : int — discrete locations: at most this many further rounds (a fresh global run
+        and its own local phase) while a quarter of the time limit remains
     polish_starts : int — distinct designs the polish starts from (multistart)
     scheduler : str or None — address of a Dask scheduler (``tcp://host:8786``): the
         populations are evaluated in chunks on its cluster (same result as in-process);
@@ -89,6 +92,7 @@ class SolverSettings:
     polish: bool = True
     restarts: int = 0
     polish_starts: int = 4
+    rounds: int = 0
     scheduler: str | None = None
 
     @classmethod
@@ -585,6 +589,44 @@ def _local_phase(tracker, problem, evaluator, settings, seeds, state):
     return state.x
 
 
+#: a further round starts only while at least this share of the time limit remains
+_ROUND_MIN_SHARE = 0.25
+
+
+def _further_rounds(tracker, problem, evaluator, settings, seeds, state, n_runs):
+    """Discrete locations: spend the time left on fresh rounds (a global run with its own stream,
+    then the local phase from its own best designs), keeping the best design of all.
+
+    Different seeds tend to end in different basins of the grid; independent rounds make
+    every seed visit several, so that the results agree. A round starts only while a
+    quarter of the time limit remains; at most ``settings.rounds`` of them.
+    """
+    if not problem.has_discrete_location:
+        return
+    for r in range(settings.rounds):
+        remaining = tracker.deadline - time.perf_counter()
+        if tracker.cancelled or remaining < _ROUND_MIN_SHARE * settings.time_limit_s:
+            return
+        tracker.archive_x, tracker.archive_score = np.zeros((0, problem.size)), np.zeros(0)  # this round's own
+        tracker.timed_out = False
+        _global_search(tracker, problem, settings, seeds[:1], n_runs + r, time.perf_counter() + 0.5 * remaining,
+                       n_runs)
+        if tracker.cancelled:
+            return
+        tracker.phase_deadline = tracker.deadline
+        local = _LocalState()
+        try:
+            _local_phase(tracker, problem, evaluator, settings, [], local)
+        except _Stop:
+            pass
+        finally:
+            if local.x is not None:
+                tracker.phase_deadline = np.inf  # one more evaluation to offer the round's best
+                state.offer(tracker.evaluate(local.x[None, :], density=1.0))
+                tracker.phase_deadline = tracker.deadline
+        tracker.report_best(force=True)
+
+
 def objective_of(problem: OptimizationProblem, result) -> float:
     """Eq. 70/71 from an :class:`~isolab.core.analysis.AnalysisResult` (CG first); with several
     operating temperatures the worst of them, as the optimizer scores it."""
@@ -671,6 +713,7 @@ def optimize(problem: OptimizationProblem, settings: SolverSettings | None = Non
             except _Stop:
                 pass
             tracker.report_best(force=True)
+            _further_rounds(tracker, problem, evaluator, settings, seeds, state, n_runs)
     finally:
         evaluator.close()
         if own is not None:
@@ -699,11 +742,25 @@ def _finish(problem, tracker, evaluator, x, settings, t0) -> OptimizationResult:
         objective = objective_of(problem, analysis)
         limits = [limit_status(c) for c in analysis.checks]
         feasible = all(not s["violated"] for s in limits)
+    robust = None
+    if problem.robust is not None and analysis is not None:
+        robust = robust_summary(problem, x, objective, limits, workers=settings.workers)
+        feasible = robust["feasible"]
     violations = [s for s in limits if s["violated"]]
     active = [s["name"] for s in limits if s["active"]]
     unit = problem.objective_unit
     if tracker.cancelled:
         status, message = 2, "cancelled: the best design found so far"
+    elif robust is not None and feasible:
+        status = 0
+        message = (f"robust design: {robust['label']} {robust['objective_robust']:.5g} {unit} over "
+                   f"{robust['samples']} samples ({objective:.5g} {unit} nominal); every limit violated by at most "
+                   f"{robust['max_violation_probability']:.3g} of the samples")
+    elif robust is not None:
+        status = 1
+        worst = [f"{lim['name']} ({lim['probability']:.3g})" for lim in robust["limits"] if not lim["ok"]]
+        message = ("no robust design found: violated by more than "
+                   f"{robust['max_violation_probability']:.3g} of the samples: {', '.join(worst)}")
     elif feasible:
         status, message = 0, f"feasible design, objective {objective:.5g} {unit}"
     else:
@@ -745,7 +802,69 @@ def _finish(problem, tracker, evaluator, x, settings, t0) -> OptimizationResult:
         settings=settings,
         analysis=analysis,
         problem=problem,
+        robust=robust,
     )
+
+
+#: fresh samples of the final robust check per batch (bounds the memory of a long check)
+_CHECK_BLOCK = 256
+
+
+def robust_summary(problem: OptimizationProblem, x, nominal_objective, nominal_limits, workers=1) -> dict:
+    """Nominal and robust values of one design side by side, and the Monte Carlo check on fresh samples.
+
+    ``nominal_objective`` and ``nominal_limits`` are the nominal analysis' (:func:`limit_status`).
+    The robust values are those the optimizer scored (the fixed sample); the check runs the
+    design at the fresh samples ``M..M+check_samples-1`` (blocks of ``_CHECK_BLOCK``).
+    """
+    rs = problem.robust
+    x = problem.repair(np.asarray(x, dtype=float))[None, :]
+    fixed = Evaluator(problem, density=1.0, workers=workers)
+    try:
+        ev = fixed.evaluate(x, density=1.0)
+    finally:
+        fixed.close()
+    start, stop = rs.fresh
+    values, margins = [], []
+    for a in range(start, stop, _CHECK_BLOCK):
+        b = min(a + _CHECK_BLOCK, stop)
+        per = Evaluator(problem, density=1.0, robust=True, samples=(a, b))
+        sampled = per.sampled(x)
+        values.append(sampled[0])
+        margins.append(sampled[1])
+    objective_samples = np.concatenate(values)
+    margin_samples = np.concatenate(margins, axis=0)  # (N, L)
+    n = objective_samples.size
+    fresh_p = violation_probability(margin_samples.T, FEASIBILITY_TOLERANCE)
+    nominal = {s["name"]: s for s in nominal_limits}
+    alpha = rs.max_violation_probability
+    limits = []
+    probability = ev.violation_probability
+    assert probability is not None
+    for i, c in enumerate(ev.checks):
+        p_fixed = float(probability[0, i])
+        p = float(fresh_p[i])
+        limits.append({
+            "name": c.name, "label": c.label, "unit": c.unit, "sense": c.sense, "limit": float(c.display_limit),
+            "nominal": float(nominal[c.name]["value"]) if c.name in nominal else None,
+            "quantile": float(np.asarray(c.display_value).reshape(-1)[0]),
+            "probability": p_fixed, "fresh_probability": p,
+            "fresh_standard_error": float(np.sqrt(max(p * (1 - p), 1.0 / n) / n)),
+            "ok": p_fixed <= alpha + 1e-12,
+        })
+    finite = objective_samples[np.isfinite(objective_samples)]
+    return {
+        "statistic": rs.statistic, "label": rs.label, "samples": rs.samples, "check_samples": n,
+        "max_violation_probability": alpha, "seed": rs.montecarlo.seed,
+        "objective_nominal": float(nominal_objective), "objective_robust": float(ev.objective[0]),
+        "objective_fresh": float(statistic_of(objective_samples[None, :], rs.statistic)[0]),
+        "fresh_mean": float(finite.mean()) if finite.size else float("inf"),
+        "fresh_std": float(finite.std(ddof=1)) if finite.size > 1 else 0.0,
+        "fresh_unstable": int(n - finite.size),
+        "feasible": bool(ev.stable[0]) and all(lim["ok"] for lim in limits),
+        "fresh_feasible": bool(finite.size == n) and all(lim["fresh_probability"] <= alpha for lim in limits),
+        "limits": limits,
+    }
 
 
 def optimize_project(project, *, seed=None, time_limit_s=None, initial=(), progress=None, cancel=None,
@@ -754,9 +873,17 @@ def optimize_project(project, *, seed=None, time_limit_s=None, initial=(), progr
 
     ``seed``, ``time_limit_s`` and other :class:`SolverSettings` fields given here
     override the project's settings; ``progress``, ``cancel`` and ``on_best`` are those
-    of :func:`optimize`.
+    of :func:`optimize`. With ``optimization.pareto`` the result also carries the
+    trade-off front (``result.pareto``, :func:`isolab.optim.pareto.pareto_front`; its
+    objective end is this result).
     """
+    from .pareto import ParetoSettings, pareto_front
+
     problem = OptimizationProblem.from_project(project)
     settings = SolverSettings.from_model(project.model.optimization.settings, seed=seed,
                                          time_limit_s=time_limit_s, **overrides)
-    return optimize(problem, settings, initial=initial, progress=progress, cancel=cancel, on_best=on_best)
+    result = optimize(problem, settings, initial=initial, progress=progress, cancel=cancel, on_best=on_best)
+    front = ParetoSettings.from_project(project)
+    if front is not None and not result.cancelled:
+        result["pareto"] = pareto_front(problem, settings, front, first=result, progress=progress, cancel=cancel)
+    return result
