@@ -102,3 +102,15 @@ def test_catalog_types_are_copied_into_the_project(window, qtbot, types):
     assert doc.model.isolator_types[2].name == f"{catalog.types[0].name} 2"
     assert types.catalog_dialog(BUNDLED_CATALOG.parent / "missing.yaml") is None
     assert "no such file" in types.catalog_error.text() and len(doc.model.isolator_types) == 3
+
+
+def test_a_duplicated_type_gets_a_name_of_its_own(window, qtbot, types):
+    types.table.select_row(0)
+    types.table.duplicate_row()
+    names = [t.name for t in window.document.model.isolator_types]
+    assert names == [NEOPRENE, f"{NEOPRENE} 2"] and not types.table.error.text()
+    types.table.delete_row()  # an unused type goes; the used one cannot (its isolators name it)
+    assert [t.name for t in window.document.model.isolator_types] == [NEOPRENE]
+    types.table.select_row(0)
+    types.table.delete_row()
+    assert "I1" in types.table.error.text() and len(window.document.model.isolator_types) == 1

@@ -241,6 +241,8 @@ def plain_problem(problem: str, model=None) -> str:
     if ": " not in problem:
         return problem
     path, message = problem.split(": ", 1)
+    if path == "(top level)" and re.match(r"^[\w.\[\]]+: ", message):  # a whole-project check naming its key
+        return plain_problem(message, model)
     if path.startswith("("):  # (top level), (YAML syntax), (file)
         return problem
     parts = _parse_path(path)

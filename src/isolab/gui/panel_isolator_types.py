@@ -93,6 +93,14 @@ def _new_type(records):
             "loss_factor": 0.2}
 
 
+def _rename_type(rec, records):
+    """A duplicate's name: ``NE-10 (typical)`` -> ``NE-10 (typical) 2`` (names need not end in a number)."""
+    rec = dict(rec)
+    existing = [r.get("name") for r in records]
+    rec["name"] = unique_name(f"{rec.get('name', 'T')} 2", existing)
+    return rec
+
+
 def _new_dynamic_row(records):
     if not records:
         return {"frequency_hz": 1.0, "stiffness_ratio": 1.0, "loss_factor": 0.1}
@@ -194,7 +202,7 @@ class IsolatorTypesPanel(Panel):
         self.catalog_error = self.add(ErrorLabel())
         split = QSplitter(Qt.Orientation.Vertical)
         self.table = RecordTable(document, ("isolator_types",), TYPE_COLUMNS, new_record=_new_type,
-                                 edit_text="Edit isolator type", model_class=_TypesModel)
+                                 edit_text="Edit isolator type", model_class=_TypesModel, rename=_rename_type)
         self.table.model.fallback = self._derived
         header = self.table.view.horizontalHeader()
         for i, col in enumerate(TYPE_COLUMNS):  # names whole; the note takes what is left

@@ -258,6 +258,9 @@ class ShockEditor(QWidget):
             self.preset.addItem(p.title, key)
         self.preset.setToolTip("Typical values in the style of MIL-STD-810 functional and crash-hazard shocks; "
                                "not quoted from the standard")
+        # the titles are long: the box takes the room there is (the page never grows wider than the window)
+        self.preset.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon)
+        self.preset.setMinimumContentsLength(18)
         row.addWidget(self.preset)
         self.add_preset_button = QPushButton("Add")
         self.add_preset_button.clicked.connect(lambda: self.add_preset(self.preset.currentData()))
