@@ -1,5 +1,6 @@
-"""Chunked population evaluation (the optimizer's blocks on an executor) scores exactly like
-one evaluation: the batch's random-analysis grids and frequency groups are planned whole."""
+"""Chunked population evaluation (the optimizer's blocks on an executor): a batch is planned
+whole (random-analysis grids, frequency groups) and cut into fixed chunks, so it scores the
+same wherever the chunks run, and like one evaluation to rounding."""
 
 import numpy as np
 import pytest
@@ -7,7 +8,8 @@ import pytest
 from isolab.core.executor import InProcessExecutor, split_evenly
 from isolab.io import EXAMPLES_DIR, load_project, parse_project
 from isolab.optim import OptimizationProblem
-from isolab.optim.objective import Evaluator
+from isolab.optim import objective
+from isolab.optim.objective import CHUNK_SYSTEMS, Evaluator
 
 CASE8 = EXAMPLES_DIR / "thesis_case8_continuous_free.isoproj"
 NEOPRENE = EXAMPLES_DIR / "oh6a_neoprene_temperatures.isoproj"
@@ -34,25 +36,35 @@ def _same(a, b):
         assert c.name == d.name and np.array_equal(c.value, d.value)
 
 
+def _close(a, b):
+    for field in ("objective", "score"):
+        x, y = getattr(a, field), getattr(b, field)
+        assert np.allclose(x, y, rtol=1e-12, atol=0) and np.array_equal(np.isfinite(x), np.isfinite(y)), field
+
+
 @pytest.mark.parametrize("max_grid", [None, 60], ids=["one-grid", "frequency-groups"])
-def test_chunks_score_like_one_evaluation(max_grid):
+def test_chunks_score_the_same_on_threads_and_like_one_evaluation(max_grid, monkeypatch):
     problem = OptimizationProblem.from_project(load_project(CASE8))
     rng = np.random.default_rng(5)
-    X = problem.lower + rng.random((48, problem.size)) * (problem.upper - problem.lower)
-    whole = Evaluator(problem, max_grid=max_grid).evaluate(X)
+    S = CHUNK_SYSTEMS + 44  # two chunks
+    X = problem.lower + rng.random((S, problem.size)) * (problem.upper - problem.lower)
+    serial = Evaluator(problem, max_grid=max_grid).evaluate(X)
     with InProcessExecutor(3) as threads:
         chunked = Evaluator(problem, max_grid=max_grid, executor=threads)
-        _same(whole, chunked.evaluate(X))
+        _same(serial, chunked.evaluate(X))
         # a fixed grid (the polish's) too
-        grid = whole.grid_size and Evaluator(problem).grid_for(X[:1], density=1.0)
+        grid = Evaluator(problem).grid_for(X[:1], density=1.0)
         _same(Evaluator(problem).evaluate(X, grid=grid), chunked.evaluate(X, grid=grid))
+    # one evaluation of the whole batch: the same to rounding
+    monkeypatch.setattr(objective, "CHUNK_SYSTEMS", 10 * S)
+    _close(serial, Evaluator(problem, max_grid=max_grid).evaluate(X))
 
 
 def test_chunks_at_several_temperatures():
     problem = _temperatures_problem()
     assert len(problem.temperatures_c) == 3
     rng = np.random.default_rng(1)
-    X = problem.lower + rng.random((20, problem.size)) * (problem.upper - problem.lower)
+    X = problem.lower + rng.random((CHUNK_SYSTEMS + 20, problem.size)) * (problem.upper - problem.lower)
     with InProcessExecutor(2) as threads:
         _same(Evaluator(problem).evaluate(X), Evaluator(problem, executor=threads).evaluate(X))
 

@@ -16,7 +16,7 @@ from isolab.core.errors import Cancelled
 from isolab.core.executor import ClusterError, DaskExecutor, InProcessExecutor, executor_for
 from isolab.core.montecarlo import run_montecarlo
 from isolab.io import EXAMPLES_DIR, load_project, save_project
-from isolab.optim import OptimizationProblem, SolverSettings, optimize
+from isolab.optim import OptimizationProblem, SolverSettings, objective, optimize
 
 distributed = pytest.importorskip("distributed")
 
@@ -118,11 +118,27 @@ def _settings(**kw):
                           polish_starts=1, **kw)
 
 
-def test_optimization_on_the_cluster_equals_in_process(dask_executor):
+class _Counting:
+    """An executor that counts the blocks it maps."""
+
+    def __init__(self, inner):
+        self.inner, self.blocks = inner, 0
+        self.slots, self.remote = inner.slots, inner.remote
+
+    def map(self, fn, context, items, *, cancel=None):
+        items = list(items)
+        self.blocks += len(items)
+        return self.inner.map(fn, context, items, cancel=cancel)
+
+
+def test_optimization_on_the_cluster_equals_in_process(dask_executor, monkeypatch):
+    monkeypatch.setattr(objective, "CHUNK_SYSTEMS", 8)  # populations of 16 in two chunks
     problem = OptimizationProblem.from_project(load_project(CASE3))
     assert problem.random is not None  # the populations' random-analysis grids are planned whole
     here = optimize(problem, _settings())
-    there = optimize(problem, _settings(), executor=dask_executor)
+    counting = _Counting(dask_executor)
+    there = optimize(problem, _settings(), executor=counting)
+    assert counting.blocks > 20
     assert np.array_equal(here.x, there.x)
     assert here.objective == there.objective and here.evaluations == there.evaluations
     assert [h["best_score"] for h in here.history] == [h["best_score"] for h in there.history]
@@ -131,7 +147,8 @@ def test_optimization_on_the_cluster_equals_in_process(dask_executor):
         assert np.array_equal(optimize(problem, _settings(), executor=threads).x, here.x)
 
 
-def test_optimization_stops_on_the_cluster(dask_executor):
+def test_optimization_stops_on_the_cluster(dask_executor, monkeypatch):
+    monkeypatch.setattr(objective, "CHUNK_SYSTEMS", 8)
     problem = OptimizationProblem.from_project(load_project(CASE8))
     token = CancelToken()
     seen = []

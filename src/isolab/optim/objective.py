@@ -34,14 +34,17 @@ from ..core.executor import Executor, InProcessExecutor, split_evenly
 from ..core.limits import evaluate_limits
 from .problem import OptimizationProblem
 
-__all__ = ["Evaluation", "Evaluator", "FEASIBILITY_TOLERANCE"]
+__all__ = ["Evaluation", "Evaluator", "FEASIBILITY_TOLERANCE", "CHUNK_SYSTEMS"]
 
 #: a limit holds when its margin is at least -this (as LimitCheck.ok)
 FEASIBILITY_TOLERANCE = 1e-9
 
-#: systems (designs x systems per design) per chunk at least when a batch is spread over an
-#: executor's slots: in-process threads, cluster workers (a round trip costs more)
-_CHUNK_MIN = {False: 2, True: 16}
+#: mount systems (designs x systems per design) per chunk at most: a larger batch is evaluated
+#: in chunks, here as on a cluster (fixed, like the Monte Carlo batches: batched numpy is exact
+#: per row only to rounding, so the chunks, not who computes them, fix the last bits)
+CHUNK_SYSTEMS = 256
+
+_SERIAL = InProcessExecutor()
 
 
 @dataclass
@@ -93,12 +96,12 @@ class Evaluator:
         0.5 keeps RMS values within ~1e-4 for the search, polish and final analysis use
         finer grids
     workers : int — threads that evaluate chunks of a batch (when no ``executor`` is given)
-    executor : :class:`~isolab.core.executor.Executor`, optional — where chunks of a batch
-        are evaluated (a :class:`~isolab.core.executor.DaskExecutor`: on a cluster); the
-        caller closes it. A batch is planned whole (its random-analysis grids and its
-        groups of similar frequencies, as one evaluation here would make them) before it
-        is cut into chunks, so the scores do not depend on the chunks: the same as one
-        evaluation in this process, bit for bit
+    executor : :class:`~isolab.core.executor.Executor`, optional — where the chunks of a
+        batch larger than :data:`CHUNK_SYSTEMS` systems are evaluated (a
+        :class:`~isolab.core.executor.DaskExecutor`: on a cluster); the caller closes it.
+        A batch is planned whole (its random-analysis grids and its groups of similar
+        frequencies) and cut into the same chunks wherever they run: the same scores in
+        this process, on threads or on a cluster, bit for bit
     max_grid : int — a batch whose common grid would be longer (default: twice the grid of
         one design) is split into groups of similar natural frequencies, each with its own
         grid, so that lightly damped populations with spread frequencies stay cheap
@@ -170,10 +173,14 @@ class Evaluator:
         X = self.problem.repair(np.atleast_2d(np.asarray(X, dtype=float)))
         S = X.shape[0]
         self.designs_evaluated += S
-        ex = self.executor
-        if ex is not None and ex.slots > 1 and S > 1 and S * self.systems_per_design >= 2 * _CHUNK_MIN[ex.remote]:
-            return self._evaluate_chunked(X, grid, density, ex)
+        if S > self.chunk_designs:
+            return self._evaluate_chunked(X, grid, density, self.executor or _SERIAL)
         return self._evaluate(X, grid, density)
+
+    @property
+    def chunk_designs(self) -> int:
+        """Designs per chunk at most (:data:`CHUNK_SYSTEMS` mount systems)."""
+        return max(1, CHUNK_SYSTEMS // self.systems_per_design)
 
     # ------------------------------------------------------------------ chunks on an executor
 
@@ -199,14 +206,13 @@ class Evaluator:
         S = X.shape[0]
         plans = []  # per temperature: the rows of X in the order of its chunks
         items = []
-        n_chunks = max(1, min(executor.slots, S, S * self.systems_per_design // _CHUNK_MIN[executor.remote]))
+        per = self.chunk_designs
         for k in range(len(temps)):
             leaves: list = []
             self._leaves(X, np.arange(S), k, grids[k], density, leaves)
             order = []
             for idx, g in leaves:
-                share = max(1, round(n_chunks * idx.size / S))
-                for r in split_evenly(idx.size, share):
+                for r in split_evenly(idx.size, -(-idx.size // per)):
                     rows = idx[r.start: r.stop]
                     order.append(rows)
                     items.append((k, X[rows], g, density))
