@@ -58,13 +58,14 @@ def _noop(context, item):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=20000, help="Monte Carlo samples")
-    ap.add_argument("--population", type=int, default=240, help="population of the global-search timing")
-    ap.add_argument("--generations", type=int, default=15, help="generations of the optimization timings")
+    ap.add_argument("--population", type=int, default=1024,
+                    help="population of the global-search timing (chunks of CHUNK_SYSTEMS = 256 designs)")
+    ap.add_argument("--generations", type=int, default=6, help="generations of the optimization timings")
     ap.add_argument("--repeat", type=int, default=2, help="timed runs of each; the best is reported")
     ap.add_argument("--quick", action="store_true", help="small sizes (a smoke run)")
     args = ap.parse_args(argv)
     if args.quick:
-        args.samples, args.population, args.generations, args.repeat = 2000, 60, 4, 1
+        args.samples, args.population, args.generations, args.repeat = 2000, 300, 3, 1
 
     from distributed import LocalCluster
 
@@ -133,7 +134,7 @@ def _robust(problem_path, ex, args):
 
     project = load_project(problem_path)
     data = project.model.model_dump(mode="python", exclude_none=True)
-    data["optimization"]["robust"] = {"samples": 64, "statistic": "mean_plus_3sigma"}
+    data["optimization"]["robust"] = {"samples": 64, "statistic": "mean_plus_3sigma", "check_samples": 1000}
     from isolab.io import parse_project
 
     problem = OptimizationProblem.from_project(parse_project(data))
@@ -141,8 +142,9 @@ def _robust(problem_path, ex, args):
                        time_limit_s=3600.0, polish=False)
     here_t, a = _best(lambda: optimize(problem, s), args.repeat)
     there_t, b = _best(lambda: optimize(problem, s, executor=ex), args.repeat)
-    _row(f"robust Case 3, 64 samples, population 30 ({a.evaluations} designs)", here_t, there_t,
-         np.array_equal(a.x, b.x))
+    _row(f"robust Case 3, 64 samples, population 30, {args.generations} generations, no polish "
+         f"({a.evaluations} designs x 64 samples + 1000-sample check)", here_t, there_t,
+         np.array_equal(a.x, b.x) and a.objective == b.objective)
 
 
 if __name__ == "__main__":
