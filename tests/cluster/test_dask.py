@@ -82,6 +82,16 @@ def test_montecarlo_on_the_cluster_equals_in_process(dask_executor, kw):
             assert np.array_equal(here.designs[key], there.designs[key])
 
 
+def _pair_sum(context, item):
+    return context[0] + context[1] * item
+
+
+def test_contexts_of_any_type_are_sent_whole(dask_executor):
+    assert list(dask_executor.map(_pair_sum, (1, 10), [1, 2, 3])) == [11, 21, 31]
+    assert list(dask_executor.map(_pair_sum, [2, 100], [1, 2])) == [102, 202]
+    assert list(dask_executor.map(_pair_sum, {0: 5, 1: 1}, [7])) == [12]
+
+
 def test_montecarlo_progress_and_cancel_on_the_cluster(dask_executor):
     calls = []
     token = CancelToken()

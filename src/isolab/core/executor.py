@@ -196,7 +196,8 @@ class DaskExecutor:
         if self._scattered is None or self._scattered[0] is not context:
             if self._scattered is not None:
                 self._scattered[1].release()
-            self._scattered = (context, self.client.scatter(context, broadcast=True, hash=False))
+            # in a list: one future for the whole context (a tuple or dict would be scattered item by item)
+            self._scattered = (context, self.client.scatter([context], broadcast=True, hash=False)[0])
         return self._scattered[1]
 
     def map(self, fn, context, items, *, cancel=None):
