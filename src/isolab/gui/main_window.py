@@ -40,8 +40,10 @@ from .about import about_html
 from .document import ProjectDocument
 from .units import DisplayUnits
 from .layout_view import LayoutPanel
+from .panel_isolator_types import IsolatorTypesPanel
 from .panel_montecarlo import MonteCarloPanel
 from .panel_optimization import OptimizationPanel
+from .panel_shock import ShockPanel
 from .panels_model import BodyPanel, GravityPanel, IsolatorsPanel, LimitsPanel, PointsPanel, VibrationPanel
 from .panels_results import HarmonicPanel, ModalPanel, RandomPanel, StaticPanel, SummaryPanel, TransmissibilityPanel
 from .workers import TaskRunner
@@ -70,6 +72,7 @@ PANELS = (
     ("Model", [
         ("body", "Rigid body", BodyPanel),
         ("isolators", "Isolators", IsolatorsPanel),
+        ("types", "Isolator types", IsolatorTypesPanel),
         ("gravity", "Gravity", GravityPanel),
         ("points", "Points of interest", PointsPanel),
         ("vibration", "Vibration profile", VibrationPanel),
@@ -82,6 +85,7 @@ PANELS = (
         ("harmonic", "Harmonic", HarmonicPanel),
         ("random", "Random", RandomPanel),
         ("transmissibility", "Transmissibility", TransmissibilityPanel),
+        ("shock", "Shock", ShockPanel),
     ]),
     ("Studies", [
         ("montecarlo", "Monte Carlo", MonteCarloPanel),

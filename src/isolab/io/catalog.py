@@ -28,8 +28,10 @@ from pydantic import ValidationError
 from ..core.errors import IsolabError, ModelError
 from ..core.units import MM_PER_M
 from .profile_csv import CsvError, _number, _read, _rows
+from .project import _format_errors
 from .records import isolator_type_from_record
-from .schema import IsolatorTypeModel
+from .safe_yaml import YamlError, read_yaml_text
+from .schema import IsolatorTypeModel, shown
 
 __all__ = ["CATALOG_FORMAT", "CatalogError", "Catalog", "load_catalog", "loads_catalog", "dumps_catalog",
            "import_dynamic_tables", "read_dynamic_tables_csv", "BUNDLED_CATALOG", "catalog_rows", "CATALOG_COLUMNS"]
@@ -72,25 +74,17 @@ class Catalog:
         return {t.name: isolator_type_from_record(t, f"types[{j}]") for j, t in enumerate(self.types)}
 
 
-def _loc(loc) -> str:
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        elif not str(part).startswith(("function-", "union[", "list[", "json-or-python", "lax-or-strict")):
-            out += ("." if out else "") + str(part)
-    return out
-
-
 def parse_catalog(data, source=None) -> Catalog:
     """Validate decoded YAML (a list of types, or a mapping with ``types``) into a :class:`Catalog`."""
     name = Path(source).stem if source else "catalog"
     if isinstance(data, dict):
-        unknown = sorted(set(data) - {"format", "name", "types"})
+        unknown = [key for key in data if key not in ("format", "name", "types")]
         if unknown:
-            raise CatalogError([f"{unknown[0]}: unknown key; a catalog has format, name and types"], source)
+            raise CatalogError([f"{shown(unknown[0])}: unknown key; a catalog has format, name and types"], source)
         if data.get("format", CATALOG_FORMAT) != CATALOG_FORMAT:
-            raise CatalogError([f"format: expected {CATALOG_FORMAT!r}, got {data.get('format')!r}"], source)
+            raise CatalogError([f"format: expected {CATALOG_FORMAT!r}, got {shown(data.get('format'))}"], source)
+        if not isinstance(data.get("name", ""), (str, type(None))):
+            raise CatalogError([f"name: expected a text, got {shown(data.get('name'))}"], source)
         name = str(data.get("name") or name)
         records = data.get("types")
         prefix = "types"
@@ -104,14 +98,8 @@ def parse_catalog(data, source=None) -> Catalog:
         try:
             model = IsolatorTypeModel.model_validate(rec)
         except ValidationError as exc:
-            for err in exc.errors():
-                msg = str(err.get("msg", "invalid value")).removeprefix("Value error, ")
-                if err.get("type") == "extra_forbidden":
-                    msg = "unknown key (check the spelling)"
-                elif err.get("type") == "missing":
-                    msg = "required key is missing"
-                sub = _loc(err.get("loc", ()))
-                problems.append(f"{where}{'.' + sub if sub else ''}: {msg}")
+            problems += [p.replace("see the project file reference", "see the catalog reference")
+                         for p in _format_errors(exc, where)]
             continue
         try:
             isolator_type_from_record(model, where)
@@ -143,10 +131,12 @@ def load_catalog(path) -> Catalog:
     """Read and validate a catalog file."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_yaml_text(path)
+    except YamlError as exc:
+        raise CatalogError([f"(file) {path}: {exc.problem}"], str(path)) from None
     except FileNotFoundError:
         raise CatalogError([f"(file) {path}: no such file"], str(path)) from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except (OSError, UnicodeError, ValueError) as exc:
         raise CatalogError([f"(file) {path}: cannot be read ({exc})"], str(path)) from None
     return loads_catalog(text, str(path))
 
@@ -195,14 +185,14 @@ def _column_name(cell, source, row, index):
     raw = cell.strip()
     key = raw.lower().split("[")[0].split("(")[0].strip().replace(" ", "_")
     if key not in _CSV_COLUMNS:
-        raise CsvError(f"{source}: row {row}, column {index + 1}: header {raw!r} not understood; "
+        raise CsvError(f"{source}: row {row}, column {index + 1}: header {shown(raw)} not understood; "
                        f"expected a header row like {_EXPECTED}")
     return _CSV_COLUMNS[key]
 
 
 def read_dynamic_tables_csv(text: str, source: str = "vendor table") -> dict:
     """``{part: [{frequency_hz, stiffness_ratio, loss_factor}, ...]}`` from a vendor CSV (rows named)."""
-    rows, delimiter = _rows(text)
+    rows, delimiter = _rows(text, source)
     if not rows:
         raise CsvError(f"{source}: the file is empty; expected a header row like {_EXPECTED}")
     n0, head = rows[0]
@@ -210,7 +200,7 @@ def read_dynamic_tables_csv(text: str, source: str = "vendor table") -> dict:
         head = head[:-1]
     columns = [_column_name(c, source, n0, i) for i, c in enumerate(head)]
     if sorted(columns) != sorted(set(_CSV_COLUMNS.values())):
-        raise CsvError(f"{source}: row {n0}: expected the columns {_EXPECTED}, got {','.join(head)!r}")
+        raise CsvError(f"{source}: row {n0}: expected the columns {_EXPECTED}, got {shown(','.join(head))}")
     decimal_comma = delimiter != ","
     tables: dict = {}
     for n, cells in rows[1:]:
@@ -225,7 +215,7 @@ def read_dynamic_tables_csv(text: str, source: str = "vendor table") -> dict:
         values = {k: _number(v, source, n, k, decimal_comma) for k, v in rec.items()}
         rows_of = tables.setdefault(part, [])
         if rows_of and values["frequency_hz"] <= rows_of[-1]["frequency_hz"]:
-            raise CsvError(f"{source}: row {n}, column 'frequency_hz': frequencies of {part!r} must increase, "
+            raise CsvError(f"{source}: row {n}, column 'frequency_hz': frequencies of {shown(part)} must increase, "
                            f"got {values['frequency_hz']:g} Hz after {rows_of[-1]['frequency_hz']:g} Hz")
         rows_of.append(values)
     if not tables:

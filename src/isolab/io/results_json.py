@@ -9,9 +9,15 @@ import numpy as np
 
 from .. import __version__
 from ..core.analysis import AnalysisResult
+from ..core.dynamic_modal import DynamicModalResult
+from ..core.errors import IsolabError
 from ..core.units import MM_PER_M
 
-__all__ = ["analysis_to_dict", "to_json_text", "shock_to_dict"]
+__all__ = ["analysis_to_dict", "to_json_text", "shock_to_dict", "NonFiniteJsonError"]
+
+
+class NonFiniteJsonError(IsolabError, ValueError):
+    """A document to be written as JSON holds NaN or an infinity (the message names its key path)."""
 
 
 
@@ -25,7 +31,7 @@ def analysis_to_dict(result: AnalysisResult) -> dict:
     With several operating temperatures (SPEC §8) the top-level sections hold the first
     and ``by_temperature`` holds every one of them, each with its own sections.
     """
-    out = {"isolab_version": __version__}
+    out: dict = {"isolab_version": __version__}
     out.update(_sections(result))
     if result.temperature_c is not None:
         out["temperature_c"] = float(result.temperature_c)
@@ -67,9 +73,8 @@ def _sections(result: AnalysisResult) -> dict:
             ],
         },
     }
-    static_f = getattr(modal, "static_stiffness_frequencies_hz", None)
-    if static_f is not None:
-        out["modal"]["static_stiffness_frequencies_hz"] = _list(static_f)
+    if isinstance(modal, DynamicModalResult):  # frequency-dependent isolators
+        out["modal"]["static_stiffness_frequencies_hz"] = _list(modal.static_stiffness_frequencies_hz)
         out["modal"]["loss_factor"] = _list(modal.loss_factor)
     h = result.harmonic
     if h is not None:
@@ -127,7 +132,7 @@ def _sections(result: AnalysisResult) -> dict:
 
 def shock_to_dict(s, point_names, isolator_names) -> dict:
     """The ``shock`` section: per load case the peaks at points, isolators and the clearance (mm, g, s)."""
-    cases = []
+    cases: list[dict] = []
     for c, case in enumerate(s.cases):
         cases.append({
             "name": case.name,
@@ -144,25 +149,33 @@ def shock_to_dict(s, point_names, isolator_names) -> dict:
             "clearance_mm": _list(s.clearance_m[c], MM_PER_M),
             "window_s": float(s.window_s[c]),
         })
-    out = {"cases": cases}
+    out: dict = {"cases": cases}
     if s.spectrum is not None:
         out["srs"] = {"q": float(s.spectrum.q), "frequencies_hz": _list(s.spectrum.frequencies_hz),
                       "input_g": _list(s.spectrum.input_g)}
     return out
 
 
-def _clean(obj):
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
+def _clean(obj, non_finite: str, path: str = ""):
     if isinstance(obj, np.generic):
-        return _clean(obj.item())
+        obj = obj.item()
+    if isinstance(obj, float):
+        if math.isfinite(obj):
+            return obj
+        if non_finite == "null":
+            return None
+        raise NonFiniteJsonError(f"{path or '(top level)'}: {obj} is not a finite number; JSON refuses it")
+    if isinstance(obj, dict):
+        return {k: _clean(v, non_finite, f"{path}.{k}" if path else str(k)) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v, non_finite, f"{path}[{i}]") for i, v in enumerate(obj)]
     return obj
 
 
-def to_json_text(doc: dict) -> str:
-    """Strict JSON (non-finite numbers become null)."""
-    return json.dumps(_clean(doc), indent=2, allow_nan=False) + "\n"
+def to_json_text(doc: dict, non_finite: str = "error") -> str:
+    """Strict JSON: a non-finite number raises :class:`NonFiniteJsonError` naming its key path, never
+    ``NaN`` or ``Infinity`` in the text; ``non_finite="null"`` writes it as null instead (for documents
+    where a non-finite number means "no value", e.g. the score of an unstable design)."""
+    if non_finite not in ("error", "null"):
+        raise ValueError(f"non_finite: expected 'error' or 'null', got {non_finite!r}")
+    return json.dumps(_clean(doc, non_finite), indent=2, allow_nan=False) + "\n"

@@ -29,6 +29,7 @@ from ..core.errors import ModelError
 from ..core.pulses import ShockPulse
 from ..core.units import S_PER_MS, STANDARD_GRAVITY
 from .profile_csv import CsvError, _cells, _fmt, _looks_numeric, _number, _read, _rows, _write, _write_rows
+from .schema import shown
 
 __all__ = [
     "TIME_HISTORY_HEADER",
@@ -37,6 +38,7 @@ __all__ = [
     "read_time_history_csv",
     "write_time_history_csv",
     "pulse_from_csv",
+    "pulse_time_history",
 ]
 
 TIME = "time [s]"
@@ -58,22 +60,22 @@ def _column(cell, source, row, index):
     norm = raw.lower().replace("²", "^2").replace(" ", "")
     m = re.fullmatch(r"([a-z_]+)(?:[\[(](.*)[\])])?", norm)
     if not m or m.group(1) not in _NAMES:
-        raise CsvError(f"{source}: row {row}, column {index + 1}: header {raw!r} not understood; "
+        raise CsvError(f"{source}: row {row}, column {index + 1}: header {shown(raw)} not understood; "
                        f"expected a header row like {_EXPECTED}")
     canonical = _NAMES[m.group(1)]
     unit = m.group(2) if m.group(2) is not None else _KEY_UNITS.get(m.group(1))
     if unit is None:
-        raise CsvError(f"{source}: row {row}, column {index + 1}: header {raw!r} needs its unit; "
+        raise CsvError(f"{source}: row {row}, column {index + 1}: header {shown(raw)} needs its unit; "
                        f"expected {canonical!r}")
     if unit not in _FACTORS[canonical]:
-        raise CsvError(f"{source}: row {row}, column {index + 1}: header {raw!r} has an unknown unit; "
+        raise CsvError(f"{source}: row {row}, column {index + 1}: header {shown(raw)} has an unknown unit; "
                        f"expected one of {', '.join(_FACTORS[canonical])}")
     return canonical, _FACTORS[canonical][unit]
 
 
 def time_history_from_csv(text: str, source: str = "time history") -> list:
     """Parse a time history into rows ``[[t_s, a_g], ...]`` (times increasing from >= 0)."""
-    rows, delimiter = _rows(text)
+    rows, delimiter = _rows(text, source)
     if not rows:
         raise CsvError(f"{source}: the file is empty; expected a header row like {_EXPECTED}")
     n, cells = rows[0]
@@ -81,14 +83,14 @@ def time_history_from_csv(text: str, source: str = "time history") -> list:
         cells = cells[:-1]
     if cells and _looks_numeric(cells[0]):
         raise CsvError(f"{source}: row {n}: expected a header row like {_EXPECTED} (with units), "
-                       f"got numbers {','.join(cells)!r}")
+                       f"got numbers {shown(','.join(cells))}")
     parsed = [_column(c, source, n, i) for i, c in enumerate(cells)]
     columns = [c for c, _ in parsed]
     for i, c in enumerate(columns):
         if columns.index(c) != i:
             raise CsvError(f"{source}: row {n}, column {i + 1}: column {c!r} appears twice")
     if set(columns) != {TIME, ACCELERATION}:
-        raise CsvError(f"{source}: row {n}: expected the columns {_EXPECTED}, got {','.join(cells)!r}")
+        raise CsvError(f"{source}: row {n}: expected the columns {_EXPECTED}, got {shown(','.join(cells))}")
     factor = dict(parsed)
     decimal_comma = delimiter != ","
     out: list = []
@@ -122,7 +124,9 @@ def read_time_history_csv(path) -> list:
     return time_history_from_csv(_read(path), str(path))
 
 
-def _pulse_rows(pulse: ShockPulse, samples: int) -> np.ndarray:
+def pulse_time_history(pulse: ShockPulse, samples: int = 201) -> np.ndarray:
+    """(M, 2) rows ``[t_s, a_g]`` of a pulse as a table: the breakpoints of a piecewise-linear
+    shape (exact), a half-sine sampled at ``samples`` points."""
     if pulse.time_history is not None:
         return pulse.time_history
     if pulse.kind == "half_sine":  # not piecewise linear: sampled
@@ -145,7 +149,7 @@ def time_history_to_csv(history, samples: int = 201) -> str:
     A piecewise-linear pulse is written as its breakpoints (exact as a table); a
     half-sine is sampled at ``samples`` points (a table cannot hold a sine exactly).
     """
-    rows = _pulse_rows(history, samples) if isinstance(history, ShockPulse) else np.asarray(history, dtype=float)
+    rows = pulse_time_history(history, samples) if isinstance(history, ShockPulse) else np.asarray(history, dtype=float)
     if rows.ndim != 2 or rows.shape[1] != 2:
         raise ValueError(f"history: expected rows [t_s, a_g], got an array of shape {rows.shape}")
     return _write_rows(TIME_HISTORY_HEADER, [(_fmt(t), _fmt(a)) for t, a in rows])
