@@ -21,7 +21,7 @@ run: venv
 # the whole test suite (the README's test command; .ci/run calls it)
 test: venv
 	$(VENV)/bin/lint-imports
-	$(VENV)/bin/mypy src/isolab/core
+	$(VENV)/bin/mypy src/isolab/core src/isolab/optim src/isolab/io
 	QT_QPA_PLATFORM=offscreen $(PY) -m pytest
 
 bench: venv

@@ -714,7 +714,7 @@ class ParetoModel(_Strict):
 
     #: the second quantity: an upper-bounded limit of the registry (static_deflection_mm = static sag,
     #: shock_isolator_deflection_mm, shock_acceleration_g, random_displacement_mm_rms, ...)
-    second: Literal[tuple(spec.key for spec in LIMITS  # type: ignore[misc]
+    second: Literal[tuple(spec.key for spec in LIMITS  # type: ignore[valid-type]
                           if spec.value_kind == "number" and spec.sense == "max")]
     #: bounds on the second quantity, from its smallest reachable value to the objective's optimum
     points: Annotated[Integer, Field(ge=2, le=100)] = 7

@@ -309,6 +309,7 @@ class Evaluator:
             stable = np.asarray(model.modal.stable).copy()
             random = harmonic = None
             if self.needs_random:
+                assert p.random is not None  # needs_random says so
                 if grid is None:
                     grid = self._batch_grid(model, X.shape[0], density)
                     if grid is None:

@@ -451,10 +451,10 @@ class OptimizationProblem:
             for case in self.shock.cases:
                 peak[case.axis] = max(peak[case.axis], abs(float(case.pulse.peak_g)))
             return float(peak.sum())
-        exc = self.random if self.excitation == "random" else self.harmonic
-        n_axes = float(np.sum(exc.mask))
         if self.excitation == "random":
-            psd = exc.psd
+            assert self.random is not None  # the problem's excitation exists (checked when it was built)
+            n_axes = float(np.sum(self.random.mask))
+            psd = self.random.psd
             if self.quantity == "acceleration":
                 return n_axes * psd.grms()
             from ..core.psd import loglog_integrate
@@ -463,10 +463,12 @@ class OptimizationProblem:
             f = np.unique(np.concatenate([f, psd.frequencies_hz]))
             disp = psd(f) * (STANDARD_GRAVITY / (2 * np.pi * f) ** 2) ** 2
             return n_axes * float(np.sqrt(loglog_integrate(f, disp))) / M_PER_MM
-        amp = exc.amplitudes_g
+        assert self.harmonic is not None
+        n_axes = float(np.sum(self.harmonic.mask))
+        amp = self.harmonic.amplitudes_g
         if self.quantity == "acceleration":
             return n_axes * float(amp.sum())
-        w2 = (2 * np.pi * exc.frequencies_hz) ** 2
+        w2 = (2 * np.pi * self.harmonic.frequencies_hz) ** 2
         return n_axes * float((amp * STANDARD_GRAVITY / w2).sum()) / M_PER_MM
 
     def describe(self) -> str:
