@@ -246,3 +246,22 @@ def test_isolab_does_not_import_dask():
             "isolab.cli.optimize; print('distributed' in sys.modules or 'dask' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_robust_optimization_on_the_cluster_equals_in_process(dask_executor, monkeypatch):
+    """Robust populations (every design x the same samples) and the fresh-sample check on the cluster."""
+    monkeypatch.setattr(objective, "CHUNK_SYSTEMS", 64)  # 4 designs x 16 samples per chunk
+    from isolab.io import parse_project
+
+    data = load_project(CASE3).model.model_dump(mode="python", exclude_none=True)
+    data["optimization"]["robust"] = {"samples": 16, "statistic": "mean_plus_3sigma", "max_violation_probability": 0.1,
+                                      "check_samples": 256}
+    problem = OptimizationProblem.from_project(parse_project(data))
+    settings = SolverSettings(seed=2, population=10, generations=3, stall_generations=3, time_limit_s=600.0,
+                              polish=False)
+    here = optimize(problem, settings)
+    counting = _Counting(dask_executor)
+    there = optimize(problem, settings, executor=counting)
+    assert counting.blocks > 10
+    assert np.array_equal(here.x, there.x) and here.objective == there.objective
+    assert here.robust == there.robust and here.robust["check_samples"] == 256
