@@ -32,6 +32,7 @@ from PySide6.QtWidgets import (
 )
 
 from ..core.errors import IsolabError
+from ..core.limits import LIMITS
 from ..core.units import MM_PER_M
 from ..io.project import Project
 from ..io.schema import SettingsModel, VariablesModel
@@ -174,11 +175,14 @@ class OptimizationPanel(StudyPanel):
         super().__init__(document, parent)
         self.setup_tabs = QTabWidget()
         self.setup_tabs.tabBar().setFocusPolicy(Qt.FocusPolicy.NoFocus)
-        self.setup_tabs.addTab(self._build_variables(), "Design variables (thesis Table 2.1)")
-        self.location = LocationEditor(document)
-        self.setup_tabs.addTab(self.location, "Isolator locations")
-        self.setup_tabs.addTab(self._build_solver(), "Solver (differential evolution + SLSQP)")
-        self.setup_tabs.addTab(self._build_robust_pareto(), "Robust / trade-off")
+        # short tab names (the page must fit a 1280-pixel window beside the layout view); the long ones as tips
+        for page, name, tip in (
+                (self._build_variables(), "Design variables", "Design variables (thesis Table 2.1)"),
+                (LocationEditor(document), "Locations", "Isolator locations"),
+                (self._build_solver(), "Solver", "Solver: differential evolution, then an SLSQP polish"),
+                (self._build_robust_pareto(), "Robust / trade-off", "Robust optimization and trade-off front")):
+            self.setup_tabs.setTabToolTip(self.setup_tabs.addTab(page, name), tip)
+        self.location = self.setup_tabs.widget(1)
         self.add(self.setup_tabs)
         self.scenario = QLabel()
         self.scenario.setWordWrap(True)
@@ -271,7 +275,9 @@ class OptimizationPanel(StudyPanel):
         box = QWidget()
         row = QHBoxLayout(box)
         left, right = form(), form()
-        self.robust_on = QCheckBox("score every design over Monte Carlo samples (tolerances: Monte Carlo page)")
+        self.robust_on = QCheckBox("Robust: each design over Monte Carlo samples")
+        self.robust_on.setToolTip("Every design is scored over the same samples of the tolerances "
+                                  "set on the Monte Carlo page (common random numbers).")
         self.robust_samples = IntField(d, ROB + ("samples",), "", default=rb.samples, label="Samples",
                                        check=Check(lo=2, hi=100_000, whole=True), text="Edit robust samples")
         self.robust_statistic = ChoiceField(d, ROB + ("statistic",), [("mean", "mean"),
@@ -284,18 +290,18 @@ class OptimizationPanel(StudyPanel):
         self.robust_check = IntField(d, ROB + ("check_samples",), "", default=rb.check_samples,
                                      label="Check samples", check=Check(lo=2, hi=1_000_000, whole=True),
                                      text="Edit check samples")
-        left.addRow("Robust", self.robust_on)
+        left.addRow(self.robust_on)
         for label, w in (("Samples", self.robust_samples), ("Objective statistic", self.robust_statistic),
                          ("Max. violation probability", self.robust_probability),
                          ("Fresh check samples", self.robust_check)):
             left.addRow(label, w)
-        self.pareto_on = QCheckBox("trade-off front of the objective against a second quantity")
-        labels = {spec_key: spec_key.replace("_", " ") for spec_key in PARETO_QUANTITIES}
+        self.pareto_on = QCheckBox("Trade-off front against a second quantity")
+        labels = {spec.key: spec.label for spec in LIMITS}
         self.pareto_second = ChoiceField(d, PAR + ("second",), [(k, labels[k]) for k in PARETO_QUANTITIES],
                                          default="static_deflection_mm", text="Edit front quantity")
         self.pareto_points = IntField(d, PAR + ("points",), "", default=7, label="Points",
                                       check=Check(lo=2, hi=100, whole=True), text="Edit front points")
-        right.addRow("Trade-off front", self.pareto_on)
+        right.addRow(self.pareto_on)
         right.addRow("Second quantity", self.pareto_second)
         right.addRow("Points", self.pareto_points)
         row.addLayout(left, 1)
