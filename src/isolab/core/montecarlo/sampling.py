@@ -89,16 +89,21 @@ def _selection_uniforms(settings: MonteCarloSettings, start: int, stop: int, cac
     return out
 
 
+def _columns(u, n, moving):
+    """The unit deviates (B, columns) of n isolators and ``moving`` points split by what they
+    scatter: stiffness (B, n, 3), loss factor (B, n), position (B, n, 3), orientation (B, n, 3),
+    point positions (B, moving, 3)."""
+    b = u.shape[0]
+    return (u[:, 0: 3 * n].reshape(b, n, 3), u[:, 3 * n: 4 * n], u[:, 4 * n: 7 * n].reshape(b, n, 3),
+            u[:, 7 * n: 10 * n].reshape(b, n, 3), u[:, 10 * n:].reshape(b, moving, 3))
+
+
 def _deviate(arrays, points, settings, layout, start, stop, cache=None):
     """Deviated MountArrays and points for samples start..stop-1 (``cache``: see :func:`_block`)."""
     n = layout.n
     u = _unit_deviates(settings, layout.columns, start, stop, cache)
     b = stop - start
-    u_k = u[:, 0: 3 * n].reshape(b, n, 3)
-    u_eta = u[:, 3 * n: 4 * n]
-    u_pos = u[:, 4 * n: 7 * n].reshape(b, n, 3)
-    u_ori = u[:, 7 * n: 10 * n].reshape(b, n, 3)
-    u_pts = u[:, 10 * n:].reshape(b, layout.moving.size, 3)
+    u_k, u_eta, u_pos, u_ori, u_pts = _columns(u, n, layout.moving.size)
     batched = replace(
         arrays,
         stiffness_n_per_m=arrays.stiffness_n_per_m * (1.0 + settings.stiffness_pct / 100.0 * u_k),
@@ -148,11 +153,7 @@ def deviate_population(arrays, points, settings: MonteCarloSettings, start: int,
     layout = _Layout(n, points.shape[0], np.arange(1, points.shape[0]))
     u = _unit_deviates(settings, layout.columns, start, stop, cache)
     m = stop - start
-    u_k = u[:, 0: 3 * n].reshape(m, n, 3)
-    u_eta = u[:, 3 * n: 4 * n]
-    u_pos = u[:, 4 * n: 7 * n].reshape(m, n, 3)
-    u_ori = u[:, 7 * n: 10 * n].reshape(m, n, 3)
-    u_pts = u[:, 10 * n:].reshape(m, layout.moving.size, 3)
+    u_k, u_eta, u_pos, u_ori, u_pts = _columns(u, n, layout.moving.size)
 
     def flat(a):  # (S, M, ...) -> (S * M, ...)
         return a.reshape((S * m,) + a.shape[2:])
