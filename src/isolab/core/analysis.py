@@ -107,7 +107,9 @@ class MountModel:
     direct: DirectReceptance | None = None
 
     @classmethod
-    def build(cls, arrays: MountArrays) -> "MountModel":
+    def build(cls, arrays: MountArrays, receptance: bool = True) -> "MountModel":
+        """The model of ``arrays``; ``receptance=False``: modes only (what a frequency grid needs),
+        without the modal receptance of constant isolators."""
         matrices = assemble(arrays)
         modal = modal_analysis(matrices.mass, matrices.stiffness)
         if arrays.frequency_dependence is not None:
@@ -115,13 +117,14 @@ class MountModel:
             dynamic = self_consistent_modal(matrices.mass, direct.isolator_matrices, arrays.frequency_dependence,
                                             arrays.loss_factor, modal)
             return cls(arrays, matrices, dynamic, None, direct)
-        receptance = ModalReceptance.from_matrices(matrices, modal)
-        return cls(arrays, matrices, modal, receptance)
+        return cls(arrays, matrices, modal, ModalReceptance.from_matrices(matrices, modal) if receptance else None)
 
     @property
     def modal_receptance(self) -> ModalReceptance:
         """The modal receptance of constant isolators (frequency-dependent ones have :attr:`direct`)."""
         if self.receptance is None:
+            if self.direct is None:
+                raise ModelError("this model was built for its modes only (MountModel.build(receptance=False))")
             raise ModelError("the modal receptance needs constant isolators; this model solves directly per frequency")
         return self.receptance
 

@@ -7,7 +7,8 @@
 With the real mass-normalised modes Φ (``Φ^T K Φ = Λ``, ``Φ^T M Φ = I``) the
 modal dynamic stiffness is ``D - ω² I`` with ``D = Λ + i Φ^T K_η Φ``. ``D`` is
 diagonal when every isolator has the same loss factor (thesis §2.4.3.2); otherwise
-it is diagonalised once, ``D = V diag(μ) V^{-1}``, so that for any frequency
+it is diagonalised once, ``D = V diag(μ) V^{-1}`` (complex symmetric and nearly
+diagonal: :mod:`~isolab.core.complex_symmetric`), so that for any frequency
 
 .. math::
 
@@ -26,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .assembly import SystemMatrices, point_transfer
+from .complex_symmetric import eig_nearly_diagonal_symmetric
 from .modal import ModalResult
 
 __all__ = ["ModalReceptance", "direct_transmissibility"]
@@ -65,14 +67,14 @@ class ModalReceptance:
             v = np.broadcast_to(np.eye(6, dtype=complex), d.shape)
             v_inv = v
         else:
-            mu, v = np.linalg.eig(d)
-            v_inv = np.linalg.inv(v)
-            cond = np.linalg.norm(v, axis=(-2, -1)) * np.linalg.norm(v_inv, axis=(-2, -1))
-            bad = ~np.isfinite(cond) | (cond > _CONDITION_LIMIT)
-            if np.any(bad):
-                # nearly defective modal damping (non-generic): fall back to solving
-                # the 6x6 modal problem exactly through a Schur-free path
-                mu, v, v_inv = _repair_defective(d, mu, v, v_inv, bad)
+            mu, v, v_inv, general = eig_nearly_diagonal_symmetric(d)
+            if np.any(general):  # decomposed by numpy.linalg.eig: check the condition of V
+                cond = np.linalg.norm(v, axis=(-2, -1)) * np.linalg.norm(v_inv, axis=(-2, -1))
+                bad = general & (~np.isfinite(cond) | (cond > _CONDITION_LIMIT))
+                if np.any(bad):
+                    # nearly defective modal damping (non-generic): fall back to solving
+                    # the 6x6 modal problem exactly through a Schur-free path
+                    mu, v, v_inv = _repair_defective(d, mu, v, v_inv, bad)
         left = phi @ v
         right = v_inv @ phit @ matrices.base_coupling
         return cls(poles=mu, modal_left=left, modal_right=right)

@@ -170,7 +170,7 @@ class Evaluator:
             arrays = p.decode(np.atleast_2d(X), temperature=k)
             if self.robust is not None:  # every sample's resonances
                 arrays, _ = self.robust.deviate(arrays, p.point_positions_m, *self.samples)
-            model = MountModel.build(arrays)
+            model = MountModel.build(arrays, receptance=False)
             f = model.modal.frequencies_hz[model.modal.stable]
             grids.append(random_grid(p.random, f, self._loss_min(model),
                                      density=self.density if density is None else density))
@@ -246,7 +246,7 @@ class Evaluator:
             out.append((idx, grid))
             return
         with np.errstate(all="ignore"):
-            _, _, model = self._batch_model(X[idx], k)
+            _, _, model = self._batch_model(X[idx], k, receptance=False)
             grid = self._batch_grid(model, idx.size, self.density if density is None else density)
         if grid is None:
             for half in _halves(model, idx.size)[1]:
@@ -363,12 +363,12 @@ class Evaluator:
         """Mount systems one design's evaluation analyses (robust: its samples); sizes the chunks."""
         return 1 if self.robust is None else self.samples[1] - self.samples[0]
 
-    def _batch_model(self, X, k):
+    def _batch_model(self, X, k, receptance=True):
         """(arrays, points, MountModel) of designs X at temperature k: what one evaluation
         analyses (one evaluation here and the planned chunks both ask it; robust: every design
-        at the same samples)."""
+        at the same samples); ``receptance=False``: the modes only (what plans a grid)."""
         arrays, points = self._deviated(X, k)
-        return arrays, points, MountModel.build(arrays)
+        return arrays, points, MountModel.build(arrays, receptance=receptance)
 
     def _batch_grid(self, model, size, density):
         """The random-analysis grid of a batch of ``size`` designs (``model``), or None when the

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import threading
 from dataclasses import replace
 
 import numpy as np
@@ -17,8 +18,10 @@ __all__ = ["batch_random_response"]
 
 
 def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, work=None, isolator_modal=None,
-                 w_isolator=None):
-    """(B, 3P, F) response power per unit input level, ``diag(T S_in T^H) / S``, by partial fractions.
+                 w_isolator=None, rms_weights=None):
+    """(B, 3P, F) response power per unit input level, ``diag(T S_in T^H) / S``, by partial fractions;
+    with ``rms_weights`` (F, W) only its quadratures ``power @ rms_weights`` (B, 3P, W), without
+    forming the power (what an RMS value needs: ``Σ_f w_f g(f)`` per pole, then the weights).
 
     With ``isolator_modal`` (B, n, 3, 6) (:func:`_isolator_modal`) and ``w_isolator`` (F,)
     (see :func:`_quadrature`) it also returns the (B, 3n) mean-square relative deflections
@@ -75,7 +78,10 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     q += 1.0
     np.divide(1.0, q, out=q)
     np.multiply(t, q, out=tq)
-    power = np.matmul(weights, g, out=_buffer(work, "power", (b, k, f.size)))
+    if rms_weights is None:
+        power = np.matmul(weights, g, out=_buffer(work, "power", (b, k, f.size)))
+    else:
+        power = np.matmul(weights, np.matmul(g, rms_weights))  # (B, K, W)
     if isolator_modal is None:
         return power, None
     li = isolator_modal.reshape(b, -1, 6) / mu[:, None, :]  # (B, 3n, 6): L_r / μ_r
@@ -93,6 +99,18 @@ def _buffer(work: dict, name: str, shape) -> np.ndarray:
     return arr
 
 
+_THREAD = threading.local()
+
+
+def _thread_work() -> dict:
+    """This thread's work arrays (:func:`_buffer`) for callers without their own: the optimizer's
+    population chunks of one shape, batch after batch, on the GUI's or the cluster's threads."""
+    work = getattr(_THREAD, "work", None)
+    if work is None:
+        work = _THREAD.work = {}
+    return work
+
+
 def _quadrature(excitation, f):
     """(F, 2) weights of the mean-square acceleration [g²] and displacement [m²] per unit |T|², S(f), and
     (F,) weights of the mean-square isolator deflection [m²] per unit ``|T − I|² / ω⁴``.
@@ -108,13 +126,15 @@ def _quadrature(excitation, f):
 
 class _RandomBatch:
     """Random results of a batch: |T|² per unit input (B, 3P, F), RMS values, PSDs on demand;
-    ``isolator_deflection_rms_m`` (B, n, 3) when the isolators' mean squares (B, 3n) are given."""
+    ``isolator_deflection_rms_m`` (B, n, 3) when the isolators' mean squares (B, 3n) are given.
+    Without the power (``power_kf`` None) the mean squares ``ms`` (B, 3P, 2) give the RMS values only."""
 
-    def __init__(self, excitation, f, power_kf, quadrature=None, isolator_ms=None):
+    def __init__(self, excitation, f, power_kf, quadrature=None, isolator_ms=None, ms=None):
         self.excitation, self.f, self.power_kf = excitation, f, power_kf
         w, self.s, _ = _quadrature(excitation, f) if quadrature is None else quadrature
-        b, k, _ = power_kf.shape
-        ms = np.matmul(power_kf, w)  # (B, K, 2)
+        if ms is None:
+            ms = np.matmul(power_kf, w)  # (B, K, 2)
+        b, k, _ = ms.shape
         np.maximum(ms, 0.0, out=ms)
         self.acceleration_grms = np.sqrt(ms[..., 0]).reshape(b, k // 3, 3)
         self.displacement_rms_m = np.sqrt(ms[..., 1]).reshape(b, k // 3, 3)
@@ -124,14 +144,19 @@ class _RandomBatch:
     @property
     def power(self) -> np.ndarray:
         """(B, F, P, 3) view."""
+        if self.power_kf is None:
+            raise ValueError("this batch kept its RMS values only (no power per frequency)")
         b, k, f = self.power_kf.shape
         return np.swapaxes(self.power_kf, 1, 2).reshape(b, f, k // 3, 3)
 
     def result(self, with_psd=True) -> RandomResult:
         """A core RandomResult (no isolator quantities; PSDs only when asked)."""
-        power = self.power
-        b = power.shape[0]
-        acc = power * self.s[:, None, None] if with_psd else np.zeros((b, 0) + power.shape[2:])
+        b = self.acceleration_grms.shape[0]
+        if with_psd:
+            power = self.power
+            acc = power * self.s[:, None, None]
+        else:
+            acc = np.zeros((self.acceleration_grms.shape[0], 0) + self.acceleration_grms.shape[1:])
         to_disp = (STANDARD_GRAVITY / (2 * np.pi * self.f) ** 2) ** 2
         empty = np.zeros((b, 0, 3))
         return RandomResult(
@@ -150,10 +175,11 @@ class _RandomBatch:
 
 
 def _random(model, points_m, excitation, f, quadrature=None, work=None, isolator_modal=None,
-            isolators=None) -> _RandomBatch:
+            isolators=None, rms_only=False) -> _RandomBatch:
     """Random response of a batch; with ``isolator_modal`` (:func:`_isolator_modal`) also the
     RMS isolator deflections (with frequency-dependent isolators: ``isolators=True``; the
-    direct solve per frequency of :class:`~isolab.core.direct_response.DirectReceptance`)."""
+    direct solve per frequency of :class:`~isolab.core.direct_response.DirectReceptance`).
+    ``rms_only``: the partial fractions keep the RMS values only (no power per frequency)."""
     quadrature = _quadrature(excitation, f) if quadrature is None else quadrature
     isolators = (isolator_modal is not None) if isolators is None else bool(isolators)
     if model.direct is not None:
@@ -166,6 +192,10 @@ def _random(model, points_m, excitation, f, quadrature=None, work=None, isolator
     # (nearly) undamped mode use the transmissibility directly
     mu = model.modal_receptance.poles
     if np.all(mu.imag > 1e-6 * np.abs(mu)):
+        if rms_only:
+            ms, iso_ms = _power_batch(model, points_m, excitation, f, work, isolator_modal, quadrature[2],
+                                      rms_weights=quadrature[0])
+            return _RandomBatch(excitation, f, None, quadrature, iso_ms, ms=ms)
         power, iso_ms = _power_batch(model, points_m, excitation, f, work, isolator_modal, quadrature[2])
     else:
         cols = np.flatnonzero(excitation.mask)
@@ -223,4 +253,4 @@ def batch_random_response(model: MountModel, points_m, excitation: RandomExcitat
     fractions of :func:`_power_batch` (the Monte Carlo engine): RMS values (PSDs only ``with_psd``),
     no isolator quantities. ``points_m`` (P, 3) or (B, P, 3) [m]; ``frequencies_hz`` the grid (F,)."""
     f = np.asarray(frequencies_hz, dtype=float)
-    return _random(model, points_m, excitation, f).result(with_psd=with_psd)
+    return _random(model, points_m, excitation, f, work=_thread_work(), rms_only=not with_psd).result(with_psd=with_psd)
