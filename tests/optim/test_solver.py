@@ -197,3 +197,35 @@ def test_further_rounds_spend_the_time_left_on_discrete_locations_and_never_end_
     assert more.feasible and more.objective <= one.objective * (1 + 1e-9)
     assert [h["phase"] for h in one.history].count("global") == len(
         [h for h in more.history[: starts[0]] if h["phase"] == "global"])  # the first round is the same run
+
+
+def test_neighbours_relocate_each_isolator_to_every_free_grid_point():
+    from isolab.optim.solver import _neighbours, _occupied
+
+    problem = OptimizationProblem.from_project(variant(variables=SCENARIOS["discrete-fixed"][0]))
+    x = problem.encode(problem.system.isolators)
+    used = set(_occupied(problem, x).tolist())
+    cand = _neighbours(problem, x)
+    moved = [np.flatnonzero(_occupied(problem, y) != _occupied(problem, x)) for y in cand]
+    for i in range(problem.n_isolators):
+        reached = {int(_occupied(problem, y)[i]) for y, m in zip(cand, moved) if m.tolist() == [i]}
+        # every free point, by a relocation (or already by a small step)
+        assert reached == set(range(problem.location.n_points)) - used
+    assert len({problem.discrete_key(y) for y in cand}) == len(cand)  # no design twice
+
+
+def test_descents_from_several_polished_designs_never_end_worse_than_from_the_best():
+    from isolab.optim import solver
+
+    project = variant(variables=SCENARIOS["discrete-fixed"][0])
+    problem = OptimizationProblem.from_project(project)
+    settings = SolverSettings(seed=2, population=6, generations=4, stall_generations=2, time_limit_s=60,
+                              polish_starts=2)
+    several = optimize(problem, settings)
+    default = solver._DESCENTS
+    solver._DESCENTS = 1
+    try:
+        one = optimize(problem, settings)
+    finally:
+        solver._DESCENTS = default
+    assert several.feasible and several.objective <= one.objective * (1 + 1e-12)

@@ -121,6 +121,16 @@ class LocationSpace:
         k = int(np.argmin(np.linalg.norm(self.points - p, axis=1)))
         return self.encode_flat(k)
 
+    def encoded_points(self):
+        """(regions (N,), location values (N, A)) of every grid point / candidate, in their numbering
+        (:meth:`encode_flat` of each; computed once)."""
+        cached = getattr(self, "_encoded", None)
+        if cached is None:
+            pairs = [self.encode_flat(k) for k in range(self.n_points)]
+            cached = self._encoded = (np.array([r for r, _ in pairs], dtype=int),
+                                      np.array([v for _, v in pairs], dtype=float).reshape(self.n_points, -1))
+        return cached
+
     def encode_flat(self, k):
         """(region, location values) of grid point / candidate number k."""
         if self.kind == "candidates":

@@ -314,7 +314,7 @@ class Evaluator:
                     grid = self._batch_grid(model, X.shape[0], density)
                     if grid is None:
                         return self._split(X, model, k, density)
-                if robust is not None and model.direct is None and not isolators:
+                if model.direct is None and not isolators:
                     # the Monte Carlo engine's partial fractions: the same quadrature, several times faster
                     random = batch_random_response(model, points, p.random, grid,
                                                    with_psd=p.limits.psd_envelope is not None)

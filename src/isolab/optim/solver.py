@@ -39,7 +39,7 @@ from .objective import FEASIBILITY_TOLERANCE, Evaluator
 from .robust import statistic_of, violation_probability
 from .problem import OptimizationProblem
 from .result import BestSoFar, OptimizationResult, limit_status
-from .variables import Part
+from .variables import Location, Part
 
 __all__ = ["SolverSettings", "optimize", "optimize_project", "objective_of"]
 
@@ -444,13 +444,20 @@ def _distinct_starts(problem, xs, scores, k):
     return chosen
 
 
+def _occupied(problem, x):
+    """(n,) the grid point / candidate number each isolator of design x occupies."""
+    region, values = problem.kind(Location).choice(np.asarray(x, dtype=float)[None, :])
+    return problem.location.flat_index(region, values)[0]
+
+
 def _neighbours(problem, x):
     """Designs one move away from x on the discrete locations.
 
     Moves: one isolator by one grid step (diagonals included) or by 2 or 4 steps
-    along an axis; two isolators by one step each; an isolator to another region or
-    to one of the nearest free candidates; two isolators swapping places (which
-    matters when their stiffness differs).
+    along an axis; two isolators by one step each; an isolator to another region; an
+    isolator to any free grid point or candidate (a relocation: different seeds end in
+    different arrangements, and one isolator at a time is how one reaches another);
+    two isolators swapping places (which matters when their stiffness differs).
     """
     lay = problem.layout
     loc = problem.location
@@ -484,16 +491,16 @@ def _neighbours(problem, x):
                     y = x.copy()
                     y[lay.region_cols[i]] = r
                     moves.append(y)
-        if loc.kind == "candidates":
-            c = lay.loc_cols[i][0]
-            used = {int(x[lay.loc_cols[j][0]]) for j in range(n)}
-            current = loc.candidates[int(x[c])]
-            free = [k for k in range(loc.n_points) if k not in used]
-            free.sort(key=lambda k: np.linalg.norm(loc.candidates[k] - current))
-            for k in free[:12]:
-                y = x.copy()
-                y[c] = k
-                moves.append(y)
+    # relocations: one isolator to any point the others leave free (jumps between basins)
+    regions, values = loc.encoded_points()
+    used = _occupied(problem, x)
+    free = np.setdiff1d(np.arange(loc.n_points), used)
+    for i in range(n):
+        y = np.repeat(x[None, :], free.size, axis=0)
+        if lay.region_cols[i] >= 0:
+            y[:, lay.region_cols[i]] = regions[free]
+        y[:, lay.loc_cols[i]] = values[free]
+        moves.extend(y)
     cols = [np.concatenate(([lay.region_cols[i]] if lay.region_cols[i] >= 0 else [], lay.loc_cols[i])).astype(int)
             for i in range(n)]
     for i in range(n):
@@ -553,40 +560,84 @@ def _local_phase(tracker, problem, evaluator, settings, seeds, state):
     for s in seeds:
         if np.round(s, 9).tobytes() not in keys:
             starts.append(problem.repair(s))
+    polished = []  # (rank, x) of every polished start
     for i, x0 in enumerate(starts):
         state.offer(tracker.evaluate(x0[None, :], density=1.0))
         x1 = polish(x0)
-        state.offer(tracker.evaluate(x1[None, :], density=1.0))
+        ev1 = tracker.evaluate(x1[None, :], density=1.0)
+        state.offer(ev1)
+        polished.append((_rank(ev1, 0), ev1.X[0].copy()))
         tracker.log("polish", _GLOBAL_SHARE + (1 - _GLOBAL_SHARE) * 0.5 * (i + 1) / len(starts))
     tracker.report_best(force=True)
     if not problem.has_discrete_location:
         return state.x
     tracker.phase = "neighbourhood"
+    # a descent from each of the best few distinct polished designs, not only from the best:
+    # neighbouring arrangements of the grid sit in different basins
+    order = sorted(range(len(polished)), key=lambda k: (not polished[k][0][0], polished[k][0][1]))
+    keys: set = set()
+    descents = 0
+    for k in order:
+        x = polished[k][1]
+        key = problem.discrete_key(x)
+        if key in keys:
+            continue
+        keys.add(key)
+        _descend(tracker, problem, evaluator, polish, state, x, polished[k][0])
+        descents += 1
+        if descents >= _DESCENTS:
+            break
+    return state.x
+
+
+#: neighbourhood descents from this many of the best distinct polished designs
+_DESCENTS = 3
+#: without continuous variables, this many of the best neighbours are scored again (density 1) per sweep
+_RESCORED = 64
+
+
+def _descend(tracker, problem, evaluator, polish, state, x, rank):
+    """Neighbourhood descent on the discrete locations from design x (of rank ``rank``): move to
+    the first of the best neighbours that, polished, beats the current design, until none does.
+    Every design it reaches is offered to ``state`` (the best of the phase)."""
     P = evaluator.penalty_scale
     sweep = 0
     while True:
         sweep += 1
-        cand = _neighbours(problem, state.x)
+        cand = _neighbours(problem, x)
         if cand.shape[0] == 0:
             break
         ev = tracker.evaluate(cand)
         soft = np.where(ev.stable, ev.objective + P * ev.violation.sum(axis=1), np.inf)
         order = np.argsort(soft, kind="stable")
         improved = False
-        tries = order[: (4 if polish.cont.size else order.size)]
-        for j in tries:
+        if polish.cont.size == 0:
+            # nothing to polish: the best neighbours scored again as analyze() does, in one batch
+            top = order[:_RESCORED][np.isfinite(soft[order[:_RESCORED]])]
+            if top.size:
+                ev_y = tracker.evaluate(ev.X[top], density=1.0)
+                best = min(range(top.size), key=lambda i: (not ev_y.feasible[i], _rank(ev_y, i)[1]))
+                r = _rank(ev_y, best)
+                if _better(r, rank):
+                    x, rank = ev_y.X[best].copy(), r
+                    state.offer(ev_y, best)
+                    improved = True
+        for j in order[:4] if polish.cont.size else ():
             if not np.isfinite(soft[j]):
                 break
-            if state.rank[0] and soft[j] >= state.rank[1] + 0.05 * abs(state.rank[1]):
-                break  # polishing cannot bring it back below the best
-            x = polish(ev.X[j]) if polish.cont.size else ev.X[j]
-            if state.offer(tracker.evaluate(x[None, :], density=1.0)):
+            if rank[0] and soft[j] >= rank[1] + 0.05 * abs(rank[1]):
+                break  # polishing cannot bring it back below the current design
+            y = polish(ev.X[j])
+            ev_y = tracker.evaluate(y[None, :], density=1.0)
+            r = _rank(ev_y, 0)
+            if _better(r, rank):
+                x, rank = ev_y.X[0].copy(), r
+                state.offer(ev_y)
                 improved = True
                 break
         tracker.log("neighbourhood", _GLOBAL_SHARE + (1 - _GLOBAL_SHARE) * min(0.5 + 0.02 * sweep, 0.99))
         if not improved:
             break
-    return state.x
 
 
 #: a further round starts only while at least this share of the time limit remains
