@@ -112,3 +112,21 @@ def test_bad_part_settings_name_the_key(small_catalog, tmp_path):
     data["optimization"]["variables"]["axial_stiffness_n_per_m"] = [1000.0, 2000.0]
     with pytest.raises(ModelError, match=r"optimization\.variables\.axial_stiffness_n_per_m: a part choice"):
         OptimizationProblem.from_project(project.with_model(type(project.model).model_validate(data)))
+
+
+def test_a_catalog_entry_is_relative_to_the_project_file(small_catalog, tmp_path):
+    from isolab.io.project import save_project
+
+    data = _project(small_catalog, location=False).model.model_dump(mode="python", exclude_none=True)
+    data["optimization"]["variables"]["part"]["types"] = ["parts/small.yaml"]
+    target = tmp_path / "project" / "p.isoproj"
+    (tmp_path / "project").mkdir()
+    save_project(type(_project(small_catalog).model).model_validate(data), target)
+    with pytest.raises(ModelError, match=r"part\.types\[0\]: 'parts/small.yaml' is neither"):
+        load_project(target).part_types()
+    (target.parent / "parts").mkdir()
+    (target.parent / "parts" / "small.yaml").write_text(small_catalog.read_text(encoding="utf-8"), encoding="utf-8")
+    project = load_project(target)
+    assert project.catalog_path("parts/small.yaml") == target.parent / "parts" / "small.yaml"
+    assert project.catalog_path("bundled") == BUNDLED_CATALOG
+    assert [rec.name for rec, _ in project.part_types()] == PARTS

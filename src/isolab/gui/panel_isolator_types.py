@@ -8,8 +8,9 @@ and the loss factor against frequency at each operating temperature
 (:meth:`isolab.core.isolator_types.IsolatorType.stiffness_ratio_and_loss`). Types
 are copied from a catalog file or the bundled catalog of typical families
 (:mod:`isolab.io.catalog`) so that the project stays self-contained. Renaming a type
-renames it in the isolators that use it. Every edit goes through the document (undo,
-validation, messages naming the field).
+renames it in the isolators that use it and among the candidate parts of the
+optimization's part choice. Every edit goes through the document (undo, validation,
+messages naming the field).
 """
 
 from __future__ import annotations
@@ -131,6 +132,9 @@ class _TypesModel(RecordTableModel):
         for iso in data.get("isolators", []):
             if iso.get("type") == old:
                 iso["type"] = new
+        part = ((data.get("optimization") or {}).get("variables") or {}).get("part")
+        if part and old in part.get("types", []):  # a candidate of the part choice keeps its place
+            part["types"] = [new if t == old else t for t in part["types"]]
         problems = [plain_problem(p, self.document.model) for p in
                     self.document.apply(data, f"Rename isolator type {old} to {new}")]
         rejected = dict(self.rejected)

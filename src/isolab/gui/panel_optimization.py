@@ -40,6 +40,7 @@ from ..optim import BestSoFar, OptimizationProblem, OptimizationResult, objectiv
 from ..report.optimization_tables import optimization_tables, optimization_tables_robust
 from .document import DELETE, compute_results, get_in
 from .messages import NONNEGATIVE, POSITIVE, WHOLE_POSITIVE, Check
+from .part_choice import PartEditor
 from .study_panel import StudyPanel
 from .tables import RecordTable, pair_column, vector_column
 from .widgets import (
@@ -82,6 +83,15 @@ DESIGN_COLUMNS = (
     + [("η", "-", lambda d: d.get("loss_factor", float("nan")))]
     + [(f"r{a}", "deg", lambda d, k=k: d.get("orientation_deg", [0.0, 0.0, 0.0])[k]) for k, a in enumerate("xyz")]
 )
+
+
+class ResultTabs(QTabWidget):
+    """The result tabs, sized by their minimum: a page with wrapped text (the trade-off front's note)
+    would otherwise make the tabs ask the page's scroll area for its *preferred* height at the
+    page's width, and the page would scroll even in a window where everything fits."""
+
+    def hasHeightForWidth(self) -> bool:
+        return False
 
 
 class LocationEditor(QWidget):
@@ -179,10 +189,12 @@ class OptimizationPanel(StudyPanel):
         for page, name, tip in (
                 (self._build_variables(), "Design variables", "Design variables (thesis Table 2.1)"),
                 (LocationEditor(document), "Locations", "Isolator locations"),
+                (PartEditor(document), "Parts", "Catalog part choice: which isolator type each isolator is"),
                 (self._build_solver(), "Solver", "Solver: differential evolution, then an SLSQP polish"),
                 (self._build_robust_pareto(), "Robust / trade-off", "Robust optimization and trade-off front")):
             self.setup_tabs.setTabToolTip(self.setup_tabs.addTab(page, name), tip)
         self.location = self.setup_tabs.widget(1)
+        self.parts = self.setup_tabs.widget(2)
         self.add(self.setup_tabs)
         self.scenario = QLabel()
         self.scenario.setWordWrap(True)
@@ -226,8 +238,25 @@ class OptimizationPanel(StudyPanel):
         f.addRow("Axial stiffness", self.k_axial)
         f.addRow("Axial / radial", self.ratio)
         f.addRow("Orientation angles", self.orientation)
+        self.part_note = NoteLabel()
+        f.addRow(self.part_note)
         lay.addLayout(f, 1)
+        d.project_changed.connect(self._refresh_part_exclusions)
+        self._refresh_part_exclusions()
         return box
+
+    def _refresh_part_exclusions(self):
+        """With a part choice the part sets the stiffness: its variables are off (unless the file still has them)."""
+        var = get_in(self.document.snapshot(), VAR, None) or {}
+        part = var.get("part") is not None
+        for field, used in ((self.k_axial, "axial_stiffness_n_per_m" in var),
+                            (self.ratio, isinstance(var.get("axial_to_radial"), list)),
+                            (self.isolator_type, False)):
+            field.setEnabled(not part or used)
+            field.setToolTip("set by the part (Parts tab)" if part else "")
+        self.part_note.show_problems(
+            ["Part choice is on (Parts tab): each isolator's stiffness and loss factor are its part's; the axial "
+             "stiffness, the axial / radial ratio and the type sharing are not used."] if part else [])
 
     def _build_solver(self):
         s, d = SettingsModel(), self.document
@@ -352,7 +381,7 @@ class OptimizationPanel(StudyPanel):
         self.error = self.add(ErrorLabel())
 
     def _build_results(self):
-        self.tabs = QTabWidget()
+        self.tabs = ResultTabs()
         # choosing a tab must not move keyboard focus (the page would scroll to it)
         self.tabs.tabBar().setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.tabs.setFocusPolicy(Qt.FocusPolicy.NoFocus)
@@ -579,10 +608,10 @@ class OptimizationPanel(StudyPanel):
 
     def _units_changed(self):
         if self.result is not None:
-            self.fill_design(self.result.design)
+            self.fill_design(self.result.design, self.result)
             self.draw_compare()
         elif self.best is not None:
-            self.fill_design(self.best.design)
+            self.fill_design(self.best.design, self.best)
 
     def _on_partial(self, snapshot):
         """A :class:`BestSoFar` of the running optimization: the Best design tab follows it."""
@@ -590,7 +619,7 @@ class OptimizationPanel(StudyPanel):
             return
         self.best = snapshot
         self._summarise_best("running")
-        self.fill_design(snapshot.design)
+        self.fill_design(snapshot.design, snapshot)
         if math.isfinite(snapshot.objective):
             # the best design changes only through these snapshots: they are the convergence curve
             self.live.append((snapshot.elapsed_s, snapshot.objective, snapshot.n_violated))
@@ -601,8 +630,8 @@ class OptimizationPanel(StudyPanel):
         state = "every limit met" if b.feasible else f"{b.n_violated} limit(s) violated"
         self.design_summary.setText(
             f"<b>Best so far</b> ({when}): objective {fmt_num(b.objective)} {b.objective_unit}, {state} — "
-            f"found by the {PHASES.get(b.phase, b.phase)} after {b.evaluations} designs, {b.elapsed_s:.3g} s. "
-            f"{_CHANGED}")
+            f"found by the {PHASES.get(b.phase, b.phase)} after {b.evaluations} designs, {b.elapsed_s:.3g} s"
+            f"{self._parts_suffix(b.design)}. {_CHANGED}")
 
     def _on_finished(self, result):
         self.progress.setValue(1000)
@@ -639,8 +668,8 @@ class OptimizationPanel(StudyPanel):
         state = "every limit met" if result.feasible else f"{len(result.violations)} limit(s) violated"
         self.design_summary.setText(
             f"<b>{'Stopped' if result.cancelled else 'Final'} design</b>: objective {fmt_num(result.objective)} "
-            f"{result.objective_unit}, {state} (analysed). {_CHANGED}")
-        self.fill_design(result.design)
+            f"{result.objective_unit}, {state} (analysed){self._parts_suffix(result.design)}. {_CHANGED}")
+        self.fill_design(result.design, result)
         self.fill_limits()
         self.fill_compare()
         self.fill_robust()
@@ -683,10 +712,11 @@ class OptimizationPanel(StudyPanel):
         pv.set_labels(y_label=f"best objective [{unit}]" if unit else "best objective")
         pv.autorange()
 
-    def design_headers(self) -> list[str]:
+    def design_headers(self, parts: bool = False) -> list[str]:
         units = self.document.units
-        return ["Isolator"] + [f"{label} [{units.symbol(kind) if kind in ('length', 'stiffness') else kind}]"
-                               for label, kind, _ in DESIGN_COLUMNS]
+        return ["Isolator"] + ["Part"] * parts + [
+            f"{label} [{units.symbol(kind) if kind in ('length', 'stiffness') else kind}]"
+            for label, kind, _ in DESIGN_COLUMNS]
 
     def design_cells(self, d) -> list[str]:
         """One design row as text (display units; 5 significant digits: 10342 N/m)."""
@@ -699,20 +729,81 @@ class OptimizationPanel(StudyPanel):
             out.append(fmt_num(v, ".5g", zero=1e-9))
         return out
 
-    def fill_design(self, design):
-        """The Best design table: one row per isolator (display units)."""
+    def _part_values(self, design) -> dict:
+        """Static stiffness and loss factor of each type a design names: ``{name: (k, eta)}``."""
+        from ..io.records import isolator_type_from_record
+
+        if self._run_project is None:
+            return {}
+        values = {}
+        for j, rec in enumerate(getattr(design, "part_types", ()) or ()):
+            try:
+                t = isolator_type_from_record(rec, f"part[{j}]")
+            except IsolabError:
+                continue
+            values[t.name] = (list(map(float, t.stiffness_n_per_m)), float(t.nominal_loss_factor))
+        try:
+            own = self._run_project.isolator_types()
+        except IsolabError:
+            own = {}
+        for name, t in own.items():
+            values[name] = (list(map(float, t.stiffness_n_per_m)), float(t.nominal_loss_factor))
+        return values
+
+    @staticmethod
+    def _with_type_values(d, values) -> dict:
+        """A design row of an isolator of a type: the type's stiffness and loss factor where the row has none."""
+        k_eta = values.get(d.get("type"))
+        if k_eta is None:
+            return d
+        return {**d, "stiffness_n_per_m": d.get("stiffness_n_per_m") or k_eta[0],
+                "loss_factor": d.get("loss_factor", k_eta[1])}
+
+    def fill_design(self, design, source=None):
+        """The Best design table: one row per isolator (display units); with parts, a Part column.
+
+        ``source``: the result or snapshot the design belongs to (its candidate parts give the
+        stiffness of an isolator of a part).
+        """
         before = {iso.name: iso for iso in self._run_project.model.isolators} if self._run_project else {}
+        values = self._part_values(source)
+        parts = any(d.get("type") for d in design)
         rows, colors = [], {}
+        shift = 1 + parts
         for i, d in enumerate(design):
-            vals = [float(get(d)) for _, _, get in DESIGN_COLUMNS]
+            shown = self._with_type_values(d, values)
+            vals = [float(get(shown)) for _, _, get in DESIGN_COLUMNS]
             old = before.get(d["name"])
             if old is not None:
-                prev = [float(get(old.model_dump(exclude_none=True))) for _, _, get in DESIGN_COLUMNS]
+                was = self._with_type_values(old.model_dump(exclude_none=True), values)
+                prev = [float(get(was)) for _, _, get in DESIGN_COLUMNS]
                 for c, (a, b) in enumerate(zip(vals, prev)):
                     if (math.isfinite(a) or math.isfinite(b)) and not math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9):
-                        colors[(i, c + 1)] = "#1565c0"
-            rows.append([d["name"]] + self.design_cells(d))
-        self.design_table.fill(self.design_headers(), rows, colors=colors)
+                        colors[(i, c + shift)] = "#1565c0"
+                if parts and d.get("type") != old.type:
+                    colors[(i, 1)] = "#1565c0"
+            rows.append([d["name"]] + [d.get("type") or "—"] * parts + self.design_cells(shown))
+        self.design_table.fill(self.design_headers(parts), rows, colors=colors)
+
+    def _parts_suffix(self, design) -> str:
+        text = self.parts_text(design)
+        return f"; {text}" if text else ""
+
+    @staticmethod
+    def parts_text(design) -> str:
+        """The parts of a design ('' without): ``part <b>A</b> for all 4 isolators``, or
+        ``parts <b>A</b> × 3, <b>B</b> × 1`` (each isolator's in the Part column)."""
+        from html import escape
+
+        types = [d.get("type") for d in design]
+        if not any(types):
+            return ""
+        counts: dict = {}
+        for t in types:
+            counts[t or "—"] = counts.get(t or "—", 0) + 1
+        if len(counts) == 1:
+            return f"part <b>{escape(str(types[0]))}</b> for all {len(types)} isolators"
+        return "parts " + ", ".join(f"<b>{escape(t)}</b> × {n}" for t, n in counts.items()) + " (Part column)"
 
     def fill_limits(self):
         """The report's table: every limit before and after, the margin and state after."""

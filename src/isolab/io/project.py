@@ -400,6 +400,16 @@ class Project:
         return {rec.name: isolator_type_from_record(rec, f"isolator_types[{j}]")
                 for j, rec in enumerate(self.model.isolator_types)}
 
+    def catalog_path(self, entry: str) -> Path:
+        """The catalog file an entry of ``optimization.variables.part.types`` names: ``bundled`` is
+        isolab's typical catalog, a relative path is relative to the project file's folder."""
+        from .catalog import BUNDLED_CATALOG
+
+        path = BUNDLED_CATALOG if entry == "bundled" else Path(entry)
+        if not path.is_absolute() and self.path is not None:
+            path = Path(self.path).parent / path
+        return path
+
     def part_types(self) -> list:
         """The candidate parts of ``optimization.variables.part`` as (file record, core type) pairs.
 
@@ -407,7 +417,7 @@ class Project:
         file (a path relative to the project file, or ``bundled``: isolab's typical
         catalog), which contributes all of its types. A part named twice counts once.
         """
-        from .catalog import BUNDLED_CATALOG, CatalogError, load_catalog
+        from .catalog import CatalogError, load_catalog
 
         opt = self.model.optimization
         part = None if opt is None else opt.variables.part
@@ -420,9 +430,7 @@ class Project:
             if entry in own:
                 records.setdefault(entry, own[entry])
                 continue
-            path = BUNDLED_CATALOG if entry == "bundled" else Path(entry)
-            if not path.is_absolute() and self.path is not None:
-                path = Path(self.path).parent / path
+            path = self.catalog_path(entry)
             if not path.is_file():
                 known = ", ".join(repr(n) for n in own) if own else "none"
                 raise ModelError(f"{where}[{i}]: {entry!r} is neither one of the project's isolator_types "
