@@ -119,6 +119,8 @@ def test_part_choice_is_edited_undone_and_saved(window, qtbot, opened, tmp_path,
     assert again.types == [str(catalog.resolve()), "NE-05 spare"] and again.choose == "individual"
     assert parts.entry_for(catalog) == "small parts.yaml" and parts.entry_for(BUNDLED_CATALOG) == "bundled"
     assert window.open_path(target, confirm=False)
+    assert window.show_panel("optimization") is opt
+    opt.setup_tabs.setCurrentWidget(parts)  # a hidden tab is brought up to date when shown
     assert window.document.model.optimization.variables.part == again
     assert parts.on.isChecked() and parts.choose.currentData() == "individual"
     assert checked(parts, "catalog", str(catalog.resolve())) and checked(parts, "own", "NE-05 spare")

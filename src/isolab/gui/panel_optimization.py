@@ -1,4 +1,5 @@
-"""The optimization panel: design variables (thesis Table 2.1), solver settings, Run /
+"""The optimization panel: design variables (thesis Table 2.1), locations, the catalog part
+choice (Parts tab, :mod:`isolab.gui.part_choice`), solver settings, Run /
 Stop with a live convergence plot and the best design so far, the final design with
 every limit's margin, a before/after comparison and *Apply design* (one undoable edit).
 
@@ -207,6 +208,7 @@ class OptimizationPanel(StudyPanel):
         self.live: list[tuple[float, float, int]] = []
         self._run_project: Project | None = None
         self._run_results = None
+        self._type_values: tuple = (None, {})  # (key, {type name: (stiffness, loss factor)}) of the run
         self.connect_runner()
         self.apply_button.clicked.connect(self.apply_design)
         self.when_visible(document.project_changed, self.refresh_problem)
@@ -239,6 +241,10 @@ class OptimizationPanel(StudyPanel):
         f.addRow("Axial / radial", self.ratio)
         f.addRow("Orientation angles", self.orientation)
         self.part_note = NoteLabel()
+        # one line: a wrapped label's minimum height (its text at its narrowest) would make every setup tab taller
+        self.part_note.setWordWrap(False)
+        self.part_note.setToolTip("A part sets each isolator's stiffness and loss factor: the isolator type sharing, "
+                                  "the axial stiffness and the axial / radial ratio are not used with a part choice.")
         f.addRow(self.part_note)
         lay.addLayout(f, 1)
         d.project_changed.connect(self._refresh_part_exclusions)
@@ -255,8 +261,8 @@ class OptimizationPanel(StudyPanel):
             field.setEnabled(not part or used)
             field.setToolTip("set by the part (Parts tab)" if part else "")
         self.part_note.show_problems(
-            ["Part choice is on (Parts tab): each isolator's stiffness and loss factor are its part's; the axial "
-             "stiffness, the axial / radial ratio and the type sharing are not used."] if part else [])
+            ["Part choice is on (Parts tab): the parts set stiffness and loss factor; the fields above are unused."]
+            if part else [])
 
     def _build_solver(self):
         s, d = SettingsModel(), self.document
@@ -735,8 +741,12 @@ class OptimizationPanel(StudyPanel):
 
         if self._run_project is None:
             return {}
+        records = tuple(getattr(design, "part_types", ()) or ())
+        key = (id(self._run_project), tuple(rec.name for rec in records))
+        if self._type_values[0] == key:  # the snapshots of a run share their candidates
+            return self._type_values[1]
         values = {}
-        for j, rec in enumerate(getattr(design, "part_types", ()) or ()):
+        for j, rec in enumerate(records):
             try:
                 t = isolator_type_from_record(rec, f"part[{j}]")
             except IsolabError:
@@ -748,6 +758,7 @@ class OptimizationPanel(StudyPanel):
             own = {}
         for name, t in own.items():
             values[name] = (list(map(float, t.stiffness_n_per_m)), float(t.nominal_loss_factor))
+        self._type_values = (key, values)
         return values
 
     @staticmethod

@@ -139,8 +139,18 @@ class _CandidateTree(QTreeWidget):
     def eventFilter(self, obj, event):
         if obj is self._watched and event.type() == QEvent.Type.Resize:
             if (event.oldSize().height() > TALL_WINDOW) != (event.size().height() > TALL_WINDOW):
-                self.updateGeometry()
+                self._hint_changed()
         return False
+
+    def _hint_changed(self):
+        """Tell the layouts up to the window: a hidden tab's updateGeometry drops its cached size
+        hint but does not reach its parents' layouts."""
+        w = self
+        while w is not None and w is not self._watched:
+            w.updateGeometry()
+            if w.layout() is not None:
+                w.layout().invalidate()
+            w = w.parentWidget()
 
     def sizeHint(self) -> QSize:
         tall = self._watched is not None and self._watched.height() > TALL_WINDOW
@@ -197,9 +207,30 @@ class PartEditor(QWidget):
         self._changing = False
         self._refresh_pending = False
         self._widths_set = False
-        document.project_changed.connect(self.refresh)
-        document.units_changed.connect(self.refresh)
+        self._stale = False
+        document.project_changed.connect(self._changed)
+        document.units_changed.connect(self._changed)
+        document.project_replaced.connect(self._replaced)
         self.refresh()
+
+    def _replaced(self):
+        """A new or opened project: forget the catalogs added here and the messages."""
+        self.extra_files = []
+        self.error.show_problems([])
+        self.note.show_problems([])
+        self._changed()
+
+    def _changed(self):
+        """The project changed: rebuild now while shown, else when next shown (a hidden tab costs an edit nothing)."""
+        if self.isVisible():
+            self.refresh()
+        else:
+            self._stale = True
+
+    def showEvent(self, event):
+        super().showEvent(event)
+        if self._stale:
+            self.refresh()
 
     # -- state of the document -----------------------------------------------------------------
     def part(self) -> dict | None:
@@ -248,8 +279,9 @@ class PartEditor(QWidget):
             self.refresh()
         return problems
 
-    def set_enabled(self, on: bool) -> list[str]:
-        """Switch the part choice on (candidates: the project's types, else the bundled catalog) or off.
+    def set_enabled(self, on: bool, types=None) -> list[str]:
+        """Switch the part choice on (candidates ``types``, by default the project's types, else the
+        bundled catalog) or off.
 
         On also removes the axial-stiffness variable and a free axial / radial ratio (a part
         sets the stiffness), in the same undoable edit.
@@ -262,7 +294,7 @@ class PartEditor(QWidget):
             variables.pop("part", None)
             return self._apply(data, "Switch the part choice off")
         own = [r.name for r in self.own_records()]
-        variables["part"] = {"types": own or [BUNDLED], "choose": "single"}
+        variables["part"] = {"types": list(types or own or [BUNDLED]), "choose": "single"}
         dropped = []
         if variables.pop("axial_stiffness_n_per_m", None) is not None:
             dropped.append("the axial stiffness variable")
@@ -329,7 +361,8 @@ class PartEditor(QWidget):
         return self._apply(data, f"Add candidate {rec['name']} (copied from the catalog into the isolator types)")
 
     def add_catalog_file(self, path) -> list[str]:
-        """Make all parts of a catalog file candidates (one undoable edit); a bad file says why."""
+        """Make all parts of a catalog file candidates (one undoable edit, switching the part choice
+        on if it is off); a bad file says why and changes nothing."""
         path = Path(path)
         catalog, _, problem = cached_catalog(path.resolve() if path.exists() else path)
         if catalog is None:
@@ -337,26 +370,23 @@ class PartEditor(QWidget):
         entry = self.entry_for(path)
         if entry not in self.extra_files:
             self.extra_files.append(entry)
-        if self.part() is None:
-            problems = self.set_enabled(True)
-            if problems:
-                return problems
-            data = self.document.data()
-            data["optimization"]["variables"]["part"]["types"] = [entry]
-            return self._apply(data, f"Candidates: catalog {entry}")
-        return self.set_candidate(entry, True)
+        if self.part() is not None:
+            return self.set_candidate(entry, True)
+        return self.set_enabled(True, [entry])
 
     def _refuse(self, message: str) -> list[str]:
         self.error.show_problems([message[0].upper() + message[1:] + "."])
         self.refresh()
         return [message]
 
-    def _project_copy(self, rec) -> str | None:
-        """The name of a project type with this record's content (a copy of the catalog part), or None."""
-        for own in self.own_records():
-            mine = own.model_dump(mode="python", exclude_none=True)
-            if mine == rec or ({**mine, "name": rec["name"]} == rec and own.name.startswith(rec["name"])):
-                return own.name
+    def _project_copy(self, rec, own=None) -> str | None:
+        """The name of a project type with this record's content (a copy of the catalog part, maybe
+        renamed "X 2"), or None. ``own``: the project's type records as mappings (else read)."""
+        if own is None:
+            own = [r.model_dump(mode="python", exclude_none=True) for r in self.own_records()]
+        for mine in own:
+            if {**mine, "name": rec["name"]} == rec and mine["name"].startswith(rec["name"]):
+                return mine["name"]
         return None
 
     def _pick_file(self):
@@ -408,6 +438,7 @@ class PartEditor(QWidget):
                 self._refresh_pending = True
                 QTimer.singleShot(0, self._deferred_refresh)
             return
+        self._stale = False
         part = self.part()
         on = part is not None
         entries = self.entries()
@@ -426,6 +457,7 @@ class PartEditor(QWidget):
         for col, tip in enumerate(TIPS):
             self.tree.headerItem().setToolTip(col, tip)
         own_names = [r.name for r in self.own_records()]
+        own_dumps = [r.model_dump(mode="python", exclude_none=True) for r in self.own_records()]
         # the project's isolator types: one by one
         group = QTreeWidgetItem(self.tree, [f"Project's isolator types ({len(own_names)})"])
         group.setData(0, Qt.ItemDataRole.UserRole, ("project",))
@@ -459,7 +491,7 @@ class PartEditor(QWidget):
             if catalog is None:
                 item.setForeground(0, QBrush(_ERROR))
             for c in candidates:
-                copied = self._project_copy(c.record)
+                copied = self._project_copy(c.record, own_dumps)
                 ticked = whole or (copied is not None and copied in entries)
                 tip = ("part of the ticked catalog" if whole else
                        "tick to copy this part into the project's isolator types and make it a candidate")
