@@ -125,9 +125,25 @@ def test_part_choice_is_edited_undone_and_saved(window, qtbot, opened, tmp_path,
     assert parts.on.isChecked() and parts.choose.currentData() == "individual"
     assert checked(parts, "catalog", str(catalog.resolve())) and checked(parts, "own", "NE-05 spare")
     assert "3 candidate parts" in parts.summary.text()
+    # an entry that is neither a type nor a file is listed in red, and unticking it removes it
+    doc = window.document
+    assert doc.edit(("optimization", "variables", "part", "types"), [str(catalog.resolve()), "ghost"]) == []
+    assert "not found" in parts.item("catalog", "ghost").text(0) and checked(parts, "catalog", "ghost")
+    assert "ghost" in parts.summary.text() and "neither" in parts.summary.text()
+    tick(parts, ("catalog", "ghost"), False)
+    assert doc.model.optimization.variables.part.types == [str(catalog.resolve())]
+    # display units follow the window's
+    doc.set_units("US")
+    assert parts.tree.headerItem().text(2) == f"kp [{doc.units.symbol('stiffness')}]" != "kp [N/m]"
+    doc.set_units("SI")
     # switched off in one step
     parts.on.setChecked(False)
-    assert window.document.model.optimization.variables.part is None and not parts.tree.isEnabled()
+    assert doc.model.optimization.variables.part is None and not parts.tree.isEnabled()
+    # a catalog file added while off switches the part choice on with it, in one step (named relatively)
+    steps = doc.undo_stack.count()
+    assert parts.add_catalog_file(catalog) == [] and doc.undo_stack.count() == steps + 1
+    assert doc.model.optimization.variables.part.types == ["small parts.yaml"]
+    assert "2 candidate parts" in parts.summary.text()
 
 
 def test_an_optimization_with_part_choice_names_the_parts_and_applies_them(window, qtbot, opened, screenshots):
