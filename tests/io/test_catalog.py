@@ -89,3 +89,25 @@ def test_cli_list_and_import(tmp_path, capsys):
     bad.write_text("- {name: A}\n")
     assert main(["catalog", "list", str(bad)]) == 2
     assert "Traceback" not in capsys.readouterr().err
+
+
+def test_a_cached_catalog_is_read_again_only_when_its_file_changes(tmp_path):
+    import os
+
+    from isolab.io.catalog import Catalog, cached_catalog
+
+    bundled = load_catalog(BUNDLED_CATALOG)
+    path = tmp_path / "parts.yaml"
+    path.write_text(dumps_catalog(Catalog("two", bundled.types[:2])), encoding="utf-8")
+    first = cached_catalog(path)
+    assert cached_catalog(path) is first and first.names() == bundled.names()[:2]
+    path.write_text(dumps_catalog(Catalog("three", bundled.types[:3])), encoding="utf-8")
+    st = path.stat()
+    os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns + 1_000_000))  # a later modification time
+    again = cached_catalog(path)
+    assert again is not first and again.names() == bundled.names()[:3]
+    path.write_text("types: [{name: X}]\n", encoding="utf-8")
+    with pytest.raises(CatalogError):
+        cached_catalog(path)
+    with pytest.raises(CatalogError, match="no such file"):
+        cached_catalog(tmp_path / "missing.yaml")

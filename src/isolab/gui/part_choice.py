@@ -42,14 +42,14 @@ from PySide6.QtWidgets import (
 )
 
 from ..core.errors import IsolabError
-from ..io.catalog import BUNDLED_CATALOG, CATALOG_COLUMNS, Catalog, CatalogError, catalog_rows, load_catalog
+from ..io.catalog import BUNDLED_CATALOG, CATALOG_COLUMNS, Catalog, CatalogError, cached_catalog, catalog_rows
 from .document import get_in
 from .formatting import fmt_num
 from .messages import plain_problem
 from .tables import unique_name
 from .widgets import ErrorLabel, NoteLabel
 
-__all__ = ["PartEditor", "PART", "candidate_rows", "BUNDLED"]
+__all__ = ["PartEditor", "PART", "BUNDLED", "candidate_rows", "catalog_candidates"]
 
 VAR = ("optimization", "variables")
 PART = VAR + ("part",)
@@ -91,24 +91,22 @@ def candidate_rows(records) -> list[Candidate]:
             for m, row in zip(models, rows)]
 
 
-_CATALOGS: dict = {}
+_ROWS: dict = {}  # id(catalog) -> (catalog, its candidates)
 
 
-def cached_catalog(path: Path):
-    """A catalog file as (Catalog, its candidates, None) or (None, [], problem); read again when it changes."""
+def catalog_candidates(path: Path):
+    """A catalog file as (Catalog, its candidates, None) or (None, [], problem), read again when it changes."""
     try:
-        st = path.stat()
-    except OSError:
-        return None, [], "no such file"
-    key = (str(path), st.st_mtime_ns, st.st_size)
-    if key not in _CATALOGS:
-        try:
-            catalog = load_catalog(path)
-            _CATALOGS[key] = (catalog, candidate_rows(catalog.types), None)
-        except (CatalogError, IsolabError, OSError) as exc:
-            problems = getattr(exc, "problems", None) or [str(exc)]
-            _CATALOGS[key] = (None, [], "; ".join(problems[:3]))
-    return _CATALOGS[key]
+        catalog = cached_catalog(path)
+    except (CatalogError, IsolabError, OSError) as exc:
+        problems = getattr(exc, "problems", None) or [str(exc)]
+        return None, [], "; ".join(problems[:3])
+    hit = _ROWS.get(id(catalog))
+    if hit is None or hit[0] is not catalog:
+        if len(_ROWS) >= 32:
+            _ROWS.clear()
+        hit = _ROWS[id(catalog)] = (catalog, candidate_rows(catalog.types))
+    return catalog, hit[1], None
 
 
 def _range_text(lo, hi, sep=" – ") -> str:
@@ -255,7 +253,7 @@ class PartEditor(QWidget):
 
     def catalog_of(self, entry: str):
         """(Catalog | None, candidates, problem | None) of a catalog entry of ``part.types``."""
-        return cached_catalog(self.document.project.catalog_path(entry))
+        return catalog_candidates(self.document.project.catalog_path(entry))
 
     def entry_for(self, path) -> str:
         """The ``part.types`` entry of a catalog file: ``bundled``, a path relative to the project
@@ -364,7 +362,7 @@ class PartEditor(QWidget):
         """Make all parts of a catalog file candidates (one undoable edit, switching the part choice
         on if it is off); a bad file says why and changes nothing."""
         path = Path(path)
-        catalog, _, problem = cached_catalog(path.resolve() if path.exists() else path)
+        catalog, _, problem = catalog_candidates(path)
         if catalog is None:
             return self._refuse(f"{path}: {problem}")
         entry = self.entry_for(path)

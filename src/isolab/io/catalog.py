@@ -33,7 +33,7 @@ from .records import isolator_type_from_record
 from .safe_yaml import YamlError, read_yaml_text
 from .schema import IsolatorTypeModel, shown
 
-__all__ = ["CATALOG_FORMAT", "CatalogError", "Catalog", "load_catalog", "loads_catalog", "dumps_catalog",
+__all__ = ["CATALOG_FORMAT", "CatalogError", "Catalog", "load_catalog", "cached_catalog", "loads_catalog", "dumps_catalog",
            "import_dynamic_tables", "read_dynamic_tables_csv", "BUNDLED_CATALOG", "catalog_rows", "CATALOG_COLUMNS"]
 
 CATALOG_FORMAT = "isolab-catalog/1"
@@ -139,6 +139,33 @@ def load_catalog(path) -> Catalog:
     except (OSError, UnicodeError, ValueError) as exc:
         raise CatalogError([f"(file) {path}: cannot be read ({exc})"], str(path)) from None
     return loads_catalog(text, str(path))
+
+
+#: catalogs read by :func:`cached_catalog`, by (file, modification time, size)
+_READ: dict = {}
+_READ_MAX = 32
+
+
+def cached_catalog(path) -> Catalog:
+    """:func:`load_catalog`, read again only when the file changes (its modification time or size).
+
+    A part choice resolves its catalog files whenever its problem is built (in the GUI on
+    every edit); reading and validating the bundled catalog takes some 40 ms. A file that
+    cannot be read or is invalid raises as :func:`load_catalog` does (errors are not kept).
+    """
+    path = Path(path)
+    try:
+        st = path.stat()
+    except OSError:
+        return load_catalog(path)
+    key = (str(path.resolve()), st.st_mtime_ns, st.st_size)
+    catalog = _READ.get(key)
+    if catalog is None:
+        catalog = load_catalog(path)
+        if len(_READ) >= _READ_MAX:
+            _READ.clear()
+        _READ[key] = catalog
+    return catalog
 
 
 def dumps_catalog(catalog: Catalog) -> str:

@@ -417,7 +417,7 @@ class Project:
         file (a path relative to the project file, or ``bundled``: isolab's typical
         catalog), which contributes all of its types. A part named twice counts once.
         """
-        from .catalog import CatalogError, load_catalog
+        from .catalog import CatalogError, cached_catalog
 
         opt = self.model.optimization
         part = None if opt is None else opt.variables.part
@@ -436,7 +436,7 @@ class Project:
                 raise ModelError(f"{where}[{i}]: {entry!r} is neither one of the project's isolator_types "
                                  f"({known}) nor a catalog file (or 'bundled')")
             try:
-                catalog = load_catalog(path)
+                catalog = cached_catalog(path)
             except CatalogError as exc:
                 raise ModelError(f"{where}[{i}]: {exc}") from None
             for rec in catalog.types:
