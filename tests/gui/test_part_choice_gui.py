@@ -76,14 +76,26 @@ def test_part_choice_is_edited_undone_and_saved(window, qtbot, opened, tmp_path,
     tick(parts, ("catalog", "bundled"), False)
     assert doc.model.optimization.variables.part.types == [str(catalog.resolve())]
     assert "2 candidate parts" in parts.summary.text()
-    # one part of the bundled catalog: copied into the project's types and named (one step)
+    # one part of the bundled catalog: copied into the project's types and named (one step); the
+    # list is rebuilt, the keyboard stays on the part
     steps = doc.undo_stack.count()
+    parts.tree.setCurrentItem(parts.item("catalog part", "bundled", NE05))
     tick(parts, ("catalog part", "bundled", NE05))
+    assert parts.tree.currentItem().data(0, Qt.ItemDataRole.UserRole) == ("catalog part", "bundled", NE05)
     assert doc.undo_stack.count() == steps + 1
     assert [t.name for t in doc.model.isolator_types] == [NE05]
     assert doc.model.optimization.variables.part.types == [str(catalog.resolve()), NE05]
     assert checked(parts, "own", NE05) and checked(parts, "catalog part", "bundled", NE05)
     assert "3 candidate parts" in parts.summary.text()
+    # the keyboard: Space on a part unticks and ticks it (one step each)
+    parts.tree.setFocus()
+    parts.tree.setCurrentItem(parts.item("own", NE05))
+    qtbot.keyClick(parts.tree, Qt.Key.Key_Space)
+    QApplication.processEvents()
+    assert doc.model.optimization.variables.part.types == [str(catalog.resolve())]
+    qtbot.keyClick(parts.tree, Qt.Key.Key_Space)
+    QApplication.processEvents()
+    assert doc.model.optimization.variables.part.types == [str(catalog.resolve()), NE05]
     parts.choose.setCurrentIndex(parts.choose.findData("individual"))
     parts.choose.activated.emit(parts.choose.currentIndex())
     assert doc.model.optimization.variables.part.choose == "individual"

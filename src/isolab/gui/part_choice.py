@@ -450,6 +450,9 @@ class PartEditor(QWidget):
         self._filling = True
         expanded = {self.tree.topLevelItem(i).data(0, Qt.ItemDataRole.UserRole): self.tree.topLevelItem(i).isExpanded()
                     for i in range(self.tree.topLevelItemCount())}
+        current = self.tree.currentItem()
+        current_key = current.data(0, Qt.ItemDataRole.UserRole) if current is not None else None
+        scrolled = self.tree.verticalScrollBar().value()
         self.tree.clear()
         self.tree.setHeaderLabels(self.headers())
         for col, tip in enumerate(TIPS):
@@ -500,6 +503,11 @@ class PartEditor(QWidget):
                         child.setForeground(col, QBrush(_GREY))
             item.setExpanded(expanded.get(("catalog", entry), entry == BUNDLED or not whole))
         # entries of part.types that are neither a type nor a catalog file are shown by the catalog rows
+        if current_key:  # the keyboard's place and the view stay where they were
+            again = self.item(*current_key)
+            if again is not None:
+                self.tree.setCurrentItem(again)
+        self.tree.verticalScrollBar().setValue(scrolled)
         self._filling = False
         if not self._widths_set:
             self.tree.setColumnWidth(0, 250)
