@@ -364,7 +364,8 @@ class PartEditor(QWidget):
         path = Path(path)
         catalog, _, problem = catalog_candidates(path)
         if catalog is None:
-            return self._refuse(f"{path}: {problem}")
+            problem = problem.replace("(file) ", "")
+            return self._refuse(f"cannot add the catalog: {problem if str(path) in problem else f'{path}: {problem}'}")
         entry = self.entry_for(path)
         if entry not in self.extra_files:
             self.extra_files.append(entry)
@@ -373,7 +374,7 @@ class PartEditor(QWidget):
         return self.set_enabled(True, [entry])
 
     def _refuse(self, message: str) -> list[str]:
-        self.error.show_problems([message[0].upper() + message[1:] + "."])
+        self.error.show_problems([message[0].upper() + message[1:].rstrip(".") + "."])
         self.refresh()
         return [message]
 
@@ -501,7 +502,7 @@ class PartEditor(QWidget):
                 if whole:
                     for col in range(len(HEADERS)):
                         child.setForeground(col, QBrush(_GREY))
-            item.setExpanded(expanded.get(("catalog", entry), entry == BUNDLED or not whole))
+            item.setExpanded(expanded.get(("catalog", entry), True))
         # entries of part.types that are neither a type nor a catalog file are shown by the catalog rows
         if current_key:  # the keyboard's place and the view stay where they were
             again = self.item(*current_key)
