@@ -32,7 +32,7 @@ _RAW = "@@RAW{}@@"
 #: key, a YAML limit passed inside it), or a YAML / file position
 KEY_PATH = re.compile(
     r"^((format|name|description|body|gravity_ms2|isolator_types|isolators|points|excitation|analysis|montecarlo"
-    r"|optimization|report|types)\b|[\w\-]+((\.[\w\-]+)|(\[\d+\]))*(\.\.\.)?:|\[\d+\]|\(YAML( syntax)?\)|\(file\)"
+    r"|optimization|report|types)\b|([\w\-]+|\x22[^\x22\n]*\x22)((\.([\w\-]+|\x22[^\x22\n]*\x22))|(\[\d+\]))*(\.\.\.)?:|\[\d+\]|\(YAML( syntax)?\)|\(file\)"
     r"|\(top level\)|SRS frequencies)")
 
 

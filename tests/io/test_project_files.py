@@ -75,6 +75,7 @@ def test_tone_given_as_displacement():
         (("mass_kg: 2.0", "mass_kg: heavy"), "body.mass_kg: expected a number, got 'heavy'"),
         (("mass_kg: 2.0", "mass_kg: .nan"), "body.mass_kg: expected a finite number"),
         (("mass_kg: 2.0", "mass_kg: 2.0\n  colour: red"), "body.colour: unknown key"),
+        (("mass_kg: 2.0", "mass_kg: 2.0\n  (# my note: red"), "body.\"(# my note\": unknown key"),
         (("format: isolab-project/1", "format: isolab-project/9"), "format: unknown format 'isolab-project/9'"),
         (("name: Minimal\n", ""), "name: required key is missing"),
         (("name: Minimal", 'name: ""'), "name: expected a non-empty text"),

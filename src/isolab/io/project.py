@@ -8,6 +8,7 @@ never destroys the previous file.
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import re
@@ -133,8 +134,16 @@ def _loc(loc) -> str:
                 continue
             if part in ("float", "int", "constrained-float", "str", "bool"):
                 continue
-            out += ("." if out else "") + part
+            out += ("." if out else "") + _key_text(part)
     return out or "(top level)"
+
+
+def _key_text(key: str) -> str:
+    """A key as a message names it: plain keys as they are, any other (a typo with spaces,
+    brackets, a comment sign) quoted and cut to 40 characters, so it never reads as a path."""
+    if re.fullmatch(r"[\w\-]+", key):
+        return key
+    return json.dumps(key if len(key) <= 40 else key[:40] + "…", ensure_ascii=False)
 
 
 #: pydantic's type errors in the words of the project file reference
