@@ -265,3 +265,32 @@ def test_robust_optimization_on_the_cluster_equals_in_process(dask_executor, mon
     assert counting.blocks > 10
     assert np.array_equal(here.x, there.x) and here.objective == there.objective
     assert here.robust == there.robust and here.robust["check_samples"] == 256
+
+
+def test_a_trade_off_front_on_the_cluster_uses_one_connection_and_equals_in_process(cluster, monkeypatch):
+    """Every point of the front is its own optimization; on the cluster they share one client."""
+    from dataclasses import replace
+
+    from isolab.optim import pareto
+
+    monkeypatch.setattr(objective, "CHUNK_SYSTEMS", 8)
+    project = load_project(EXAMPLES_DIR / "thesis_case1_single_fixed.isoproj")
+    data = project.model.model_dump(mode="python", exclude_none=True)
+    data["optimization"]["pareto"] = {"second": "static_deflection_mm", "points": 3}
+    project = project.with_model(type(project.model).model_validate(data))
+    problem = OptimizationProblem.from_project(project)
+    front_settings = pareto.ParetoSettings.from_project(project)
+    settings = SolverSettings(seed=1, population=10, generations=8, stall_generations=8, time_limit_s=600.0,
+                              polish_starts=1)
+    here = pareto.pareto_front(problem, settings, front_settings)
+    opened = []
+    real = pareto.executor_for
+
+    def counting(address, **kw):
+        opened.append(address)
+        return real(address, **kw)
+
+    monkeypatch.setattr(pareto, "executor_for", counting)
+    there = pareto.pareto_front(problem, replace(settings, scheduler=cluster.scheduler_address), front_settings)
+    assert opened == [cluster.scheduler_address]
+    assert [(p.objective, p.second) for p in here.points] == [(p.objective, p.second) for p in there.points]

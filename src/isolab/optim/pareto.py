@@ -21,10 +21,12 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, replace
+from functools import partial
 
 import numpy as np
 
 from ..core.errors import ModelError
+from ..core.executor import executor_for
 from ..core.limits import LIMIT_SPECS, Limits
 
 __all__ = ["PARETO_QUANTITIES", "ParetoSettings", "ParetoPoint", "ParetoFront", "pareto_front", "non_dominated"]
@@ -147,11 +149,21 @@ def pareto_front(problem, settings, pareto: ParetoSettings, *, first=None, progr
         time limit is shared: each run gets ``time_limit_s / (points + 1)``)
     first : OptimizationResult, optional — the objective end, when already optimised
     progress, cancel : as :func:`isolab.optim.optimize`
-    optimizer : callable like :func:`isolab.optim.optimize` (default it)
+    optimizer : callable like :func:`isolab.optim.optimize` (default it; with
+        ``settings.scheduler`` every point's run uses one connection to the cluster)
     """
     from .solver import optimize
 
-    run = optimizer or optimize
+    if optimizer is not None or settings.scheduler is None:
+        return _front(problem, settings, pareto, first, progress, cancel, optimizer or optimize)
+    cluster = executor_for(settings.scheduler, where="optimization.settings.scheduler")
+    try:
+        return _front(problem, settings, pareto, first, progress, cancel, partial(optimize, executor=cluster))
+    finally:
+        cluster.close()
+
+
+def _front(problem, settings, pareto, first, progress, cancel, run) -> ParetoFront:
     spec = pareto.spec
     if spec.needs is not None and getattr(problem, spec.needs) is None:
         raise ModelError(f"optimization.pareto.second: {spec.key} needs excitation.{spec.needs} in the project")
