@@ -100,9 +100,17 @@ def test_report_tables_name_the_types_and_temperatures(project, result):
     tables = analysis_tables(project, result)
     types = tables["isolator_types"]
     assert types.rows[0][0] == "NE-10 neoprene (typical)" and types.column("used by") == ["I1, I2, I3, I4"]
+    assert types.column("part number") == [""]  # a typical part has none
     assert tables["isolators"].column("type")[0] == "NE-10 neoprene (typical)"
     assert tables["temperatures"].column("temperature [degC]") == [-40.0, 23.0, 71.0]
     assert "modal_frequency_dependence" in tables
+
+
+def test_the_types_table_names_the_part_number_one_buys(project, result):
+    data = project.model.model_dump(mode="python", exclude_none=True)
+    data["isolator_types"][0]["part_number"] = "ACME 1234-56"
+    numbered = project.with_model(type(project.model).model_validate(data))
+    assert analysis_tables(numbered, result)["isolator_types"].column("part number") == ["ACME 1234-56"]
 
 
 def _with_types(types_yaml, isolator_line):

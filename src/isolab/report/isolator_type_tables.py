@@ -62,6 +62,7 @@ def isolator_type_tables(project) -> list[Table]:
     for iso in project.model.isolators:
         if iso.type is not None:
             used.setdefault(iso.type, []).append(iso.name)
+    part_numbers = {t.name: t.part_number or "" for t in project.model.isolator_types}
     rows = []
     for name, kind in types.items():
         k = kind.stiffness_n_per_m
@@ -72,12 +73,12 @@ def isolator_type_tables(project) -> list[Table]:
         else:
             dyn = f"constant, eta {kind.nominal_loss_factor:g}"
         factor = "none" if kind.static_factor is None else ", ".join(f"{t:g} °C: x{f:g}" for t, f in kind.static_factor)
-        rows.append((name, ", ".join(used.get(name, [])) or "(unused)", *map(float, k),
+        rows.append((name, part_numbers.get(name, ""), ", ".join(used.get(name, [])) or "(unused)", *map(float, k),
                      float(kind.reference_temperature_c), dyn, _temperature_model(kind), factor,
                      _rating_text(kind.rating)))
     return [Table(
         "isolator_types", "Isolator types",
-        (Column("type", "", "s"), Column("used by", "", "s"), Column("kp static", "N/m", ".6g"),
+        (Column("type", "", "s"), Column("part number", "", "s"), Column("used by", "", "s"), Column("kp static", "N/m", ".6g"),
          Column("kq static", "N/m", ".6g"), Column("kr static", "N/m", ".6g"), Column("T ref", "degC", ".4g"),
          Column("dynamic", "", "s"), Column("temperature shift", "", "s"), Column("static factor", "", "s"),
          Column("rating", "", "s")),
