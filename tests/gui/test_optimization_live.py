@@ -83,6 +83,7 @@ def test_a_superseded_run_never_shows_its_best_design(window, qtbot, opened):
     # a second run, with another objective (so its snapshots tell themselves apart)
     assert not window.document.edit(("optimization", "objective", "quantity"), "displacement", "Edit objective")
     type_into(qtbot, opt.generations.line, "3")
+    type_into(qtbot, opt.time_limit.line, "10")  # its local phase and further rounds end within 10 s
     units.clear()
     with qtbot.waitSignal(opt.runner.finished, timeout=30000):
         second = opt.run()

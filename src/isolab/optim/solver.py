@@ -450,12 +450,12 @@ def _occupied(problem, x):
     return problem.location.flat_index(region, values)[0]
 
 
-def _neighbours(problem, x):
+def _neighbours(problem, x, relocate=True):
     """Designs one move away from x on the discrete locations.
 
     Moves: one isolator by one grid step (diagonals included) or by 2 or 4 steps
-    along an axis; two isolators by one step each; an isolator to another region; an
-    isolator to any free grid point or candidate (a relocation: different seeds end in
+    along an axis; two isolators by one step each; an isolator to another region;
+    ``relocate``: an isolator to any free grid point or candidate (different seeds end in
     different arrangements, and one isolator at a time is how one reaches another);
     two isolators swapping places (which matters when their stiffness differs).
     """
@@ -491,16 +491,16 @@ def _neighbours(problem, x):
                     y = x.copy()
                     y[lay.region_cols[i]] = r
                     moves.append(y)
-    # relocations: one isolator to any point the others leave free (jumps between basins)
-    regions, values = loc.encoded_points()
-    used = _occupied(problem, x)
-    free = np.setdiff1d(np.arange(loc.n_points), used)
-    for i in range(n):
-        y = np.repeat(x[None, :], free.size, axis=0)
-        if lay.region_cols[i] >= 0:
-            y[:, lay.region_cols[i]] = regions[free]
-        y[:, lay.loc_cols[i]] = values[free]
-        moves.extend(y)
+    if relocate:  # one isolator to any point the others leave free (jumps between basins)
+        regions, values = loc.encoded_points()
+        used = _occupied(problem, x)
+        free = np.setdiff1d(np.arange(loc.n_points), used)
+        for i in range(n):
+            y = np.repeat(x[None, :], free.size, axis=0)
+            if lay.region_cols[i] >= 0:
+                y[:, lay.region_cols[i]] = regions[free]
+            y[:, lay.loc_cols[i]] = values[free]
+            moves.extend(y)
     cols = [np.concatenate(([lay.region_cols[i]] if lay.region_cols[i] >= 0 else [], lay.loc_cols[i])).astype(int)
             for i in range(n)]
     for i in range(n):
@@ -602,9 +602,10 @@ def _descend(tracker, problem, evaluator, polish, state, x, rank):
     Every design it reaches is offered to ``state`` (the best of the phase)."""
     P = evaluator.penalty_scale
     sweep = 0
+    relocate = False  # the small moves first; the relocations where they no longer improve
     while True:
         sweep += 1
-        cand = _neighbours(problem, x)
+        cand = _neighbours(problem, x, relocate=relocate)
         if cand.shape[0] == 0:
             break
         ev = tracker.evaluate(cand)
@@ -637,7 +638,11 @@ def _descend(tracker, problem, evaluator, polish, state, x, rank):
                 break
         tracker.log("neighbourhood", _GLOBAL_SHARE + (1 - _GLOBAL_SHARE) * min(0.5 + 0.02 * sweep, 0.99))
         if not improved:
-            break
+            if relocate:
+                break
+            relocate = True
+        else:
+            relocate = False
 
 
 #: a further round starts only while at least this share of the time limit remains
