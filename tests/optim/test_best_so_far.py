@@ -30,9 +30,10 @@ ORDER = {"global": 0, "polish": 1, "neighbourhood": 2}
 
 
 def heli_discrete():
-    """Harmonic, parameters + discrete locations: every phase, no frequency grid."""
+    """Harmonic, parameters + discrete locations: every phase, no frequency grid (and no relaxation,
+    whose roundings would be the optimum from the first generation on: nothing left to report)."""
     variables = dict(SCENARIOS["discrete-free"][0], axial_to_radial=1.0)
-    return variant(base=HELICOPTER, variables=variables, settings=QUICK)
+    return variant(base=HELICOPTER, variables=variables, settings=dict(QUICK, relaxation=False))
 
 
 def run(project, interval, monkeypatch, **kw):

@@ -84,7 +84,7 @@ _KEY_LABELS = {
     "Loss factor tolerance", "point_mm": "Point position tolerance", "distribution": "Distribution",
     "population": "Population", "generations": "Generations", "stall_generations": "Stall generations",
     "time_limit_s": "Time limit", "mutation": "Mutation", "crossover": "Crossover", "workers": "Worker threads",
-    "restarts": "Restarts", "polish_starts": "Polish starts", "weights": "Objective weights",
+    "restarts": "Restarts", "polish_starts": "Polish starts", "relaxation": "Relaxation", "weights": "Objective weights",
     "axial_stiffness_n_per_m": "Axial stiffness", "axial_to_radial": "Axial / radial", "grid_mm": "Grid step",
     "regions": "regions", "candidates_mm": "candidate points",
     "document_number": "Document number", "revision": "Revision", "author": "Author", "checker": "Checker",

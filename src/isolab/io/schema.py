@@ -691,6 +691,9 @@ class SettingsModel(_Strict):
     #: discrete locations: further rounds (a fresh global run and its own local phase) while a
     #: quarter of the time limit remains
     rounds: Annotated[Integer, Field(ge=0, le=100)] = 0
+    #: grid (discrete) locations: first solve the continuous relaxation (isolators anywhere in
+    #: the grid's boxes) and start the grid search from its roundings
+    relaxation: StrictBool = True
 
 
 class RobustModel(_Strict):

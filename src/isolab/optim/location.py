@@ -85,7 +85,11 @@ class LocationSpace:
         """Number of the grid point / candidate chosen, (...,)."""
         if self.kind == "candidates":
             return np.clip(np.rint(values[..., 0]), 0, self.n_points - 1).astype(int)
-        idx = self.grid_indices(region, values)
+        return self.point_number(region, self.grid_indices(region, values))
+
+    def point_number(self, region, idx):
+        """Number of the grid point of per-axis grid indices ``idx`` (..., 3) in ``region`` (...)."""
+        idx = np.asarray(idx)
         counts = self.counts[region]
         flat = (idx[..., 0] * counts[..., 1] + idx[..., 1]) * counts[..., 2] + idx[..., 2]
         return self._offsets[region] + flat

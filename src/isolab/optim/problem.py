@@ -27,6 +27,7 @@ scenario all derive from that one decode.
 
 from __future__ import annotations
 
+from copy import deepcopy
 from dataclasses import replace
 
 import numpy as np
@@ -92,6 +93,9 @@ class OptimizationProblem:
                  quantity="acceleration", excitation="random", weights=None, shock=None, temperatures_c=None,
                  robust=None):
         self.system = system
+        self._arguments = dict(harmonic=harmonic, random=random, limits=limits, quantity=quantity,
+                               excitation=excitation, weights=weights, shock=shock,
+                               temperatures_c=temperatures_c, robust=robust)
         #: RobustSettings (isolab.optim.robust) or None: score every design over Monte Carlo samples
         self.robust = robust
         #: the operating temperatures [°C] every design is scored at (the worst counts); [None]: the
@@ -132,6 +136,23 @@ class OptimizationProblem:
         self.upper = np.array([v.upper for v in self.variables])
         self.integrality = np.array([v.integer for v in self.variables])
         self.scenario = self._scenario()
+
+    def relaxed(self) -> "OptimizationProblem | None":
+        """The continuous relaxation of a grid (``discrete``) location problem: the same problem with
+        every isolator anywhere in the boxes of its grid; None for other problems.
+
+        Its optimum bounds the grid's from below, and the grid points around it are where the
+        grid's optimum is to be looked for. The columns are the same, in the same order; only
+        the location values are fractions of the region instead of grid indices.
+        """
+        if self.location is None or self.location.kind != "discrete":
+            return None
+        kinds = [Location(LocationSpace("continuous", self.location.boxes), self.n_isolators)
+                 if isinstance(kind, Location) else deepcopy(kind) for kind in self.kinds]
+        relaxed = type(self)(self.system, kinds, **self._arguments)
+        if relaxed.size != self.size:  # a box narrower than the grid step: no column of its own on the grid
+            return None
+        return relaxed
 
     def _temperature_state(self, temperature_c):
         """(static factor (n,), frequency dependence) of the isolators at a temperature."""

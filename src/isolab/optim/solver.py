@@ -1,5 +1,9 @@
 """The hybrid solver: differential evolution, then SLSQP with the limits as constraints.
 
+0. **Relaxation** — for a grid (``discrete``) location problem, the same problem with the
+   isolators anywhere in the grid's boxes is solved first (steps 1 and 2); the roundings
+   of its optimum to the grid (:mod:`isolab.optim.relaxation`), the most promising
+   polished, become starting designs of the grid search.
 1. **Global search** — :func:`scipy.optimize.differential_evolution` with
    ``vectorized=True``: each generation, the whole population is one batched
    :class:`~isolab.core.analysis.MountModel` evaluation. Grid indices, regions and
@@ -28,7 +32,7 @@ import time
 from dataclasses import dataclass, fields
 
 import numpy as np
-from scipy.optimize import differential_evolution, minimize
+from scipy.optimize import differential_evolution, minimize, nnls
 from scipy.stats import qmc
 
 from ..core.analysis import analyze
@@ -39,6 +43,7 @@ from .objective import FEASIBILITY_TOLERANCE, Evaluator
 from .robust import statistic_of, violation_probability
 from .problem import OptimizationProblem
 from .result import BestSoFar, OptimizationResult, limit_status
+from .relaxation import roundings
 from .variables import Location, Part
 
 __all__ = ["SolverSettings", "optimize", "optimize_project", "objective_of"]
@@ -76,6 +81,9 @@ class SolverSettings:
     rounds : int — discrete locations: at most this many further rounds (a fresh global run
         and its own local phase) while a quarter of the time limit remains
     polish_starts : int — distinct designs the polish starts from (multistart)
+    relaxation : bool — grid (discrete) locations, with ``polish``: first solve the continuous
+        relaxation (within 35 % of the time limit) and start the grid search from the best
+        of its roundings to the grid, polished
     scheduler : str or None — address of a Dask scheduler (``tcp://host:8786``): the
         populations are evaluated in chunks on its cluster (same result as in-process);
         None: in this process (with ``workers`` threads)
@@ -93,6 +101,7 @@ class SolverSettings:
     restarts: int = 0
     polish_starts: int = 4
     rounds: int = 0
+    relaxation: bool = True
     scheduler: str | None = None
 
     @classmethod
@@ -583,7 +592,9 @@ def _local_phase(tracker, problem, evaluator, settings, seeds, state):
         if key in keys:
             continue
         keys.add(key)
-        _descend(tracker, problem, evaluator, polish, state, x, polished[k][0])
+        # the progress bar's last half of the local phase, a slice per descent
+        span = tuple(_GLOBAL_SHARE + (1 - _GLOBAL_SHARE) * (0.5 + 0.5 * (descents + e) / _DESCENTS) for e in (0, 1))
+        _descend(tracker, problem, evaluator, polish, state, x, polished[k][0], span)
         descents += 1
         if descents >= _DESCENTS:
             break
@@ -594,26 +605,100 @@ def _local_phase(tracker, problem, evaluator, settings, seeds, state):
 _DESCENTS = 3
 #: without continuous variables, this many of the best neighbours are scored again (density 1) per sweep
 _RESCORED = 64
+#: with continuous variables, up to this many of the best neighbours are polished per sweep (a move
+#: changes the loads, so the neighbours' order before the polish is only a rough guide)
+_POLISHED = 4
+#: a neighbour whose merit exceeds the current objective by this fraction is not polished
+_MERIT_MARGIN = 0.01
 
 
-def _descend(tracker, problem, evaluator, polish, state, x, rank):
+class _Merit:
+    """How good a neighbour may become once polished: its objective plus the first-order cost of
+    restoring the limits that are active at the current design.
+
+    A move changes the isolators' loads, so the limits that the polish holds exactly (a static
+    deflection at its maximum, say) are slightly violated or slack at every neighbour before it
+    is polished. The global search's penalty ``P (1 + v)`` would put a neighbour that a 0.1 %
+    stiffer isolator makes feasible behind every feasible one. Here such entries cost their
+    Lagrange multiplier times the margin, ``f - sum(lambda_e m_e)`` (the first-order change of
+    the polished objective, the multipliers from the KKT conditions at the current design);
+    limits not active there keep the penalty ``P v``.
+    """
+
+    #: an entry is active when its relative margin at the current design is within this
+    ACTIVE = 1e-3
+    #: finite-difference step, as a fraction of each continuous variable's range
+    STEP = 1e-6
+
+    def __init__(self, tracker, problem, polish, x):
+        self.penalty = tracker.evaluator.penalty_scale
+        self.active: list = []  # per limit: (entry indices, multipliers) active at x
+        cont = polish.cont
+        n = cont.size
+        if n == 0:
+            return
+        h = self.STEP * polish.span
+        X = np.repeat(np.asarray(x, dtype=float)[None, :], 2 * n + 1, axis=0)
+        X[1:n + 1, cont] += np.diag(h)
+        X[n + 1:, cont] -= np.diag(h)
+        ev = tracker.evaluate(X)
+        if not np.all(ev.stable):
+            self.active = [(np.zeros(0, dtype=int), np.zeros(0)) for _ in ev.checks]
+            return
+        z = (np.asarray(x, dtype=float)[cont] - polish.lo) / polish.span
+        free = (z > 1e-6) & (z < 1 - 1e-6)  # at a bound the bound's own multiplier takes the slack
+        grad_f = (ev.objective[1:n + 1] - ev.objective[n + 1:]) / (2 * h)
+        columns, where = [], []
+        for i, c in enumerate(ev.checks):
+            m = np.asarray(c.entry_margins, dtype=float)
+            act = np.flatnonzero(np.abs(m[0]) <= self.ACTIVE)
+            for e in act:
+                columns.append((m[1:n + 1, e] - m[n + 1:, e]) / (2 * h))
+                where.append((i, e))
+        lam = np.zeros(len(columns))
+        if columns and np.any(free):
+            A = np.array(columns).T[free]
+            if np.all(np.isfinite(A)) and np.all(np.isfinite(grad_f[free])):
+                lam = nnls(A, grad_f[free])[0]  # grad f = sum(lambda_e grad m_e), lambda >= 0
+        self.active = [(np.array([e for (j, e) in where if j == i], dtype=int),
+                        np.array([lam[k] for k, (j, _) in enumerate(where) if j == i]))
+                       for i in range(len(ev.checks))]
+
+    def of(self, ev) -> np.ndarray:
+        """(S,) the merit of every design of Evaluation ``ev`` (inf for an unstable layout)."""
+        merit = np.array(ev.objective, dtype=float)
+        for i, c in enumerate(ev.checks):
+            entries, lam = self.active[i] if i < len(self.active) else (np.zeros(0, dtype=int), np.zeros(0))
+            if entries.size == 0:
+                merit = merit + self.penalty * ev.violation[:, i]
+                continue
+            m = np.asarray(c.entry_margins, dtype=float)
+            rest = np.delete(m, entries, axis=1)
+            others = np.maximum(0.0, -rest.min(axis=1)) if rest.shape[1] else 0.0
+            merit = merit - m[:, entries] @ lam + self.penalty * others
+        return np.where(ev.stable & np.isfinite(merit), merit, np.inf)
+
+
+def _descend(tracker, problem, evaluator, polish, state, x, rank, span=(0.85, 1.0)):
     """Neighbourhood descent on the discrete locations from design x (of rank ``rank``): move to
-    the first of the best neighbours that, polished, beats the current design, until none does.
-    Every design it reaches is offered to ``state`` (the best of the phase)."""
+    the first of the most promising neighbours (:class:`_Merit`) that, polished, beats the
+    current design, until none does. Every design it reaches is offered to ``state`` (the best
+    of the phase). Progress goes from ``span[0]`` towards ``span[1]`` with every sweep."""
     P = evaluator.penalty_scale
     sweep = 0
     relocate = False  # the small moves first; the relocations where they no longer improve
+    merit = _Merit(tracker, problem, polish, x)
     while True:
         sweep += 1
         cand = _neighbours(problem, x, relocate=relocate)
         if cand.shape[0] == 0:
             break
         ev = tracker.evaluate(cand)
-        soft = np.where(ev.stable, ev.objective + P * ev.violation.sum(axis=1), np.inf)
-        order = np.argsort(soft, kind="stable")
         improved = False
         if polish.cont.size == 0:
             # nothing to polish: the best neighbours scored again as analyze() does, in one batch
+            soft = np.where(ev.stable, ev.objective + P * ev.violation.sum(axis=1), np.inf)
+            order = np.argsort(soft, kind="stable")
             top = order[:_RESCORED][np.isfinite(soft[order[:_RESCORED]])]
             if top.size:
                 ev_y = tracker.evaluate(ev.X[top], density=1.0)
@@ -623,20 +708,24 @@ def _descend(tracker, problem, evaluator, polish, state, x, rank):
                     x, rank = ev_y.X[best].copy(), r
                     state.offer(ev_y, best)
                     improved = True
-        for j in order[:4] if polish.cont.size else ():
-            if not np.isfinite(soft[j]):
-                break
-            if rank[0] and soft[j] >= rank[1] + 0.05 * abs(rank[1]):
-                break  # polishing cannot bring it back below the current design
-            y = polish(ev.X[j])
-            ev_y = tracker.evaluate(y[None, :], density=1.0)
-            r = _rank(ev_y, 0)
-            if _better(r, rank):
-                x, rank = ev_y.X[0].copy(), r
-                state.offer(ev_y)
-                improved = True
-                break
-        tracker.log("neighbourhood", _GLOBAL_SHARE + (1 - _GLOBAL_SHARE) * min(0.5 + 0.02 * sweep, 0.99))
+        else:
+            soft = merit.of(ev)
+            order = np.argsort(soft, kind="stable")
+            for j in order[:_POLISHED]:
+                if not np.isfinite(soft[j]):
+                    break
+                if rank[0] and soft[j] >= rank[1] + _MERIT_MARGIN * abs(rank[1]):
+                    break  # polishing cannot bring it back below the current design
+                y = polish(ev.X[j])
+                ev_y = tracker.evaluate(y[None, :], density=1.0)
+                r = _rank(ev_y, 0)
+                if _better(r, rank):
+                    x, rank = ev_y.X[0].copy(), r
+                    state.offer(ev_y)
+                    improved = True
+                    merit = _Merit(tracker, problem, polish, x)
+                    break
+        tracker.log("neighbourhood", span[0] + (span[1] - span[0]) * (1 - 0.8 ** sweep))
         if not improved:
             if relocate:
                 break
@@ -681,6 +770,86 @@ def _further_rounds(tracker, problem, evaluator, settings, seeds, state, n_runs)
                 state.offer(tracker.evaluate(local.x[None, :], density=1.0))
                 tracker.phase_deadline = tracker.deadline
         tracker.report_best(force=True)
+
+
+#: share of the time limit the continuous relaxation of a grid location problem may use
+_RELAXATION_SHARE = 0.35
+#: the roundings of the relaxed optimum polished, the most promising first (:class:`_Merit`)
+_ROUNDINGS_POLISHED = 8
+#: the best polished roundings that become starting designs of the grid search
+_ROUNDING_STARTS = 3
+
+
+def _scaled(progress, start, stop, prefix=""):
+    """A progress callback that maps a phase's fractions 0..1 onto ``start..stop`` of the whole run
+    (and puts ``prefix`` before its messages)."""
+    if progress is None or ((start, stop) == (0.0, 1.0) and not prefix):
+        return progress
+    return lambda fraction, message: progress(start + (stop - start) * fraction, prefix + message)
+
+
+def _relaxation_starts(tracker, problem, relaxed, settings, initial, executor, progress) -> list:
+    """Grid designs around the optimum of the continuous relaxation ``relaxed`` of ``problem``.
+
+    The relaxation is searched and polished (phases 1-2, within :data:`_RELAXATION_SHARE` of
+    the time limit); every rounding of its optimum to the grid is scored as one batch and the
+    most promising ones (:class:`_Merit`, the relaxed optimum's multipliers) are polished on
+    the grid. The best few polished roundings are returned: starting designs of the grid search
+    (members of its first population, so that it never ends worse than they are).
+    """
+    t_end = tracker.t0 + _RELAXATION_SHARE * settings.time_limit_s
+    ev_r = Evaluator(relaxed, density=0.5, workers=settings.workers, executor=executor)
+    sub = _Tracker(relaxed, ev_r, settings, progress, tracker.cancel, tracker.t0)
+    sub.deadline = t_end
+    local = _LocalState()
+    try:
+        seeds = _seed_designs(relaxed, initial)
+        _global_search(sub, relaxed, settings, seeds, 0, tracker.t0 + _GLOBAL_SHARE * (t_end - tracker.t0), 1)
+        if not sub.cancelled and sub.best is not None:
+            sub.phase_deadline = t_end
+            try:
+                _local_phase(sub, relaxed, ev_r, settings, seeds, local)
+            except _Stop:
+                pass
+        tracker.cancelled = sub.cancelled
+        x_r = local.x if local.x is not None else (sub.best[1] if sub.best is not None else None)
+        if x_r is None or sub.cancelled:
+            return []
+        sub.phase_deadline = tracker.deadline  # the multipliers below are part of this phase
+        merit = _Merit(sub, relaxed, _Polisher(sub, relaxed, ev_r), x_r)
+    except _Stop:
+        tracker.cancelled = sub.cancelled
+        return []
+    finally:
+        tracker.evaluator.designs_evaluated += ev_r.designs_evaluated
+        ev_r.close()
+    # the roundings are scored on the grid problem's evaluator, but by a tracker of their own: like
+    # ``initial`` designs they are starting points, and the run's history and snapshots begin
+    # with its global search
+    grid = _Tracker(problem, tracker.evaluator, settings, None, tracker.cancel, tracker.t0)
+    polish = _Polisher(grid, problem, tracker.evaluator)
+    X = roundings(problem, relaxed, x_r, rng=np.random.default_rng([settings.seed, 1]))
+    try:
+        ev = grid.evaluate(X)
+        score = merit.of(ev)
+        top = np.argsort(score, kind="stable")[:_ROUNDINGS_POLISHED]
+        top = top[np.isfinite(score[top])]
+        if top.size == 0:
+            return []
+        if polish.cont.size:
+            designs = [polish(ev.X[j]) for j in top]
+        else:
+            designs = list(ev.X[top])
+        ev_y = grid.evaluate(np.array(designs), density=1.0)
+    except _Stop:
+        tracker.cancelled = grid.cancelled
+        return []
+    ranks = [_rank(ev_y, i) for i in range(ev_y.X.shape[0])]
+    order = sorted(range(len(ranks)), key=lambda i: (not ranks[i][0], ranks[i][1]))
+    b = order[0]
+    report_progress(progress, 1.0, f"rounding: best {ev_y.objective[b]:.5g} {problem.objective_unit}, "
+                                   f"{int(ev_y.n_violated[b])} limit(s) violated")
+    return [ev_y.X[i].copy() for i in order[:_ROUNDING_STARTS]]
 
 
 def objective_of(problem: OptimizationProblem, result) -> float:
@@ -750,10 +919,15 @@ def optimize(problem: OptimizationProblem, settings: SolverSettings | None = Non
     if executor is None and settings.scheduler is not None:
         executor = own = executor_for(settings.scheduler, where=scheduler_key)
     evaluator = Evaluator(problem, density=0.5, workers=settings.workers, executor=executor)
-    tracker = _Tracker(problem, evaluator, settings, progress, cancel, t0, on_best=on_best)
+    relaxed = problem.relaxed() if settings.polish and settings.relaxation else None
+    tracker = _Tracker(problem, evaluator, settings, _scaled(progress, _RELAXATION_SHARE if relaxed else 0.0, 1.0),
+                       cancel, t0, on_best=on_best)
     seeds = _seed_designs(problem, initial)
     state = _LocalState(tracker)
     try:
+        if relaxed is not None:
+            seeds = seeds + _relaxation_starts(tracker, problem, relaxed, settings, initial, executor,
+                                               _scaled(progress, 0.0, _RELAXATION_SHARE, "relaxation, "))
         n_runs = 1 + settings.restarts
         share = _GLOBAL_SHARE if settings.polish else 1.0
         for run in range(n_runs):
