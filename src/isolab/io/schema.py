@@ -688,7 +688,7 @@ class SettingsModel(_Strict):
     polish_starts: Annotated[Integer, Field(ge=1, le=100)] = 4
     #: a Dask scheduler's address (tcp://host:8786): the populations are evaluated on its cluster
     scheduler: Optional[SchedulerAddress] = None
-    #: discrete locations: further rounds (a fresh global run and its own local phase) while a
+    #: location variables: further rounds (a fresh global run and its own local phase) while a
     #: quarter of the time limit remains
     rounds: Annotated[Integer, Field(ge=0, le=100)] = 0
     #: grid (discrete) locations: first solve the continuous relaxation (isolators anywhere in

@@ -78,7 +78,7 @@ class SolverSettings:
     polish : bool — run the SLSQP polish and neighbourhood search
     restarts : int — further global runs, each with its own random stream from the seed;
         their best designs all compete in the polish
-    rounds : int — discrete locations: at most this many further rounds (a fresh global run
+    rounds : int — location variables: at most this many further rounds (a fresh global run
         and its own local phase) while a quarter of the time limit remains
     polish_starts : int — distinct designs the polish starts from (multistart)
     relaxation : bool — grid (discrete) locations, with ``polish``: first solve the continuous
@@ -739,14 +739,15 @@ _ROUND_MIN_SHARE = 0.25
 
 
 def _further_rounds(tracker, problem, evaluator, settings, seeds, state, n_runs):
-    """Discrete locations: spend the time left on fresh rounds (a global run with its own stream,
+    """Location variables: spend the time left on fresh rounds (a global run with its own stream,
     then the local phase from its own best designs), keeping the best design of all.
 
-    Different seeds tend to end in different basins of the grid; independent rounds make
-    every seed visit several, so that the results agree. A round starts only while a
+    Different seeds tend to end in different basins (of the grid, or of the continuous
+    regions: which isolator takes which corner); independent rounds make every seed visit
+    several, so that the results agree. A round starts only while a
     quarter of the time limit remains; at most ``settings.rounds`` of them.
     """
-    if not problem.has_discrete_location:
+    if problem.location is None:
         return
     for r in range(settings.rounds):
         remaining = tracker.deadline - time.perf_counter()
