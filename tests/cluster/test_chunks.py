@@ -88,3 +88,46 @@ def test_montecarlo_on_threads_equals_one_after_the_other():
         assert np.array_equal(one.stats[key].median, two.stats[key].median, equal_nan=True), key
     for field in ("acceleration_min_g2_per_hz", "acceleration_median_g2_per_hz", "acceleration_max_g2_per_hz"):
         assert np.array_equal(getattr(one.psd_envelope, field), getattr(two.psd_envelope, field)), field
+
+
+@pytest.mark.parametrize("max_grid", [None, 60], ids=["one-grid", "frequency-groups"])
+def test_chunks_reuse_the_planned_modes_and_score_as_if_they_computed_them(max_grid, monkeypatch):
+    """Robust Case 1 (every design over 64 samples): the matrices and modes that planned the grid go
+    to the chunks, which then compute only the receptance; the scores are those of chunks that
+    assemble and decompose their systems themselves, bit for bit."""
+    from isolab.core.analysis import MountModel
+
+    project = load_project(EXAMPLES_DIR / "thesis_case1_single_fixed.isoproj")
+    data = project.model.model_dump(mode="python", exclude_none=True)
+    data["optimization"]["robust"] = {"samples": 64, "statistic": "mean_plus_3sigma",
+                                      "max_violation_probability": 0.05}
+    problem = OptimizationProblem.from_project(project.with_model(type(project.model).model_validate(data)))
+    rng = np.random.default_rng(3)
+    X = problem.lower + rng.random((11, problem.size)) * (problem.upper - problem.lower)
+    builds = []
+    build = MountModel.build.__func__
+    monkeypatch.setattr(MountModel, "build", classmethod(lambda cls, arrays, receptance=True: (
+        builds.append(arrays.positions_m.shape[0]), build(cls, arrays, receptance))[1]))
+    original = objective._evaluate_chunk
+    in_chunks = []
+
+    def counted(evaluator, item):
+        before = len(builds)
+        try:
+            return original(evaluator, item)
+        finally:
+            in_chunks.append(len(builds) - before)
+
+    monkeypatch.setattr(objective, "_evaluate_chunk", counted)
+    ev = Evaluator(problem, max_grid=max_grid)
+    planned = ev.evaluate(X)
+    assert ev.chunk_designs < 11 and len(in_chunks) >= 3
+    assert builds[0] == 11 * 64 and in_chunks == [0] * len(in_chunks)  # the planning builds, no chunk
+
+    def rebuilt(evaluator, item):
+        k, Xc, grid, density, modes = item
+        assert modes is not None
+        return original(evaluator, (k, Xc, grid, density, None))
+
+    monkeypatch.setattr(objective, "_evaluate_chunk", rebuilt)
+    _same(planned, Evaluator(problem, max_grid=max_grid).evaluate(X))

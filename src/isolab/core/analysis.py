@@ -119,6 +119,12 @@ class MountModel:
             return cls(arrays, matrices, dynamic, None, direct)
         return cls(arrays, matrices, modal, ModalReceptance.from_matrices(matrices, modal) if receptance else None)
 
+    @classmethod
+    def from_modes(cls, arrays: MountArrays, matrices: SystemMatrices, modal: ModalResult) -> "MountModel":
+        """The model of constant isolators ``arrays`` from their matrices and modes computed before
+        (a planned batch's rows): only the modal receptance is computed."""
+        return cls(arrays, matrices, modal, ModalReceptance.from_matrices(matrices, modal))
+
     @property
     def modal_receptance(self) -> ModalReceptance:
         """The modal receptance of constant isolators (frequency-dependent ones have :attr:`direct`)."""

@@ -101,6 +101,12 @@ class SystemMatrices:
     isolator_stiffness: np.ndarray
     isolator_transfer: np.ndarray
 
+    def rows(self, rows) -> "SystemMatrices":
+        """The matrices of batch members ``rows`` (an index or slice of the first batch axis)."""
+        mass = self.mass if self.mass.ndim == 2 else self.mass[rows]
+        return SystemMatrices(mass, self.stiffness[rows], self.damping_stiffness[rows],
+                              self.isolator_stiffness[rows], self.isolator_transfer[rows])
+
     @property
     def complex_stiffness(self) -> np.ndarray:
         """K* = K + i K_eta, (..., 6, 6)."""

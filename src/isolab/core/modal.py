@@ -45,6 +45,11 @@ class ModalResult:
     kinetic_energy_fraction: np.ndarray
     stable: np.ndarray
 
+    def rows(self, rows) -> "ModalResult":
+        """The modes of batch members ``rows`` (an index or slice of the first batch axis)."""
+        return ModalResult(self.eigenvalues[rows], self.frequencies_hz[rows], self.shapes[rows],
+                           self.kinetic_energy_fraction[rows], np.asarray(self.stable)[rows])
+
     def require_stable(self):
         """Raise :class:`UnstableLayoutError` unless every system in the batch is stable."""
         if not np.all(self.stable):

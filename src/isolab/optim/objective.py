@@ -240,10 +240,11 @@ class Evaluator:
     # ------------------------------------------------------------------ chunks on an executor
 
     def _leaves(self, X, idx, k, grid, density, out) -> None:
-        """Append (rows of X, grid) of the groups one evaluation at temperature k would make
-        (:meth:`_evaluate_at` and :meth:`_split`), so that each can be cut into chunks."""
+        """Append (rows of X, grid, modes model or None) of the groups one evaluation at temperature k
+        would make (:meth:`_evaluate_at` and :meth:`_split`), so that each can be cut into chunks;
+        the model that planned a group's grid (its matrices and modes) goes to its chunks too."""
         if grid is not None or not self.needs_random:
-            out.append((idx, grid))
+            out.append((idx, grid, None))
             return
         with np.errstate(all="ignore"):
             _, _, model = self._batch_model(X[idx], k, receptance=False)
@@ -252,7 +253,7 @@ class Evaluator:
             for half in _halves(model, idx.size)[1]:
                 self._leaves(X, idx[half], k, None, density, out)
             return
-        out.append((idx, grid))
+        out.append((idx, grid, model if model.direct is None else None))
 
     def _evaluate_chunked(self, X, grid, density, executor) -> Evaluation:
         """The batch planned whole, its groups cut into chunks evaluated on ``executor``, reassembled."""
@@ -266,11 +267,15 @@ class Evaluator:
             leaves: list = []
             self._leaves(X, np.arange(S), k, grids[k], density, leaves)
             order = []
-            for idx, g in leaves:
+            m = self.systems_per_design
+            for idx, g, model in leaves:
                 for r in split_evenly(idx.size, -(-idx.size // per)):
                     rows = idx[r.start: r.stop]
                     order.append(rows)
-                    items.append((k, X[rows], g, density))
+                    # the chunk's systems are rows r.start * m .. r.stop * m of the group's (design-major)
+                    systems = slice(r.start * m, r.stop * m)
+                    planned = None if model is None else (model.matrices.rows(systems), model.modal.rows(systems))
+                    items.append((k, X[rows], g, density, planned))
             plans.append(np.concatenate(order))
         results = list(executor.map(_evaluate_chunk, self, items))
         parts, at = [], 0
@@ -299,13 +304,19 @@ class Evaluator:
         grids = grid if isinstance(grid, tuple) else (grid,) * len(temps)
         return _worst_over(self, X, [self._evaluate_at(X, k, grids[k], density) for k in range(len(temps))])
 
-    def _evaluate_at(self, X, k, grid, density) -> Evaluation:
+    def _evaluate_at(self, X, k, grid, density, planned=None) -> Evaluation:
+        """The designs X at temperature k; ``planned``: their (matrices, modes) computed when the
+        batch was planned (:meth:`_leaves`), so that only the receptance is left to compute."""
         p = self.problem
         density = self.density if density is None else density
         isolators = self.needs_isolators
         robust = self.robust
         with np.errstate(all="ignore"):
-            arrays, points, model = self._batch_model(X, k)
+            if planned is None:
+                arrays, points, model = self._batch_model(X, k)
+            else:
+                arrays, points = self._deviated(X, k)
+                model = MountModel.from_modes(arrays, *planned)
             stable = np.asarray(model.modal.stable).copy()
             random = harmonic = None
             if self.needs_random:
@@ -428,9 +439,10 @@ def _halves(model, size):
 
 
 def _evaluate_chunk(evaluator: Evaluator, item) -> Evaluation:
-    """One chunk (temperature index, designs, grid, density) of a planned batch (the executor's block function)."""
-    k, X, grid, density = item
-    return evaluator._evaluate_at(X, k, grid, density)
+    """One chunk (temperature index, designs, grid, density, planned matrices and modes or None) of a
+    planned batch (the executor's block function)."""
+    k, X, grid, density, planned = item
+    return evaluator._evaluate_at(X, k, grid, density, planned)
 
 
 def _worst_over(evaluator, X, parts) -> Evaluation:
