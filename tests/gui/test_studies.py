@@ -236,7 +236,8 @@ def test_optimization_stop_keeps_best_so_far(window, qtbot, opened):
     stopped = []
 
     def stop_once(fraction, message):
-        if "generation" in message and not stopped:
+        # in the grid search's global phase (after the continuous relaxation, which reports as "relaxation, ...")
+        if message.startswith("generation") and not stopped:
             stopped.append(message)
             opt.stop()
 
