@@ -30,6 +30,7 @@ and each limit's violation probability with its standard error.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.stats import binom
@@ -86,9 +87,10 @@ class RobustSettings:
         return cls(robust.samples, robust.statistic, float(robust.max_violation_probability), robust.check_samples,
                    project.montecarlo_settings(), float(robust.confidence))
 
-    @property
+    @cached_property
     def allowed_violations(self) -> int:
-        """k: samples of the fixed set that may violate a limit (see the module docstring)."""
+        """k: samples of the fixed set that may violate a limit (see the module docstring); computed once
+        (every chunk of every population asks)."""
         counts = np.arange(self.samples)
         ok = binom.cdf(counts, self.samples, self.max_violation_probability) <= 1.0 - self.confidence
         return int(counts[ok].max()) if np.any(ok) else 0
