@@ -196,25 +196,13 @@ class OptimizationPanel(StudyPanel):
             self.setup_tabs.setTabToolTip(self.setup_tabs.addTab(page, name), tip)
         self.location = self.setup_tabs.widget(1)
         self.parts = self.setup_tabs.widget(2)
-        # the set-up above, the run and its results below a handle: drag it down for a longer
-        # candidate list or location table, up for a taller plot
-        self.split = QSplitter(Qt.Orientation.Vertical)
-        self.split.setChildrenCollapsible(False)
-        self.split.addWidget(self.setup_tabs)
-        lower = QWidget()
-        page_layout, self.layout_ = self.layout_, QVBoxLayout(lower)
-        self.layout_.setContentsMargins(0, 0, 0, 0)
+        self.add(self.setup_tabs)
         self.scenario = QLabel()
         self.scenario.setWordWrap(True)
         self.add(self.scenario)
         self.problem_error = self.add(ErrorLabel())
         self._build_run_bar()
         self._build_results()
-        self.layout_ = page_layout
-        self.split.addWidget(lower)
-        self.split.setStretchFactor(0, 0)
-        self.split.setStretchFactor(1, 1)
-        self.add(self.split, 1)
         self.result: OptimizationResult | None = None
         self.best: BestSoFar | None = None  # the latest snapshot of the running optimization
         self.live: list[tuple[float, float, int]] = []
