@@ -18,11 +18,12 @@ venv: $(VENV)/.installed
 run: venv
 	$(VENV)/bin/isolab gui $(EXAMPLE)
 
-# the whole test suite (the README's test command; .ci/run calls it)
+# the whole test suite (the README's test command; .ci/run calls it): two worker processes (pytest-xdist),
+# each test file on one of them (its module fixtures are built once)
 test: venv
 	$(VENV)/bin/lint-imports
 	$(VENV)/bin/mypy src/isolab/core src/isolab/optim src/isolab/io
-	QT_QPA_PLATFORM=offscreen $(PY) -m pytest
+	QT_QPA_PLATFORM=offscreen $(PY) -m pytest -n 2 --dist loadfile
 
 bench: venv
 	$(PY) bench/bench_analysis.py

@@ -42,6 +42,16 @@ def run(project, interval, monkeypatch, **kw):
     return r, snaps
 
 
+@pytest.fixture(scope="module")
+def unthrottled():
+    """``heli_discrete()`` and its run with every change of the best reported (no throttling), run once for
+    the tests that only read it."""
+    project = heli_discrete()
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        r, snaps = run(project, 0.0, monkeypatch)
+    return project, r, snaps
+
+
 def key(s):
     return (s.phase, s.score, s.objective, s.evaluations, repr(s.design))
 
@@ -64,9 +74,8 @@ def assert_improving(snaps, grid_tolerance=0.0):
                 assert b.score < a.score
 
 
-def test_every_improvement_is_reported_and_the_last_is_the_result(monkeypatch):
-    project = heli_discrete()
-    r, snaps = run(project, 0.0, monkeypatch)  # no throttling: every change of the best
+def test_every_improvement_is_reported_and_the_last_is_the_result(unthrottled):
+    project, r, snaps = unthrottled  # no throttling: every change of the best
     assert r.feasible and len(snaps) >= 4
     assert all(isinstance(s, BestSoFar) for s in snaps)
     assert [s.phase for s in snaps][0] == "global" and {s.phase for s in snaps} == set(ORDER)
@@ -103,9 +112,8 @@ def test_random_excitation_snapshots_and_the_polish_grid(monkeypatch):
     assert k[-1] == pytest.approx(r.x[0])  # the 1-variable stiffness, as the result's
 
 
-def test_throttled_to_ten_a_second_but_every_phase_end_is_reported(monkeypatch):
-    project = heli_discrete()
-    r_all, every = run(project, 0.0, monkeypatch)
+def test_throttled_to_ten_a_second_but_every_phase_end_is_reported(unthrottled, monkeypatch):
+    project, r_all, every = unthrottled
     # a huge interval: only the first snapshot and those forced at the end of a phase
     r_few, few = run(project, 1e9, monkeypatch)
     assert r_few.design == r_all.design  # the same seeded run
@@ -145,9 +153,8 @@ def test_stop_from_the_callback_returns_the_last_snapshot():
     assert r.cancelled and snaps == []  # nothing evaluated, nothing to report
 
 
-def test_reporting_does_not_change_the_search(monkeypatch):
-    project = heli_discrete()
-    r_with, _ = run(project, 0.0, monkeypatch)
+def test_reporting_does_not_change_the_search(unthrottled):
+    project, r_with, _ = unthrottled
     r_without = optimize_project(project)
     assert np.array_equal(r_with.x, r_without.x) and r_with.design == r_without.design
     assert [h["best_score"] for h in r_with.history] == [h["best_score"] for h in r_without.history]

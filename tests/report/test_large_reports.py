@@ -62,8 +62,6 @@ def test_many_points_pdf_is_summarised_and_csv_complete(many_points, tmp_path):
     assert "P79 z [g^2/Hz]" in head
 
 
-def test_a_few_points_are_all_drawn(cases):
-    case = cases["c130b_propeller"]
-    pdf = build_pdf_report(case.project, case.result)
-    text = flat("\n".join(p.extract_text() for p in pypdf.PdfReader(io.BytesIO(pdf)).pages))
+def test_a_few_points_are_all_drawn(reports):
+    text = flat(reports["c130b_propeller"][1])  # the example's own report (write_pdf_report of build_pdf_report)
     assert "The plots show the first" not in text and "Shown:" not in text

@@ -5,9 +5,9 @@ import pytest
 
 from isolab.report import write_csv_report, write_pdf_report
 
-from .conftest import montecarlo_of
+from .conftest import montecarlo_of, pdf_text
 from .test_csv_report import column, read
-from .test_pdf_report import flat, pdf_text
+from .test_pdf_report import flat
 
 pytest.importorskip("isolab.core.montecarlo")
 

@@ -13,24 +13,8 @@ from isolab.report import pdf_report, write_pdf_report
 EXAMPLES = [p.stem for p in example_paths()]
 
 
-def pdf_text(path) -> str:
-    reader = pypdf.PdfReader(path)
-    return "\n".join(page.extract_text() for page in reader.pages)
-
-
 def flat(text: str) -> str:
     return re.sub(r"\s+", " ", text)
-
-
-@pytest.fixture(scope="module")
-def reports(cases, tmp_path_factory):
-    """{example: (path, text)} — each example's report, built once."""
-    folder = tmp_path_factory.mktemp("pdf")
-    out = {}
-    for name, case in cases.items():
-        path = write_pdf_report(case.project, case.result, folder / f"{name}.pdf")
-        out[name] = (path, pdf_text(path))
-    return out
 
 
 @pytest.mark.parametrize("name", EXAMPLES)
