@@ -43,10 +43,10 @@ def test_require_finite_names_the_inputs_of_the_stage():
 
 def test_a_pulse_that_needs_too_many_steps_is_refused_at_once():
     pulse = ShockPulse("long", "half_sine", 10.0, 1e12, where="excitation.shock[3]")
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # this process' CPU time: what the check costs, whatever else the machine runs
     with pytest.raises(ModelError, match=r"^excitation\.shock\[3\]: the pulse needs 1e\+1[0-9] time steps"):
         pulse.segments(1e-4)
-    assert time.perf_counter() - t0 < 0.5
+    assert time.process_time() - t0 < 0.5
     assert len(pulse.segments(1e11).nodes_s) == 11  # 10 steps of the pulse, its own nodes
 
 
@@ -59,7 +59,7 @@ def test_a_pulse_that_needs_too_many_steps_is_refused_at_once():
                                                           r"of magnitude at most"),
 ])
 def test_meaningless_values_are_named(key, value, message):
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # CPU time, as above
     with pytest.raises((ModelError, ProjectError), match=message):
         parse_project(_shock_project(**{key: value})).analyze()
-    assert time.perf_counter() - t0 < 5.0
+    assert time.process_time() - t0 < 5.0

@@ -10,6 +10,26 @@ import pytest  # noqa: E402
 
 from isolab.io.project import example_paths  # noqa: E402
 
+#: the tests' timeouts for the window's background work (an analysis, a study, a report on a worker thread) guard
+#: against hangs, they do not time the work: with `make test`'s two test processes on two cores, and whatever else
+#: the machine runs, that work takes several times as long as alone, so every qtbot wait gets this many times the
+#: timeout written in the test (ISOLAB_TEST_WAIT_SCALE=1 for the timeouts as written)
+WAIT_SCALE = float(os.environ.get("ISOLAB_TEST_WAIT_SCALE", "3"))
+SCALED_WAITS = ("waitSignal", "waitSignals", "waitUntil", "waitExposed", "waitActive", "waitCallback")
+
+
+@pytest.fixture
+def qtbot(qtbot):
+    """pytest-qt's qtbot whose waits allow WAIT_SCALE times their timeout (default 5 s, as pytest-qt's)."""
+    for name in SCALED_WAITS:
+        wait = getattr(qtbot, name)
+
+        def scaled(*args, _wait=wait, timeout=5000, **kwargs):
+            return _wait(*args, timeout=int(timeout * WAIT_SCALE), **kwargs)
+
+        setattr(qtbot, name, scaled)
+    return qtbot
+
 
 
 @pytest.fixture

@@ -22,11 +22,11 @@ def _bomb(levels=10, width=10):
 
 
 def test_alias_bomb_is_refused_before_expansion():
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # this process' CPU time: what the check costs, whatever else the machine runs
     with pytest.raises(YamlError, match=r"^a5\[3\]: the file holds more than 500 000 values \(aliases "
                                         r"expanded\) \(YAML line 6, column \d+\)"):
         load_yaml(_bomb())
-    assert time.perf_counter() - t0 < 0.5
+    assert time.process_time() - t0 < 0.5
 
 
 def test_too_many_aliases():
@@ -62,10 +62,10 @@ def test_bad_yaml_is_one_line(text, message):
 
 def test_a_mapping_with_too_many_keys_is_refused_early():
     text = "{" + ", ".join(f"k{i}: {i}" for i in range(200_000)) + "}"
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # CPU time, as above
     with pytest.raises(YamlError, match=rf"^\(top level\): a mapping with more than {safe_yaml.MAX_KEYS} keys"):
         load_yaml(text)
-    assert time.perf_counter() - t0 < 3.0
+    assert time.process_time() - t0 < 3.0
     load_yaml("{" + ", ".join(f"k{i}: {i}" for i in range(safe_yaml.MAX_KEYS)) + "}")  # the limit itself is fine
 
 
