@@ -4,6 +4,7 @@ import os
 import subprocess
 import sys
 
+import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication
 
@@ -13,6 +14,7 @@ from isolab.io.catalog import BUNDLED_CATALOG
 from .test_editing import type_into
 
 
+@pytest.mark.alone
 def test_export_pdf_report_and_csv(window, qtbot, opened, tmp_path):
     opened("thesis_ch3_inclined")
     mc = window.show_panel("montecarlo")

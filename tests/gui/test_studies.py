@@ -4,6 +4,7 @@ superseded runs, apply design (undoable), and the worker machinery itself."""
 import threading
 
 import numpy as np
+import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication
 
@@ -71,6 +72,7 @@ def test_montecarlo_runs_to_completion(window, qtbot, opened):
     assert window.document.study("montecarlo", current_only=True) is r
 
 
+@pytest.mark.alone
 def test_montecarlo_stop_midway_keeps_partial_result(window, qtbot, opened):
     opened("c130b")
     mc = window.show_panel("montecarlo")
