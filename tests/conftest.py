@@ -13,6 +13,7 @@ SLOW_FIRST = (
     "core/test_shock.py", "optim/test_best_so_far.py", "fuzz/test_corpus.py", "gui/test_results.py",
     "gui/test_edit_storm.py", "report/test_large_reports.py", "core/test_montecarlo_memory.py",
     "optim/test_shock_optimization.py", "gui/test_shock_gui.py", "gui/test_optimization_live.py",
+    "optim/test_relaxation.py",
 )
 
 
