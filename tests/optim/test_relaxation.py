@@ -152,3 +152,27 @@ def test_the_grid_optimum_is_within_a_tenth_of_a_percent_of_the_relaxation_bound
     fractions = [f for f, _ in messages]
     assert fractions == sorted(fractions)
     assert {h["phase"] for h in grid.history} == {"global", "polish", "neighbourhood"}
+
+
+def test_stopped_during_the_relaxation_the_nearest_grid_design_of_its_best_is_kept():
+    from isolab.core import CancelToken
+
+    problem = OptimizationProblem.from_project(variant(variables=SCENARIOS["discrete-free"][0]))
+    token = CancelToken()
+    snaps = []
+
+    def progress(fraction, message):  # Stop after a few generations of the relaxation
+        if message.startswith("relaxation, generation 5"):
+            token.cancel()
+
+    settings_ = SolverSettings(seed=1, population=16, generations=200, stall_generations=200, time_limit_s=60)
+    r = optimize(problem, settings_, progress=progress, cancel=token, on_best=snaps.append)
+    assert token.cancelled and r.cancelled
+    own = problem.encode(problem.system.isolators)
+    assert problem.discrete_key(r.x) != problem.discrete_key(own)  # not the project's own design
+    points = problem.location.points
+    for d in r.design:  # on the grid, every point used once
+        assert np.min(np.linalg.norm(points - np.array(d["position_mm"]) * 1e-3, axis=1)) < 1e-9
+    assert len({tuple(d["position_mm"]) for d in r.design}) == problem.n_isolators
+    assert snaps and snaps[-1].design == r.design
+    assert snaps[-1].objective == pytest.approx(r.objective, rel=1e-9)

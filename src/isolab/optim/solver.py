@@ -815,11 +815,14 @@ def _relaxation_starts(tracker, problem, relaxed, settings, initial, executor, p
         tracker.cancelled = sub.cancelled
         x_r = local.x if local.x is not None else (sub.best[1] if sub.best is not None else None)
         if x_r is None or sub.cancelled:
+            _stopped(tracker, problem, relaxed, x_r)
             return []
         sub.phase_deadline = tracker.deadline  # the multipliers below are part of this phase
         merit = _Merit(sub, relaxed, _Polisher(sub, relaxed, ev_r), x_r)
     except _Stop:
         tracker.cancelled = sub.cancelled
+        _stopped(tracker, problem, relaxed, local.x if local.x is not None else
+                 (sub.best[1] if sub.best is not None else None))
         return []
     finally:
         tracker.evaluator.designs_evaluated += ev_r.designs_evaluated
@@ -851,6 +854,16 @@ def _relaxation_starts(tracker, problem, relaxed, settings, initial, executor, p
     report_progress(progress, 1.0, f"rounding: best {ev_y.objective[b]:.5g} {problem.objective_unit}, "
                                    f"{int(ev_y.n_violated[b])} limit(s) violated")
     return [ev_y.X[i].copy() for i in order[:_ROUNDING_STARTS]]
+
+
+def _stopped(tracker, problem, relaxed, x_r) -> None:
+    """Stopped during the relaxation: the nearest rounding of its best design so far becomes the run's
+    best design (scored as ``analyze`` does, and reported), so that Stop keeps the best found so far."""
+    if not tracker.cancelled or x_r is None:
+        return
+    x = roundings(problem, relaxed, x_r, limit=1)[:1]
+    tracker.record(tracker.evaluator.evaluate(x, density=1.0))
+    tracker.report_best(force=True)
 
 
 def objective_of(problem: OptimizationProblem, result) -> float:
