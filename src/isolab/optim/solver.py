@@ -803,6 +803,10 @@ def _relaxation_starts(tracker, problem, relaxed, settings, initial, executor, p
     sub = _Tracker(relaxed, ev_r, settings, progress, tracker.cancel, tracker.t0)
     sub.deadline = t_end
     local = _LocalState()
+
+    def relaxed_best():  # the relaxation's design so far: its polished best, else its search's
+        return local.x if local.x is not None else (sub.best[1] if sub.best is not None else None)
+
     try:
         seeds = _seed_designs(relaxed, initial)
         _global_search(sub, relaxed, settings, seeds, 0, tracker.t0 + _GLOBAL_SHARE * (t_end - tracker.t0), 1)
@@ -813,7 +817,7 @@ def _relaxation_starts(tracker, problem, relaxed, settings, initial, executor, p
             except _Stop:
                 pass
         tracker.cancelled = sub.cancelled
-        x_r = local.x if local.x is not None else (sub.best[1] if sub.best is not None else None)
+        x_r = relaxed_best()
         if x_r is None or sub.cancelled:
             _stopped(tracker, problem, relaxed, x_r)
             return []
@@ -821,8 +825,7 @@ def _relaxation_starts(tracker, problem, relaxed, settings, initial, executor, p
         merit = _Merit(sub, relaxed, _Polisher(sub, relaxed, ev_r), x_r)
     except _Stop:
         tracker.cancelled = sub.cancelled
-        _stopped(tracker, problem, relaxed, local.x if local.x is not None else
-                 (sub.best[1] if sub.best is not None else None))
+        _stopped(tracker, problem, relaxed, relaxed_best())
         return []
     finally:
         tracker.evaluator.designs_evaluated += ev_r.designs_evaluated
