@@ -16,6 +16,10 @@ from ..random_response import RandomResult
 
 __all__ = ["batch_random_response"]
 
+#: samples x frequencies per block of the partial fractions (:func:`_power_batch`): a block's
+#: (samples, 12, F) work array, ~0.8 MB, stays in the cache (twice as fast as the whole batch)
+_BLOCK_VALUES = 8192
+
 
 def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, work=None, isolator_modal=None,
                  w_isolator=None, rms_weights=None):
@@ -67,27 +71,42 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     weights = weights_of(lp)
     k = weights.shape[1]
     w2 = (2 * np.pi * f) ** 2
-    work = {} if work is None else work
-    t = _buffer(work, "t", (b, 6, f.size))
-    g = _buffer(work, "g", (b, 12, f.size))
-    tq, q = g[:, :6], g[:, 6:]
+    base = np.stack([np.ones_like(w2), w2])  # (2, F)
     # t = α/β − ω²/β as one small product per sample: (6 × 2)·(2 × F)
     coef = np.stack([mu.real * inv_beta, -inv_beta], axis=-1)  # (B, 6, 2)
-    np.matmul(coef, np.stack([np.ones_like(w2), w2]), out=t)
-    np.multiply(t, t, out=q)
-    q += 1.0
-    np.divide(1.0, q, out=q)
-    np.multiply(t, q, out=tq)
+    work = {} if work is None else work
     if rms_weights is None:
-        power = np.matmul(weights, g, out=_buffer(work, "power", (b, k, f.size)))
+        power = _buffer(work, "power", (b, k, f.size))
     else:
-        power = np.matmul(weights, np.matmul(g, rms_weights))  # (B, K, W)
+        power = np.empty((b, k, rms_weights.shape[1]))
+    gw = None if isolator_modal is None else np.empty((b, 12))  # Σ_f g(f) w_f of the isolator deflections
+    # the batch in blocks whose (block, 12, F) work array stays in the cache: the element-wise
+    # passes are memory-bound over the whole batch (twice the time); per sample the same products
+    size = max(1, min(b, _BLOCK_VALUES // f.size))
+    t = _buffer(work, "t", (size, 6, f.size))
+    g = _buffer(work, "g", (size, 12, f.size))
+    for start in range(0, b, size):
+        stop = min(b, start + size)
+        n = stop - start
+        tb, gb = t[:n], g[:n]
+        tq, q = gb[:, :6], gb[:, 6:]
+        np.matmul(coef[start:stop], base, out=tb)
+        np.multiply(tb, tb, out=q)
+        q += 1.0
+        np.divide(1.0, q, out=q)
+        np.multiply(tb, q, out=tq)
+        if rms_weights is None:
+            np.matmul(weights[start:stop], gb, out=power[start:stop])
+        else:
+            np.matmul(weights[start:stop], np.matmul(gb, rms_weights), out=power[start:stop])  # (n, K, W)
+        if gw is not None:
+            np.matmul(gb, w_isolator, out=gw[start:stop])
     if isolator_modal is None:
         return power, None
     li = isolator_modal.reshape(b, -1, 6) / mu[:, None, :]  # (B, 3n, 6): L_r / μ_r
     c = li * np.matmul(li.conj(), np.swapaxes(h, -1, -2))
     wi = np.concatenate([2.0 * c.real, 2.0 * c.imag], axis=-1) * inv_beta2  # (B, 3n, 12)
-    ms = np.matmul(wi, np.matmul(g, w_isolator)[..., None])[..., 0]  # (B, 3n)
+    ms = np.matmul(wi, gw[..., None])[..., 0]  # (B, 3n)
     return power, ms
 
 
