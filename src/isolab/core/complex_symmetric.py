@@ -34,8 +34,8 @@ __all__ = ["eig_nearly_diagonal_symmetric"]
 
 #: a member whose correction E exceeds this in any entry has eigenvalues too close for the refinement
 _CORRECTION_LIMIT = 0.25
-#: corrections below this are converged: one more step takes them to rounding (quadratic convergence)
-_CONVERGED = 1e-8
+#: a correction below this is the last: it leaves an error of order its square, ~1e-14 (quadratic convergence)
+_CONVERGED = 1e-7
 #: at most this many refinement steps
 _MAX_STEPS = 8
 #: accepted relative residual ``‖D X − X diag(μ)‖ / ‖D‖`` and ``‖X^T X − I‖``
@@ -63,46 +63,48 @@ def eig_nearly_diagonal_symmetric(d):
     n = shape[-1]
     d = d.reshape(-1, n, n)
     idx = np.arange(n)
-    eye = np.eye(n)
     # the first step from X = I needs no products: R = 0, S = D
-    lam = np.array(d[:, idx, idx])
-    e = _correction(d, np.zeros_like(d), lam, idx)
-    size = np.abs(e).max(axis=(-1, -2))
-    x = e
+    mu = np.array(d[:, idx, idx])
+    x = _correction(d, None, mu, idx)
+    size = np.abs(x).max(axis=(-1, -2))
     x[:, idx, idx] = 1.0
     general = ~(size <= _CORRECTION_LIMIT)  # also NaN: eigenvalues too close
-    mu = lam
     todo = np.flatnonzero(~general & (size > _CONVERGED))  # members still refining
+    # the members still refining, kept together (gathered again only when some leave)
+    xs, ds = _rows(x, todo), _rows(d, todo)
     for _ in range(_MAX_STEPS):
         if todo.size == 0:
             break
-        xs = x[todo]
         xt = np.swapaxes(xs, -1, -2)
-        r = eye - xt @ xs
-        s = xt @ (d[todo] @ xs)
+        r = _identity_minus(xt @ xs)
+        s = xt @ (ds @ xs)
         lam = s[:, idx, idx] / (1.0 - r[:, idx, idx])
         e = _correction(s, r, lam, idx)
         size = np.abs(e).max(axis=(-1, -2))
         close = ~(size <= _CORRECTION_LIMIT)
-        x[todo] = xs + xs @ e
-        general[todo[close]] = True
+        xs = xs + xs @ e
         # a correction of size ε leaves an error of order ε² (quadratic convergence)
-        todo = todo[~close & (size > _CONVERGED)]
-    general[todo] = True  # did not converge
-    ok = np.flatnonzero(~general)
-    x_inv = np.empty_like(x)
-    if ok.size:
-        xo = x[ok]
-        # the Rayleigh quotients of the final vectors, and their check
-        xt = np.swapaxes(xo, -1, -2)
-        dx = d[ok] @ xo
-        mu[ok] = (xt @ dx)[:, idx, idx]
-        norm = np.abs(d[ok]).max(axis=(-1, -2))
-        residual = np.abs(dx - xo * mu[ok][:, None, :]).max(axis=(-1, -2)) / np.where(norm > 0, norm, 1.0)
-        ortho = np.abs(xt @ xo - eye).max(axis=(-1, -2))
-        bad = ~((residual <= _RESIDUAL_LIMIT) & (ortho <= _RESIDUAL_LIMIT))
-        general[ok[bad]] = True
-        x_inv[ok] = xt
+        stay = ~close & (size > _CONVERGED)
+        if not stay.all():
+            x[todo[~stay]] = xs[~stay]
+            general[todo[close]] = True
+            todo, xs, ds = todo[stay], xs[stay], ds[stay]
+    if todo.size:
+        x[todo] = xs
+        general[todo] = True  # did not converge
+    # the Rayleigh quotients of the final vectors, and their check (on every member: cheaper than
+    # gathering the refined ones; the others are decomposed again below)
+    xt = np.swapaxes(x, -1, -2)
+    with np.errstate(all="ignore"):  # members given up on may hold inf/NaN: they fail the check
+        dx = d @ x
+        refined_mu = np.einsum("bij,bij->bj", x, dx)  # diag(X^T D X)
+        norm = np.abs(d).max(axis=(-1, -2))
+        dx -= x * refined_mu[:, None, :]
+        residual = np.abs(dx).max(axis=(-1, -2)) / np.where(norm > 0, norm, 1.0)
+        ortho = np.abs(_identity_minus(xt @ x)).max(axis=(-1, -2))
+    general |= ~((residual <= _RESIDUAL_LIMIT) & (ortho <= _RESIDUAL_LIMIT))
+    mu = np.where(general[:, None], mu, refined_mu)
+    x_inv = np.array(xt)
     rest = np.flatnonzero(general)
     if rest.size:
         mu[rest], x[rest] = np.linalg.eig(d[rest])
@@ -110,11 +112,25 @@ def eig_nearly_diagonal_symmetric(d):
     return mu.reshape(shape[:-1]), x.reshape(shape), x_inv.reshape(shape), general.reshape(shape[:-2])
 
 
+def _identity_minus(p):
+    """``I − p`` for a batch p (B, n, n), in place (subtracting a broadcast identity runs loops of n elements)."""
+    np.negative(p, out=p)
+    p.reshape(p.shape[0], -1)[:, :: p.shape[-1] + 1] += 1.0
+    return p
+
+
+def _rows(a, rows):
+    """``a[rows]``, without a copy when ``rows`` are all of them (the common case: every member refines)."""
+    return a if rows.size == a.shape[0] else a[rows]
+
+
 def _correction(s, r, lam, idx):
-    """The refinement's correction E from ``S = X^T D X``, ``R = I − X^T X`` and the Rayleigh quotients."""
+    """The refinement's correction E from ``S = X^T D X``, ``R = I − X^T X`` (None: zero) and the
+    Rayleigh quotients."""
     gap = lam[:, None, :] - lam[:, :, None]  # λ_j − λ_i
     gap[:, idx, idx] = 1.0
+    e = np.array(s) if r is None else lam[:, None, :] * r + s
     with np.errstate(divide="ignore", invalid="ignore"):  # equal eigenvalues: inf/NaN, caught as too close
-        e = (s + lam[:, None, :] * r) / gap
-    e[:, idx, idx] = 0.5 * r[:, idx, idx]
+        e /= gap
+    e[:, idx, idx] = 0.0 if r is None else 0.5 * r[:, idx, idx]
     return e

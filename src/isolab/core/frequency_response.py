@@ -82,7 +82,7 @@ class ModalReceptance:
     def point_modal(self, points_m) -> np.ndarray:
         """L_P = T(P) Φ V for points (..., P, 3) [m]; returns (..., P, 3, 6)."""
         t = point_transfer(points_m)
-        return np.einsum("...pik,...kr->...pir", t, self.modal_left)
+        return np.matmul(t, self.modal_left[..., None, :, :])  # a stacked matmul: several times einsum's speed
 
     def modal_factor(self, frequencies_hz) -> np.ndarray:
         """1 / (μ_r − ω²) for frequencies (F,) [Hz]; returns (..., F, 6)."""

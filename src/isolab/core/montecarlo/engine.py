@@ -57,7 +57,7 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     right = rec.modal_right[..., :, cols]  # (B, 6, J)
     if excitation.correlation == "coherent":
         right = right.sum(axis=-1, keepdims=True)
-    h = np.einsum("...rj,...sj->...rs", right, right.conj()) / (mu.conj()[..., None, :] - mu[..., :, None])
+    h = np.matmul(right, np.swapaxes(right.conj(), -1, -2)) / (mu.conj()[..., None, :] - mu[..., :, None])
     b = mu.shape[0]
     # g = 1/(α − ω² + iβ) with t = (α − ω²)/β and q = 1/(1 + t²): g = (t q − i q)/β, and
     # 2 Re(c g) = (2 c.re/β) t q + (2 c.im/β) q; the 1/β goes into the weights
@@ -65,7 +65,7 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     inv_beta2 = np.tile(inv_beta, 2)[:, None, :]
 
     def weights_of(left):  # (B, K, 12) weights of the power at the rows of ``left`` (B, P, 3, 6)
-        c = (left * np.einsum("...pis,...rs->...pir", left.conj(), h)).reshape(b, -1, 6)
+        c = (left * np.matmul(left.conj(), np.swapaxes(h, -1, -2)[:, None])).reshape(b, -1, 6)
         return np.concatenate([2.0 * c.real, 2.0 * c.imag], axis=-1) * inv_beta2
 
     weights = weights_of(lp)
