@@ -59,7 +59,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=20000, help="Monte Carlo samples")
     ap.add_argument("--population", type=int, default=1024,
-                    help="population of the global-search timing (chunks of CHUNK_SYSTEMS = 256 designs)")
+                    help="population of the global-search timing (chunks of CHUNK_SYSTEMS = 512 designs)")
     ap.add_argument("--generations", type=int, default=6, help="generations of the optimization timings")
     ap.add_argument("--repeat", type=int, default=2, help="timed runs of each; the best is reported")
     ap.add_argument("--quick", action="store_true", help="small sizes (a smoke run)")

@@ -119,6 +119,7 @@ def test_chunks_reuse_the_planned_modes_and_score_as_if_they_computed_them(max_g
             in_chunks.append(len(builds) - before)
 
     monkeypatch.setattr(objective, "_evaluate_chunk", counted)
+    monkeypatch.setattr(objective, "CHUNK_SYSTEMS", 256)  # 4 designs x 64 samples per chunk
     ev = Evaluator(problem, max_grid=max_grid)
     planned = ev.evaluate(X)
     assert ev.chunk_designs < 11 and len(in_chunks) >= 3

@@ -43,8 +43,9 @@ FEASIBILITY_TOLERANCE = 1e-9
 
 #: mount systems (designs x systems per design) per chunk at most: a larger batch is evaluated
 #: in chunks, here as on a cluster (fixed, like the Monte Carlo batches: batched numpy is exact
-#: per row only to rounding, so the chunks, not who computes them, fix the last bits)
-CHUNK_SYSTEMS = 256
+#: per row only to rounding, so the chunks, not who computes them, fix the last bits). 512: each
+#: chunk's fixed cost of ~300 numpy calls is ~2 us per system (256: ~8 us of a robust system's ~80)
+CHUNK_SYSTEMS = 512
 
 _SERIAL = InProcessExecutor()
 
