@@ -128,24 +128,25 @@ def assemble(arrays: MountArrays) -> SystemMatrices:
     sk = skew(arrays.positions_m)
     kg_s = kg @ sk
     s_kg_s = sk @ kg_s
-    eta = np.asarray(arrays.loss_factor, dtype=float)[..., None, None]
-
-    def total(weight):
-        if weight is None:
-            a, b, c = kg.sum(axis=-3), kg_s.sum(axis=-3), s_kg_s.sum(axis=-3)
-        else:
-            a, b, c = (weight * kg).sum(axis=-3), (weight * kg_s).sum(axis=-3), (weight * s_kg_s).sum(axis=-3)
-        out = np.empty(a.shape[:-2] + (6, 6))
-        out[..., :3, :3] = a
-        out[..., :3, 3:] = -b
-        out[..., 3:, :3] = -np.swapaxes(b, -1, -2)
-        out[..., 3:, 3:] = -c
-        return 0.5 * (out + np.swapaxes(out, -1, -2))  # exactly symmetric for eigh / Cholesky
+    # K = Σ T^T Kg T and K_eta = Σ η T^T Kg T: both sums over the isolators as one product
+    # (weights 1 and η) of the three blocks of every isolator, (..., 2, n) x (..., n, 27)
+    n = kg.shape[-3]
+    blocks = np.concatenate([kg, kg_s, s_kg_s], axis=-1).reshape(kg.shape[:-3] + (n, 27))
+    eta = np.broadcast_to(np.asarray(arrays.loss_factor, dtype=float), kg.shape[:-2])
+    weights = np.stack([np.ones_like(eta), eta], axis=-2)
+    sums = np.moveaxis((weights @ blocks).reshape(kg.shape[:-3] + (2, 3, 9)), -3, 0)
+    a, b, c = sums[..., :3], sums[..., 3:6], sums[..., 6:]
+    out = np.empty((2,) + kg.shape[:-3] + (6, 6))  # K and K_eta, each contiguous
+    out[..., :3, :3] = a
+    out[..., :3, 3:] = -b
+    out[..., 3:, :3] = -np.swapaxes(b, -1, -2)
+    out[..., 3:, 3:] = -c
+    out = 0.5 * (out + np.swapaxes(out, -1, -2))  # exactly symmetric for eigh / Cholesky
 
     return SystemMatrices(
         mass=np.asarray(arrays.mass_matrix, dtype=float),
-        stiffness=total(None),
-        damping_stiffness=total(eta),
+        stiffness=out[0],
+        damping_stiffness=out[1],
         isolator_stiffness=kg,
         isolator_transfer=point_transfer(arrays.positions_m),
     )

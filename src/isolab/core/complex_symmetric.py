@@ -75,7 +75,7 @@ def eig_nearly_diagonal_symmetric(d):
     for _ in range(_MAX_STEPS):
         if todo.size == 0:
             break
-        xt = np.swapaxes(xs, -1, -2)
+        xt = _transposed(xs)
         r = _identity_minus(xt @ xs)
         s = xt @ (ds @ xs)
         lam = s[:, idx, idx] / (1.0 - r[:, idx, idx])
@@ -94,7 +94,7 @@ def eig_nearly_diagonal_symmetric(d):
         general[todo] = True  # did not converge
     # the Rayleigh quotients of the final vectors, and their check (on every member: cheaper than
     # gathering the refined ones; the others are decomposed again below)
-    xt = np.swapaxes(x, -1, -2)
+    xt = _transposed(x)
     with np.errstate(all="ignore"):  # members given up on may hold inf/NaN: they fail the check
         dx = d @ x
         refined_mu = np.einsum("bij,bij->bj", x, dx)  # diag(X^T D X)
@@ -104,7 +104,7 @@ def eig_nearly_diagonal_symmetric(d):
         ortho = np.abs(_identity_minus(xt @ x)).max(axis=(-1, -2))
     general |= ~((residual <= _RESIDUAL_LIMIT) & (ortho <= _RESIDUAL_LIMIT))
     mu = np.where(general[:, None], mu, refined_mu)
-    x_inv = np.array(xt)
+    x_inv = xt
     rest = np.flatnonzero(general)
     if rest.size:
         mu[rest], x[rest] = np.linalg.eig(d[rest])
@@ -117,6 +117,12 @@ def _identity_minus(p):
     np.negative(p, out=p)
     p.reshape(p.shape[0], -1)[:, :: p.shape[-1] + 1] += 1.0
     return p
+
+
+def _transposed(a):
+    """The transposes of a batch (B, n, n), contiguous: a product with a transposed view takes twice as
+    long as the copy and a product with a contiguous one together."""
+    return np.ascontiguousarray(np.swapaxes(a, -1, -2))
 
 
 def _rows(a, rows):

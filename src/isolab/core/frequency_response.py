@@ -54,7 +54,7 @@ class ModalReceptance:
     @classmethod
     def from_matrices(cls, matrices: SystemMatrices, modal: ModalResult) -> "ModalReceptance":
         phi = modal.shapes
-        phit = np.swapaxes(phi, -1, -2)
+        phit = np.ascontiguousarray(np.swapaxes(phi, -1, -2))  # a product with a transposed view is slower
         d = np.zeros(phi.shape, dtype=complex)
         d += phit @ matrices.damping_stiffness @ phi * 1j
         idx = np.arange(6)

@@ -72,10 +72,11 @@ def modal_analysis(mass, stiffness) -> ModalResult:
     m = np.asarray(mass, dtype=float)
     k = np.asarray(stiffness, dtype=float)
     l_inv = np.linalg.inv(np.linalg.cholesky(m))
-    a = l_inv @ k @ np.swapaxes(l_inv, -1, -2)
+    l_inv_t = np.ascontiguousarray(np.swapaxes(l_inv, -1, -2))  # products with transposed views are slower
+    a = l_inv @ k @ l_inv_t
     a = 0.5 * (a + np.swapaxes(a, -1, -2))
     lam, y = np.linalg.eigh(a)
-    phi = np.swapaxes(l_inv, -1, -2) @ y
+    phi = l_inv_t @ y
     scale = np.maximum(np.abs(lam[..., -1:]), np.finfo(float).tiny)
     rigid = lam <= RIGID_BODY_TOLERANCE * scale
     stable = ~np.any(rigid, axis=-1)
