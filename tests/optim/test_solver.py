@@ -190,13 +190,23 @@ def test_further_rounds_spend_the_time_left_on_discrete_locations_and_never_end_
     problem = OptimizationProblem.from_project(project)
     base = dict(seed=3, population=8, generations=6, stall_generations=3, time_limit_s=60, polish_starts=1)
     one = optimize(problem, SolverSettings(**base))
-    more = optimize(problem, SolverSettings(**base, rounds=2))
+    messages = []
+    more = optimize(problem, SolverSettings(**base, rounds=2), progress=lambda f, m: messages.append((f, m)))
     phases = [h["phase"] for h in more.history]
     starts = [i for i in range(1, len(phases)) if phases[i] == "global" and phases[i - 1] != "global"]
     assert len(starts) == 2  # two further global runs, each followed by its own local phase
     assert more.feasible and more.objective <= one.objective * (1 + 1e-9)
     assert [h["phase"] for h in one.history].count("global") == len(
         [h for h in more.history[: starts[0]] if h["phase"] == "global"])  # the first round is the same run
+    # the progress bar never goes back: the first pass fills it up to _ROUNDS_PROGRESS, the rounds the rest
+    from isolab.optim import solver
+
+    fractions = [f for f, _ in messages]
+    assert fractions == sorted(fractions) and fractions[-1] == 1.0
+    rounds = [(f, m) for f, m in messages[:-1] if m.startswith("round ")]
+    assert {m.split(",")[0] for _, m in rounds} == {"round 1", "round 2"}
+    assert all(f >= solver._ROUNDS_PROGRESS for f, _ in rounds)
+    assert all(f <= solver._ROUNDS_PROGRESS for f, m in messages[:-1] if not m.startswith("round "))
 
 
 def test_neighbours_relocate_each_isolator_to_every_free_grid_point():

@@ -736,23 +736,31 @@ def _descend(tracker, problem, evaluator, polish, state, x, rank, span=(0.85, 1.
 
 #: a further round starts only while at least this share of the time limit remains
 _ROUND_MIN_SHARE = 0.25
+#: with further rounds the first global search and local phase fill the progress bar up to this
+#: fraction; the rounds, bounded by the time limit only, fill the rest by time (the bar never goes back)
+_ROUNDS_PROGRESS = 0.7
 
 
-def _further_rounds(tracker, problem, evaluator, settings, seeds, state, n_runs):
+def _further_rounds(tracker, problem, evaluator, settings, seeds, state, n_runs, progress=None):
     """Location variables: spend the time left on fresh rounds (a global run with its own stream,
     then the local phase from its own best designs), keeping the best design of all.
 
     Different seeds tend to end in different basins (of the grid, or of the continuous
     regions: which isolator takes which corner); independent rounds make every seed visit
     several, so that the results agree. A round starts only while a
-    quarter of the time limit remains; at most ``settings.rounds`` of them.
+    quarter of the time limit remains; at most ``settings.rounds`` of them. ``progress`` (the
+    run's own callback) then shows the time from the first round's start to the deadline on
+    the last part of the bar (:data:`_ROUNDS_PROGRESS` to 1).
     """
-    if problem.location is None:
+    if not _has_rounds(problem, settings):
         return
+    begin = time.perf_counter()
     for r in range(settings.rounds):
         remaining = tracker.deadline - time.perf_counter()
         if tracker.cancelled or remaining < _ROUND_MIN_SHARE * settings.time_limit_s:
             return
+        if progress is not None:
+            tracker.progress = _by_time(progress, _ROUNDS_PROGRESS, 1.0, begin, tracker.deadline, f"round {r + 1}, ")
         tracker.archive_x, tracker.archive_score = np.zeros((0, problem.size)), np.zeros(0)  # this round's own
         tracker.timed_out = False
         _global_search(tracker, problem, settings, seeds[:1], n_runs + r, time.perf_counter() + 0.5 * remaining,
@@ -779,6 +787,20 @@ _RELAXATION_SHARE = 0.35
 _ROUNDINGS_POLISHED = 8
 #: the best polished roundings that become starting designs of the grid search
 _ROUNDING_STARTS = 3
+
+
+def _has_rounds(problem, settings) -> bool:
+    """Whether the run may spend its time left on further rounds (:func:`_further_rounds`)."""
+    return problem.location is not None and settings.polish and settings.rounds > 0
+
+
+def _by_time(progress, start, stop, t_begin, t_end, prefix=""):
+    """A progress callback for phases bounded by time only: the share of the time from ``t_begin`` to
+    ``t_end`` gone, mapped onto ``start..stop`` whatever fraction the phase reports (monotone)."""
+    def report(fraction, message):
+        gone = (time.perf_counter() - t_begin) / max(t_end - t_begin, 1e-9)
+        progress(start + (stop - start) * min(max(gone, 0.0), 1.0), prefix + message)
+    return report
 
 
 def _scaled(progress, start, stop, prefix=""):
@@ -937,14 +959,16 @@ def optimize(problem: OptimizationProblem, settings: SolverSettings | None = Non
         executor = own = executor_for(settings.scheduler, where=scheduler_key)
     evaluator = Evaluator(problem, density=0.5, workers=settings.workers, executor=executor)
     relaxed = problem.relaxed() if settings.polish and settings.relaxation else None
-    tracker = _Tracker(problem, evaluator, settings, _scaled(progress, _RELAXATION_SHARE if relaxed else 0.0, 1.0),
-                       cancel, t0, on_best=on_best)
+    main_stop = _ROUNDS_PROGRESS if _has_rounds(problem, settings) else 1.0
+    main_start = _RELAXATION_SHARE * main_stop if relaxed else 0.0
+    tracker = _Tracker(problem, evaluator, settings, _scaled(progress, main_start, main_stop), cancel, t0,
+                       on_best=on_best)
     seeds = _seed_designs(problem, initial)
     state = _LocalState(tracker)
     try:
         if relaxed is not None:
             seeds = seeds + _relaxation_starts(tracker, problem, relaxed, settings, initial, executor,
-                                               _scaled(progress, 0.0, _RELAXATION_SHARE, "relaxation, "))
+                                               _scaled(progress, 0.0, main_start, "relaxation, "))
         n_runs = 1 + settings.restarts
         share = _GLOBAL_SHARE if settings.polish else 1.0
         for run in range(n_runs):
@@ -960,7 +984,7 @@ def optimize(problem: OptimizationProblem, settings: SolverSettings | None = Non
             except _Stop:
                 pass
             tracker.report_best(force=True)
-            _further_rounds(tracker, problem, evaluator, settings, seeds, state, n_runs)
+            _further_rounds(tracker, problem, evaluator, settings, seeds, state, n_runs, progress)
     finally:
         evaluator.close()
         if own is not None:
@@ -970,6 +994,7 @@ def optimize(problem: OptimizationProblem, settings: SolverSettings | None = Non
         x_best = current[1]
     else:
         x_best = seeds[0] if seeds else 0.5 * (problem.lower + problem.upper)
+    tracker.progress = progress  # the final report: the whole bar
     return _finish(problem, tracker, evaluator, x_best, settings, t0)
 
 
