@@ -55,13 +55,14 @@ class ModalReceptance:
     def from_matrices(cls, matrices: SystemMatrices, modal: ModalResult) -> "ModalReceptance":
         phi = modal.shapes
         phit = np.ascontiguousarray(np.swapaxes(phi, -1, -2))  # a product with a transposed view is slower
-        d = np.zeros(phi.shape, dtype=complex)
-        d += phit @ matrices.damping_stiffness @ phi * 1j
+        pk_eta = phit @ matrices.damping_stiffness  # Φ^T K_η
+        d = (pk_eta @ phi) * 1j
         idx = np.arange(6)
         d[..., idx, idx] += modal.eigenvalues
-        off = d - d[..., idx, idx][..., None, :] * np.eye(6)
+        off = np.abs(d)
+        off[..., idx, idx] = 0.0
         scale = np.abs(d[..., idx, idx]).max(axis=-1)
-        diagonal = np.abs(off).max(axis=(-1, -2)) <= 1e-13 * scale
+        diagonal = off.max(axis=(-1, -2)) <= 1e-13 * scale
         if np.all(diagonal):
             mu = d[..., idx, idx]
             v = np.broadcast_to(np.eye(6, dtype=complex), d.shape)
@@ -69,14 +70,18 @@ class ModalReceptance:
         else:
             mu, v, v_inv, general = eig_nearly_diagonal_symmetric(d)
             if np.any(general):  # decomposed by numpy.linalg.eig: check the condition of V
-                cond = np.linalg.norm(v, axis=(-2, -1)) * np.linalg.norm(v_inv, axis=(-2, -1))
+                at = np.nonzero(general)
+                cond = np.ones(general.shape)
+                cond[at] = np.linalg.norm(v[at], axis=(-2, -1)) * np.linalg.norm(v_inv[at], axis=(-2, -1))
                 bad = general & (~np.isfinite(cond) | (cond > _CONDITION_LIMIT))
                 if np.any(bad):
                     # nearly defective modal damping (non-generic): fall back to solving
                     # the 6x6 modal problem exactly through a Schur-free path
                     mu, v, v_inv = _repair_defective(d, mu, v, v_inv, bad)
         left = phi @ v
-        right = v_inv @ phit @ matrices.base_coupling
+        # Φ^T B with B = (K + i K_η)[:, :3] (SystemMatrices.base_coupling), from the real products
+        pk = phit @ matrices.stiffness
+        right = v_inv @ (pk[..., :3] + 1j * pk_eta[..., :3])
         return cls(poles=mu, modal_left=left, modal_right=right)
 
     def point_modal(self, points_m) -> np.ndarray:
