@@ -70,9 +70,8 @@ class ModalReceptance:
         else:
             mu, v, v_inv, general = eig_nearly_diagonal_symmetric(d)
             if np.any(general):  # decomposed by numpy.linalg.eig: check the condition of V
-                at = np.nonzero(general)
-                cond = np.ones(general.shape)
-                cond[at] = np.linalg.norm(v[at], axis=(-2, -1)) * np.linalg.norm(v_inv[at], axis=(-2, -1))
+                cond = np.ones(np.shape(general))
+                cond[general] = np.linalg.norm(v[general], axis=(-2, -1)) * np.linalg.norm(v_inv[general], axis=(-2, -1))
                 bad = general & (~np.isfinite(cond) | (cond > _CONDITION_LIMIT))
                 if np.any(bad):
                     # nearly defective modal damping (non-generic): fall back to solving
