@@ -84,9 +84,18 @@ class ModalReceptance:
         return cls(poles=mu, modal_left=left, modal_right=right)
 
     def point_modal(self, points_m) -> np.ndarray:
-        """L_P = T(P) Φ V for points (..., P, 3) [m]; returns (..., P, 3, 6)."""
-        t = point_transfer(points_m)
-        return np.matmul(t, self.modal_left[..., None, :, :])  # a stacked matmul: several times einsum's speed
+        """L_P = T(P) Φ V for points (..., P, 3) [m]; returns (..., P, 3, 6).
+
+        With T(P) = [I | −skew(P)] the translation rows of Φ V minus P × its rotation rows,
+        column by column (written out: a real-by-complex product over a batch is slow).
+        """
+        p = np.asarray(points_m, dtype=float)[..., None]  # (..., P, 3, 1)
+        left = self.modal_left[..., None, :, :]  # (..., 1, 6, 6)
+        r = left[..., 3:, :]
+        cross = np.stack([p[..., 1, :] * r[..., 2, :] - p[..., 2, :] * r[..., 1, :],
+                          p[..., 2, :] * r[..., 0, :] - p[..., 0, :] * r[..., 2, :],
+                          p[..., 0, :] * r[..., 1, :] - p[..., 1, :] * r[..., 0, :]], axis=-2)
+        return left[..., :3, :] - cross
 
     def modal_factor(self, frequencies_hz) -> np.ndarray:
         """1 / (μ_r − ω²) for frequencies (F,) [Hz]; returns (..., F, 6)."""

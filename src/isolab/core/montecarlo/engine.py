@@ -8,7 +8,6 @@ from dataclasses import replace
 import numpy as np
 
 from ..analysis import MountModel
-from ..assembly import point_transfer
 from ..excitation import HarmonicExcitation, RandomExcitation
 from ..model import STANDARD_GRAVITY
 from ..psd import quadrature_weights
@@ -58,6 +57,7 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     if excitation.correlation == "coherent":
         right = right.sum(axis=-1, keepdims=True)
     h = np.matmul(right, np.swapaxes(right.conj(), -1, -2)) / (mu.conj()[..., None, :] - mu[..., :, None])
+    h_t = np.ascontiguousarray(np.swapaxes(h, -1, -2))  # a product with a transposed view is slower
     b = mu.shape[0]
     # g = 1/(α − ω² + iβ) with t = (α − ω²)/β and q = 1/(1 + t²): g = (t q − i q)/β, and
     # 2 Re(c g) = (2 c.re/β) t q + (2 c.im/β) q; the 1/β goes into the weights
@@ -65,7 +65,7 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     inv_beta2 = np.tile(inv_beta, 2)[:, None, :]
 
     def weights_of(left):  # (B, K, 12) weights of the power at the rows of ``left`` (B, P, 3, 6)
-        c = (left * np.matmul(left.conj(), np.swapaxes(h, -1, -2)[:, None])).reshape(b, -1, 6)
+        c = (left * np.matmul(left.conj(), h_t[:, None])).reshape(b, -1, 6)
         return np.concatenate([2.0 * c.real, 2.0 * c.imag], axis=-1) * inv_beta2
 
     weights = weights_of(lp)
@@ -104,7 +104,7 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     if isolator_modal is None or gw is None:
         return power, None
     li = isolator_modal.reshape(b, -1, 6) / mu[:, None, :]  # (B, 3n, 6): L_r / μ_r
-    c = li * np.matmul(li.conj(), np.swapaxes(h, -1, -2))
+    c = li * np.matmul(li.conj(), h_t)
     wi = np.concatenate([2.0 * c.real, 2.0 * c.imag], axis=-1) * inv_beta2  # (B, 3n, 12)
     ms = np.matmul(wi, gw[..., None])[..., 0]  # (B, 3n)
     return power, ms
@@ -238,8 +238,8 @@ def _random(model, points_m, excitation, f, quadrature=None, work=None, isolator
 
 
 def _isolator_modal(model: MountModel) -> np.ndarray:
-    """(B, n, 3, 6) ``L = T(a_i) Φ V`` at the isolators (as ``ModalReceptance.point_modal``, as one matmul)."""
-    return np.matmul(point_transfer(model.arrays.positions_m), model.modal_receptance.modal_left[..., None, :, :])
+    """(B, n, 3, 6) ``L = T(a_i) Φ V`` at the isolators (``ModalReceptance.point_modal``)."""
+    return model.modal_receptance.point_modal(model.arrays.positions_m)
 
 
 def _harmonic_deflection(model: MountModel, isolator_modal, excitation: HarmonicExcitation) -> np.ndarray:
