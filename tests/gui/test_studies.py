@@ -1,6 +1,7 @@
 """Monte Carlo and optimization panels: runs on worker threads, live progress, cancel,
 superseded runs, apply design (undoable), and the worker machinery itself."""
 
+import os
 import threading
 
 import numpy as np
@@ -171,6 +172,21 @@ def test_task_runner_ignores_superseded_results(qtbot):
     QApplication.processEvents()
     assert results == ["fast"] and "slow-preview" not in partials[1:]
     assert not runner.running
+
+
+@pytest.mark.skipif(not hasattr(os, "SCHED_BATCH"), reason="Linux scheduling classes")
+def test_workers_are_batch_work_with_the_processs_own_niceness(qtbot):
+    """A worker yields to the window's thread on wake-up but keeps its fair share against other
+    programs (a positive niceness made a Monte Carlo beside two busy cores 9x slower)."""
+    runner = TaskRunner()
+
+    def scheduling(progress, cancel):
+        tid = threading.get_native_id()
+        return os.sched_getscheduler(tid), os.getpriority(os.PRIO_PROCESS, tid)
+
+    with qtbot.waitSignal(runner.finished, timeout=10000) as blocker:
+        runner.start(scheduling)
+    assert blocker.args == [(os.SCHED_BATCH, os.getpriority(os.PRIO_PROCESS, 0))]
 
 
 def test_task_runner_reports_failures(qtbot):

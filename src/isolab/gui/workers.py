@@ -4,9 +4,12 @@
 ``progress(fraction, message)`` and the result come back as queued Qt signals. A
 new :meth:`TaskRunner.start` cancels and disconnects the previous task, and every
 signal carries its task id, so a superseded run can never overwrite a newer
-result (the idea of Orange3's ``ConcurrentMixin``). Worker threads run at a lower
-scheduling priority than the window's thread (Linux: per-thread niceness), so that a
-long computation on a busy machine does not take the processor from the event loop.
+result (the idea of Orange3's ``ConcurrentMixin``). Worker threads are batch work for
+the scheduler (Linux ``SCHED_BATCH``): the window's thread preempts them when it wakes,
+so that a long computation does not take the processor from the event loop, while
+against other programs they keep their fair share (a positive niceness, used before,
+let every busy program on the machine take it: a Monte Carlo beside two busy cores
+ran 9x slower than alone).
 """
 
 from __future__ import annotations
@@ -55,19 +58,15 @@ class Progress:
         self._signals.partial.emit(self._task_id, result)
 
 
-#: the niceness of the worker threads: the window's thread keeps the processor when both want it
-WORKER_NICENESS = 10
-
-
-def _lower_priority() -> None:
-    """Make the calling (worker) thread yield to the GUI thread (Linux: per-thread niceness)."""
-    if not hasattr(os, "setpriority"):
+def _as_batch_work() -> None:
+    """Make the calling (worker) thread batch work for the scheduler (Linux ``SCHED_BATCH``, per thread:
+    its fair share, never preempting the window's thread on wake-up); elsewhere it keeps the
+    process's scheduling."""
+    if not hasattr(os, "sched_setscheduler") or not hasattr(os, "SCHED_BATCH"):
         return
-    tid = threading.get_native_id()
     try:
-        if os.getpriority(os.PRIO_PROCESS, tid) < WORKER_NICENESS:
-            os.setpriority(os.PRIO_PROCESS, tid, WORKER_NICENESS)
-    except OSError:  # not permitted here: the worker keeps the process's priority
+        os.sched_setscheduler(threading.get_native_id(), os.SCHED_BATCH, os.sched_param(0))
+    except OSError:  # not permitted here: the worker keeps the process's scheduling
         pass
 
 
@@ -83,7 +82,7 @@ class _Worker(QRunnable):
         self.progress = Progress(task_id, signals)
 
     def run(self):
-        _lower_priority()
+        _as_batch_work()
         try:
             result = self.fn(self.progress, self.token)
         except Cancelled as exc:
