@@ -20,12 +20,11 @@ run: venv
 
 # the whole test suite (the README's test command; .ci/run calls it): two worker processes (pytest-xdist),
 # each test file on one of them (its module fixtures are built once), the longest files first (tests/conftest.py);
-# one BLAS thread per process (two processes on two cores); then the few tests marked `alone`, by themselves
+# one BLAS thread per process (two processes on two cores)
 test: venv
 	$(VENV)/bin/lint-imports
 	$(VENV)/bin/mypy src/isolab/core src/isolab/optim src/isolab/io
-	QT_QPA_PLATFORM=offscreen OPENBLAS_NUM_THREADS=1 $(PY) -m pytest -n 2 --dist loadfile --no-loadscope-reorder -m "not alone"
-	QT_QPA_PLATFORM=offscreen OPENBLAS_NUM_THREADS=1 $(PY) -m pytest -m alone
+	QT_QPA_PLATFORM=offscreen OPENBLAS_NUM_THREADS=1 $(PY) -m pytest -n 2 --dist loadfile --no-loadscope-reorder
 
 bench: venv
 	$(PY) bench/bench_analysis.py

@@ -14,7 +14,6 @@ from isolab.io.catalog import BUNDLED_CATALOG
 from .test_editing import type_into
 
 
-@pytest.mark.alone
 def test_export_pdf_report_and_csv(window, qtbot, opened, tmp_path):
     opened("thesis_ch3_inclined")
     mc = window.show_panel("montecarlo")

@@ -73,7 +73,6 @@ def test_montecarlo_runs_to_completion(window, qtbot, opened):
     assert window.document.study("montecarlo", current_only=True) is r
 
 
-@pytest.mark.alone
 def test_montecarlo_stop_midway_keeps_partial_result(window, qtbot, opened):
     opened("c130b")
     mc = window.show_panel("montecarlo")

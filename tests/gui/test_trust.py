@@ -153,7 +153,6 @@ def test_an_example_opens_as_an_untitled_copy_and_save_asks_for_a_name(window, q
 
 # -- 4. the stop count -------------------------------------------------------------------------
 
-@pytest.mark.alone
 def test_stopping_early_reports_the_samples_asked_for(window, qtbot, opened, monkeypatch):
     opened("c130b")
     mc = window.show_panel("montecarlo")
@@ -180,7 +179,6 @@ def test_stopping_early_reports_the_samples_asked_for(window, qtbot, opened, mon
 
 # -- 5. feedback and the Close item ----------------------------------------------------------------
 
-@pytest.mark.alone
 def test_save_and_export_say_what_they_did(window, qtbot, opened, tmp_path):
     opened("oh6a_instrument_panel")
     bar = window.statusBar()
@@ -482,7 +480,6 @@ def test_about_names_version_model_source_and_licence(window):
     window.message_box.close()
 
 
-@pytest.mark.alone
 def test_the_report_carries_the_document_control_the_conclusion_and_the_assumptions(window, qtbot, opened,
                                                                                      tmp_path):
     from pypdf import PdfReader
