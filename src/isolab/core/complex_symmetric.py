@@ -82,7 +82,8 @@ def eig_nearly_diagonal_symmetric(d):
         e = _correction(s, r, lam, idx)
         size = np.abs(e).max(axis=(-1, -2))
         close = ~(size <= _CORRECTION_LIMIT)
-        xs = xs + xs @ e
+        with np.errstate(invalid="ignore", over="ignore"):  # members found too close may hold inf/NaN
+            xs = xs + xs @ e
         # a correction of size ε leaves an error of order ε² (quadratic convergence)
         stay = ~close & (size > _CONVERGED)
         if not stay.all():
@@ -136,7 +137,8 @@ def _correction(s, r, lam, idx):
     gap = lam[:, None, :] - lam[:, :, None]  # λ_j − λ_i
     gap[:, idx, idx] = 1.0
     e = np.array(s) if r is None else lam[:, None, :] * r + s
-    with np.errstate(divide="ignore", invalid="ignore"):  # equal eigenvalues: inf/NaN, caught as too close
+    # (nearly) equal eigenvalues give inf/NaN: caught as too close
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         e /= gap
     e[:, idx, idx] = 0.0 if r is None else 0.5 * r[:, idx, idx]
     return e
