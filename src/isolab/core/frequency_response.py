@@ -71,7 +71,8 @@ class ModalReceptance:
             mu, v, v_inv, general = eig_nearly_diagonal_symmetric(d)
             if np.any(general):  # decomposed by numpy.linalg.eig: check the condition of V
                 cond = np.ones(np.shape(general))
-                cond[general] = np.linalg.norm(v[general], axis=(-2, -1)) * np.linalg.norm(v_inv[general], axis=(-2, -1))
+                norms = np.linalg.norm(v[general], axis=(-2, -1)), np.linalg.norm(v_inv[general], axis=(-2, -1))
+                cond[general] = norms[0] * norms[1]
                 bad = general & (~np.isfinite(cond) | (cond > _CONDITION_LIMIT))
                 if np.any(bad):
                     # nearly defective modal damping (non-generic): fall back to solving

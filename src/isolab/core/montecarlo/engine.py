@@ -101,7 +101,7 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
             np.matmul(weights[start:stop], np.matmul(gb, rms_weights), out=power[start:stop])  # (n, K, W)
         if gw is not None:
             np.matmul(gb, w_isolator, out=gw[start:stop])
-    if isolator_modal is None or gw is None:
+    if gw is None:  # no isolator deflections asked
         return power, None
     li = isolator_modal.reshape(b, -1, 6) / mu[:, None, :]  # (B, 3n, 6): L_r / μ_r
     c = li * np.matmul(li.conj(), h_t)
