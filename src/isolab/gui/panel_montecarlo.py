@@ -407,36 +407,47 @@ class MonteCarloPanel(StudyPanel):
         """Density outlines, 5–95 % bars and min–max whiskers of every mode, a few dots, the nominal.
 
         Five plot items whatever the number of samples (one path for the six outlines, one
-        scatter for the dots): a 100 000-sample run draws as fast as a small one."""
+        curve for the dots): a 100 000-sample run draws as fast as a small one. A redraw (the
+        final result after the previews) updates the items and keeps the legend."""
         v = self.view
-        self.scatter.clear()
-        self._clear_scatter_items()
         if v is None:
+            self.scatter.clear()
+            self._clear_scatter_items()
             return
         r = v.result
-        plot = self.scatter.plot
-        density, pen, whiskers, bars = self._mode_items(v.modes)
+        path, whiskers_xy, bars_xy = self._mode_paths(v.modes)
         x = np.concatenate([m.dots_x for m in v.modes])
         y = np.concatenate([m.dots_hz for m in v.modes])
         self.dots_xy = (x, y)
         # each dot a very short segment with a round cap: one path, drawn in a few ms (a
         # scatter item styles every symbol one by one; zero-length segments are not drawn)
-        dot_pen = pg.mkPen("#1f77b4", width=2.5)
-        dot_pen.setCapStyle(Qt.PenCapStyle.RoundCap)
         dy = 1e-4 * (float(np.ptp(y)) if y.size else 1.0) or 1e-6
         ys = np.repeat(y, 2)
         ys[1::2] += dy
-        dots = pg.PlotCurveItem(np.repeat(x, 2), ys, pen=dot_pen, connect="pairs", antialias=False)
-        for item in (density, whiskers, bars, dots):
-            plot.addItem(item)
-            self._scatter_items.append(item)
-        sample = pg.PlotDataItem(pen=pen, fillLevel=0, brush=pg.mkBrush(31, 119, 180, 60))  # legend sample only
+        if not self._scatter_items:
+            self._scatter_items = self._mode_items()
+            for item in self._scatter_items:
+                self.scatter.plot.addItem(item)
+        density, whiskers, bars, dots = self._scatter_items
+        density.setPath(path)
+        whiskers.setData(*whiskers_xy)
+        bars.setData(*bars_xy)
+        dots.setData(np.repeat(x, 2), ys)
+        self.scatter.begin()
+        try:
+            self._scatter_rest(v, r, density, whiskers, bars, dots)
+        finally:
+            self.scatter.end()
+        self.scatter.plot.setXRange(0.5, 6.5, padding=0)
+        self.scatter.plot.enableAutoRange(axis="y")
+
+    def _scatter_rest(self, v, r, density, whiskers, bars, dots):
+        """The scatter's legend, nominal, limit lines and labels (within a redraw)."""
         if density.path().elementCount():
-            self.scatter.legend.addItem(sample, "density of all samples")
-            self._legend_sample = sample
-        self.scatter.legend.addItem(bars, "5–95 % and median")
-        self.scatter.legend.addItem(whiskers, "min – max")
-        self.scatter.legend.addItem(dots, "samples")
+            self.scatter.add_legend_entry("density", self._legend_sample, "density of all samples")
+        self.scatter.add_legend_entry("bars", bars, "5–95 % and median")
+        self.scatter.add_legend_entry("whiskers", whiskers, "min – max")
+        self.scatter.add_legend_entry("dots", dots, "samples")
         nominal = r.nominal.modal.frequencies_hz
         self.scatter.add_curve("nominal", np.arange(1, 7), nominal, color="k", width=0, symbol="d", size=9)
         self.scatter.curves["nominal"].setPen(None)
@@ -458,12 +469,11 @@ class MonteCarloPanel(StudyPanel):
                         below.append(f"{name} limit {value:g} Hz")
         self.scatter.set_labels(title=title, x_label="mode" + (f" ({', '.join(below)}: below the view)"
                                                                if below else ""))
-        self.scatter.plot.setXRange(0.5, 6.5, padding=0)
-        self.scatter.plot.enableAutoRange(axis="y")
 
     @staticmethod
-    def _mode_items(modes):
-        """(density outlines, their pen, min–max whiskers, 5–95 % bars with the median) of all modes."""
+    def _mode_paths(modes):
+        """(density outlines as one path, min–max whiskers (x, y), 5–95 % bars with the median (x, y))
+        of all modes."""
         path = QPainterPath()
         bars_x, bars_y, whisk_x, whisk_y = [], [], [], []
         for k, m in enumerate(modes):
@@ -477,14 +487,24 @@ class MonteCarloPanel(StudyPanel):
             bars_y += [m.p5, m.p95, m.median, m.median]
             whisk_x += [x0, x0]
             whisk_y += [m.minimum, m.maximum]
-        density = QGraphicsPathItem(path)
+        return path, (np.array(whisk_x, dtype=float), np.array(whisk_y, dtype=float)), \
+            (np.array(bars_x, dtype=float), np.array(bars_y, dtype=float))
+
+    def _mode_items(self):
+        """The scatter's own items, made once: density outlines, min–max whiskers, 5–95 % bars, dots (and
+        the density's legend sample)."""
+        density = QGraphicsPathItem()
         pen = pg.mkPen("#1f77b4", width=1)
         pen.setCosmetic(True)
         density.setPen(pen)
         density.setBrush(pg.mkBrush(31, 119, 180, 60))
-        whiskers = pg.PlotDataItem(whisk_x, whisk_y, pen=pg.mkPen("#0d3c66", width=1), connect="pairs")
-        bars = pg.PlotDataItem(bars_x, bars_y, pen=pg.mkPen("#0d3c66", width=2.5), connect="pairs")
-        return density, pen, whiskers, bars
+        whiskers = pg.PlotDataItem(pen=pg.mkPen("#0d3c66", width=1), connect="pairs")
+        bars = pg.PlotDataItem(pen=pg.mkPen("#0d3c66", width=2.5), connect="pairs")
+        dot_pen = pg.mkPen("#1f77b4", width=2.5)
+        dot_pen.setCapStyle(Qt.PenCapStyle.RoundCap)
+        dots = pg.PlotCurveItem(pen=dot_pen, connect="pairs", antialias=False)
+        self._legend_sample = pg.PlotDataItem(pen=pen, fillLevel=0, brush=pg.mkBrush(31, 119, 180, 60))
+        return [density, whiskers, bars, dots]
 
     def draw_histogram(self):
         r = self.result
@@ -514,10 +534,18 @@ class MonteCarloPanel(StudyPanel):
 
     def draw_envelope(self):
         r = self.result
-        self.envelope.clear()
         if r is None or r.psd_envelope is None or self.env_point.currentIndex() < 0:
+            self.envelope.clear()
             self.envelope.set_labels(title="Response PSD envelope (needs random excitation)")
             return
+        self.envelope.begin()  # the curves and legend of the previous drawing (a preview's) are reused
+        try:
+            self._envelope_curves(r)
+        finally:
+            self.envelope.end()
+        self.envelope.autorange()
+
+    def _envelope_curves(self, r):
         e = r.psd_envelope
         p, a = self.env_point.currentIndex(), self.env_axis.currentIndex()
         accel = self.env_quantity.currentData() == "acceleration"
@@ -545,7 +573,6 @@ class MonteCarloPanel(StudyPanel):
         self.envelope.set_labels(title=f"{'Acceleration' if accel else 'Displacement'} PSD envelope at "
                                        f"{self.env_point.currentText()} {AXES[a]} ({r.samples} samples; "
                                        f"dashed: nominal design)", y_label=f"PSD [{unit}]")
-        self.envelope.autorange()
 
     def fill_stats(self):
         v = self.view

@@ -242,6 +242,15 @@ class PlotView(QWidget):
                     label.setText(text)
         self._drawing = None
 
+    def add_legend_entry(self, name, item, text) -> None:
+        """A legend entry for an item the caller draws itself (kept, like a curve's, when a redraw
+        between :meth:`begin` and :meth:`end` has the same entries)."""
+        if self._drawing is not None:
+            self._drawing["legend"].append((name, item, text))
+        else:
+            self.legend.addItem(item, text)
+            self._legend_names.append(name)
+
     def _free_title(self):
         # a long title must not widen the plot beyond its page (pyqtgraph makes the title's
         # width the plot's minimum width): it is clipped instead, and shown in full as tool tip
