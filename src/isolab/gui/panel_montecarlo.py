@@ -508,29 +508,35 @@ class MonteCarloPanel(StudyPanel):
 
     def draw_histogram(self):
         r = self.result
-        self.histogram.clear()
         data = self.hist_quantity.currentData()
         if r is None or data is None:
+            self.histogram.clear()
             return
         key, idx = data
         _, unit, scale = _DISPLAY[key]
         values = r.per_sample[key][: r.samples][r.valid[: r.samples]]
         v = values[(slice(None),) + tuple(idx)] * scale
         if v.size == 0:
+            self.histogram.clear()
             return
+        self.histogram.begin()  # the curve, line and legend of the previous drawing (a preview's) are reused
+        try:
+            self._histogram_items(r, key, idx, scale, v)
+        finally:
+            self.histogram.end()
+        self.histogram.autorange()
+
+    def _histogram_items(self, r, key, idx, scale, v):
         bins = int(np.clip(np.sqrt(v.size), 5, 60))
         lo, hi = float(np.min(v)), float(np.max(v))
         if hi <= lo:
             lo, hi = lo - 0.5 * abs(lo or 1) * 1e-3, hi + 0.5 * abs(hi or 1) * 1e-3
         counts, edges = np.histogram(v, bins=bins, range=(lo, hi))
-        curve = self.histogram.plot.plot(edges, counts, stepMode="center", fillLevel=0, brush=(31, 119, 180, 90),
-                                         pen="#1f77b4", name="samples")
-        self.histogram.curves["samples"] = curve
+        self.histogram.add_curve("samples", edges, counts, color="#1f77b4", width=1, fill=(31, 119, 180, 90))
         nominal = float(np.asarray(r.stats[key].nominal)[tuple(idx)]) * scale
         self.histogram.add_vline(nominal, "nominal", color="#000")
         self.histogram.set_labels(title=f"{self.hist_quantity.currentText()}: {v.size} samples",
                                   x_label=self.hist_quantity.currentText(), y_label="samples")
-        self.histogram.autorange()
 
     def draw_envelope(self):
         r = self.result

@@ -271,12 +271,13 @@ class PlotView(QWidget):
             self.plot.setLabel("left", y_label)
 
     def add_curve(self, name, x, y, *, color=None, width=2, style=None, symbol=None, legend=True, size=7,
-                  label=None, antialias=None):
+                  label=None, antialias=None, fill=None):
         """A curve (or with ``symbol`` and ``width=0`` markers only); y is plotted as given.
 
         ``name`` identifies the curve (:attr:`curves`, reuse between drawings); ``label`` is its
         legend text when it differs (``"x (0.38 g-rms)"``); ``antialias=False`` draws a long
-        time history several times faster (default: the global setting)."""
+        time history several times faster (default: the global setting). ``fill`` (a colour):
+        a histogram, x the len(y) + 1 bin edges, filled down to zero."""
         color = color or CURVE_COLORS[len(self.curves) % len(CURVE_COLORS)]
         pen = pg.mkPen(color, width=width, style=style or Qt.PenStyle.SolidLine) if symbol is None or width else None
         x = np.asarray(x, dtype=float)
@@ -290,6 +291,8 @@ class PlotView(QWidget):
             kwargs.update(symbol=symbol, symbolBrush=color, symbolPen=color, symbolSize=size)
         else:
             kwargs.update(symbol=None)
+        if fill is not None:
+            kwargs.update(stepMode="center", fillLevel=0, brush=fill)
         old = self._drawing["old"].pop(name, None) if self._drawing is not None else None
         if old is not None:
             old.setData(x, y, **kwargs)
