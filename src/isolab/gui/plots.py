@@ -243,8 +243,8 @@ class PlotView(QWidget):
         self._drawing = None
 
     def add_legend_entry(self, name, item, text) -> None:
-        """A legend entry for an item the caller draws itself (kept, like a curve's, when a redraw
-        between :meth:`begin` and :meth:`end` has the same entries)."""
+        """A legend entry (a curve's, or an item the caller draws itself), kept when a redraw between
+        :meth:`begin` and :meth:`end` has the same entries."""
         if self._drawing is not None:
             self._drawing["legend"].append((name, item, text))
         else:
@@ -300,11 +300,7 @@ class PlotView(QWidget):
         else:
             curve = self.plot.plot(x, y, name=None, **kwargs)
         if legend:
-            if self._drawing is not None:
-                self._drawing["legend"].append((name, curve, label or name))
-            else:
-                self.legend.addItem(curve, label or name)
-                self._legend_names.append(name)
+            self.add_legend_entry(name, curve, label or name)
         self.curves[name] = curve
         return curve
 

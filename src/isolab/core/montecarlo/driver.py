@@ -36,7 +36,7 @@ from ..model import STANDARD_GRAVITY, MountSystem
 from ..random_response import isolation_performance_pct
 from .budget import DEFAULT_MEMORY_BUDGET_BYTES, MIN_MEMORY_BUDGET_BYTES, MemoryPlan, plan_memory, row_width
 from .collector import _Collector
-from .engine import _harmonic_deflection, _isolator_modal, _nominal_psd, _quadrature, _random
+from .engine import _harmonic_deflection, _nominal_psd, _quadrature, _random
 from .quantities import quantity_shapes
 from .result import MonteCarloResult, PsdEnvelope
 from .sampling import BLOCK_SAMPLES, _deviate, _layout, _physical, _selection_uniforms
@@ -157,7 +157,8 @@ class _Blocks:
         }
         h = r = None
         deflections = self.isolators and (harmonic is not None or random is not None)
-        li = _isolator_modal(model) if deflections and model.direct is None else None
+        li = (model.modal_receptance.point_modal(model.arrays.positions_m)  # (B, n, 3, 6) at the isolators
+              if deflections and model.direct is None else None)
         if harmonic is not None:
             h = model.harmonic(pts, harmonic, isolators=self.rated_deflection)
             values.update(harmonic_acceleration_g=h.acceleration_g, harmonic_displacement_m=h.displacement_m,

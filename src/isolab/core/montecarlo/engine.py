@@ -26,8 +26,8 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     with ``rms_weights`` (F, W) only its quadratures ``power @ rms_weights`` (B, 3P, W), without
     forming the power (what an RMS value needs: ``Σ_f w_f g(f)`` per pole, then the weights).
 
-    With ``isolator_modal`` (B, n, 3, 6) (:func:`_isolator_modal`) and ``w_isolator`` (F,)
-    (see :func:`_quadrature`) it also returns the (B, 3n) mean-square relative deflections
+    With ``isolator_modal`` (B, n, 3, 6) (``ModalReceptance.point_modal`` at the isolators) and
+    ``w_isolator`` (F,) (see :func:`_quadrature`) it also returns the (B, 3n) mean-square relative deflections
     across the isolators [m²], else None.
 
     With the modal receptance ``y_j(ω) = Σ_r M_rj g_r``, ``g_r = 1/(μ_r − ω²)`` and
@@ -195,8 +195,8 @@ class _RandomBatch:
 
 def _random(model, points_m, excitation, f, quadrature=None, work=None, isolator_modal=None,
             isolators=None, rms_only=False) -> _RandomBatch:
-    """Random response of a batch; with ``isolator_modal`` (:func:`_isolator_modal`) also the
-    RMS isolator deflections (with frequency-dependent isolators: ``isolators=True``; the
+    """Random response of a batch; with ``isolator_modal`` (``ModalReceptance.point_modal`` at the
+    isolators) also the RMS isolator deflections (with frequency-dependent isolators: ``isolators=True``; the
     direct solve per frequency of :class:`~isolab.core.direct_response.DirectReceptance`).
     ``rms_only``: the partial fractions keep the RMS values only (no power per frequency)."""
     quadrature = _quadrature(excitation, f) if quadrature is None else quadrature
@@ -235,11 +235,6 @@ def _random(model, points_m, excitation, f, quadrature=None, work=None, isolator
 
 
 # --------------------------------------------------------------------------- isolator deflections
-
-
-def _isolator_modal(model: MountModel) -> np.ndarray:
-    """(B, n, 3, 6) ``L = T(a_i) Φ V`` at the isolators (``ModalReceptance.point_modal``)."""
-    return model.modal_receptance.point_modal(model.arrays.positions_m)
 
 
 def _harmonic_deflection(model: MountModel, isolator_modal, excitation: HarmonicExcitation) -> np.ndarray:
