@@ -41,7 +41,9 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
         C_{rs} = \\sum_j R_{rj} \\bar R_{sj}
 
     (``C = r r^H`` with ``r = Σ_j R_j`` for coherent axes): per sample one real
-    (3P × 12)·(12 × F) product instead of complex sums over the grid.
+    (3P × 12)·(12 × F) product instead of complex sums over the grid. For RMS values only
+    (``rms_weights``) not even that: :func:`_quadratures_batch` sums the partial fractions
+    against the weights directly.
 
     Isolator deflections: the rigid body follows a static base, ``T(0) = Σ_r L_r R_r / μ_r = I``,
     so ``T(ω) − I = ω² Σ_r (L_r / μ_r) R_r g_r`` (no cancellation at low frequency) and
@@ -75,32 +77,31 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     # t = α/β − ω²/β as one small product per sample: (6 × 2)·(2 × F)
     coef = np.stack([mu.real * inv_beta, -inv_beta], axis=-1)  # (B, 6, 2)
     work = {} if work is None else work
-    if rms_weights is None:
-        power = _buffer(work, "power", (b, k, f.size))
-    else:
-        power = np.empty((b, k, rms_weights.shape[1]))
-    gw = None if isolator_modal is None else np.empty((b, 12))  # Σ_f g(f) w_f of the isolator deflections
     # the batch in blocks whose (block, 12, F) work array stays in the cache: the element-wise
     # passes are memory-bound over the whole batch (twice the time); per sample the same products
     size = max(1, min(b, _BLOCK_VALUES // f.size))
-    t = _buffer(work, "t", (size, 6, f.size))
-    g = _buffer(work, "g", (size, 12, f.size))
-    for start in range(0, b, size):
-        stop = min(b, start + size)
-        n = stop - start
-        tb, gb = t[:n], g[:n]
-        tq, q = gb[:, :6], gb[:, 6:]
-        np.matmul(coef[start:stop], base, out=tb)
-        np.multiply(tb, tb, out=q)
-        q += 1.0
-        np.divide(1.0, q, out=q)
-        np.multiply(tb, q, out=tq)
-        if rms_weights is None:
+    if rms_weights is not None:
+        power, gw = _quadratures_batch(coef, base, rms_weights, w_isolator if isolator_modal is not None else None,
+                                       work, size)
+        power = np.matmul(weights, power)  # (B, K, W)
+    else:
+        power = _buffer(work, "power", (b, k, f.size))
+        gw = None if isolator_modal is None else np.empty((b, 12))  # Σ_f g(f) w_f of the isolator deflections
+        t = _buffer(work, "t", (size, 6, f.size))
+        g = _buffer(work, "g", (size, 12, f.size))
+        for start in range(0, b, size):
+            stop = min(b, start + size)
+            n = stop - start
+            tb, gb = t[:n], g[:n]
+            tq, q = gb[:, :6], gb[:, 6:]
+            np.matmul(coef[start:stop], base, out=tb)
+            np.multiply(tb, tb, out=q)
+            q += 1.0
+            np.divide(1.0, q, out=q)
+            np.multiply(tb, q, out=tq)
             np.matmul(weights[start:stop], gb, out=power[start:stop])
-        else:
-            np.matmul(weights[start:stop], np.matmul(gb, rms_weights), out=power[start:stop])  # (n, K, W)
-        if gw is not None:
-            np.matmul(gb, w_isolator, out=gw[start:stop])
+            if gw is not None:
+                np.matmul(gb, w_isolator, out=gw[start:stop])
     if gw is None:  # no isolator deflections asked
         return power, None
     li = isolator_modal.reshape(b, -1, 6) / mu[:, None, :]  # (B, 3n, 6): L_r / μ_r
@@ -108,6 +109,35 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     wi = np.concatenate([2.0 * c.real, 2.0 * c.imag], axis=-1) * inv_beta2  # (B, 3n, 12)
     ms = np.matmul(wi, gw[..., None])[..., 0]  # (B, 3n)
     return power, ms
+
+
+def _quadratures_batch(coef, base, rms_weights, w_isolator, work, size):
+    """The quadratures of the partial fractions ``g = (t q, q)``, ``q = 1/(1 + t²)``, ``t = coef · base``,
+    for a batch: ``Σ_f g(f) w_f`` (B, 12, W) for the columns of ``rms_weights`` (F, W) and, with ``w_isolator``
+    (F,), (B, 12) for it (else None).
+
+    ``t = a − b ω²`` is linear in ω², so ``Σ_f w_f t_f q_f = a Σ_f w_f q_f − b Σ_f w_f ω_f² q_f``: only q is
+    formed (three element-wise passes over (6, F) per sample, not five over (12, F)), and one product
+    of all the samples' q (6B × F) with the weights and the weights times ω² (F × 2W) gives every sum.
+    """
+    b, f = coef.shape[0], base.shape[1]
+    wq = rms_weights if w_isolator is None else np.column_stack([rms_weights, w_isolator])  # (F, W')
+    wq = np.concatenate([wq, wq * base[1][:, None]], axis=1)  # (F, 2W'): w and w ω²
+    half = wq.shape[1] // 2
+    sums = np.empty((b, 6, wq.shape[1]))
+    q = _buffer(work, "q", (size, 6, f))
+    for start in range(0, b, size):
+        stop = min(b, start + size)
+        qb = q[: stop - start]
+        np.matmul(coef[start:stop].reshape(-1, 2), base, out=qb.reshape(-1, f))  # t
+        np.multiply(qb, qb, out=qb)
+        qb += 1.0
+        np.divide(1.0, qb, out=qb)
+        np.matmul(qb.reshape(-1, f), wq, out=sums[start:stop].reshape(-1, wq.shape[1]))
+    s0, s1 = sums[..., :half], sums[..., half:]
+    g = np.concatenate([coef[..., :1] * s0 + coef[..., 1:] * s1, s0], axis=1)  # (B, 12, W'): a = coef[0], −b = coef[1]
+    w = rms_weights.shape[1]
+    return g[..., :w], (None if w_isolator is None else g[..., w])
 
 
 def _buffer(work: dict, name: str, shape) -> np.ndarray:
