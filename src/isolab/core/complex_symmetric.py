@@ -7,7 +7,10 @@ part comes only from loss factors that differ between the isolators. Its eigenve
 can be normalised ``X^T X = I`` (the bilinear, not the Hermitian, product) so that
 ``X^{-1} = X^T``.
 
-Starting from ``X = I`` the iterative refinement of Ogita and Aishima (2018, *Japan J.
+Starting from the second-order perturbation of the diagonal, ``X = I + E + F`` with
+``E_kj = d_kj / (d_jj − d_kk)`` and ``F_kj = (V E)_kj / (d_jj − d_kk)``, ``F_jj = −½ Σ_k E_kj²``
+(V the off-diagonal part; an error of order ``|E|³``: most members then need two steps,
+not three), the iterative refinement of Ogita and Aishima (2018, *Japan J.
 Indust. Appl. Math.* 35, 1007–1035), written with transposes only and so valid for the
 complex symmetric case, converges quadratically when the eigenvalues are apart compared
 with the off-diagonal part:
@@ -63,12 +66,19 @@ def eig_nearly_diagonal_symmetric(d):
     n = shape[-1]
     d = d.reshape(-1, n, n)
     idx = np.arange(n)
-    # the first step from X = I needs no products: R = 0, S = D
+    # the first step from X = I needs no products: R = 0, S = D; it is the first-order
+    # perturbation E of the diagonal, and the second order F (Rayleigh–Schrödinger, bilinear
+    # normalisation) costs one product: X = I + E + F leaves an error of order |E|³, not |E|²
     mu = np.array(d[:, idx, idx])
-    x = _correction(d, None, mu, idx)
-    size = np.abs(x).max(axis=(-1, -2))
-    x[:, idx, idx] = 1.0
+    e = _correction(d, None, mu, idx)
+    size = np.abs(e).max(axis=(-1, -2))
     general = ~(size <= _CORRECTION_LIMIT)  # also NaN: eigenvalues too close
+    with np.errstate(invalid="ignore", over="ignore"):
+        v = np.array(d)
+        v[:, idx, idx] = 0.0
+        x = _correction(v @ e, None, mu, idx)  # F_kj = (V E)_kj / (d_j − d_k), V the off-diagonal part
+        x[:, idx, idx] = 1.0 - 0.5 * (e * e).sum(axis=-2)  # F_jj = −½ Σ_k E_kj²
+        x += e
     todo = np.flatnonzero(~general & (size > _CONVERGED))  # members still refining
     # the members still refining, kept together (gathered again only when some leave)
     xs, ds = _rows(x, todo), _rows(d, todo)
