@@ -82,6 +82,25 @@ def isolator_global_stiffness(stiffness_n_per_m, orientation_rad) -> np.ndarray:
     return (np.swapaxes(r, -1, -2) * k[..., None, :]) @ r
 
 
+def _skew_products(kg, p, kg_s, s_kg_s):
+    """``Kg S`` and ``S Kg S`` with ``S = skew(p)`` for (..., 3, 3) Kg and (..., 3) p, into the given
+    (..., 3, 3) arrays: written out by columns and rows (batched 3×3 products cost a BLAS call each).
+
+    ``S e_j = p × e_j``: the columns of Kg S are ``p2 k1 − p1 k2``, ``p0 k2 − p2 k0``, ``p1 k0 − p0 k1``
+    (k_j the columns of Kg); the rows of S M are ``p1 m2 − p2 m1``, ``p2 m0 − p0 m2``, ``p0 m1 − p1 m0``
+    (m_i the rows of M = Kg S).
+    """
+    p0, p1, p2 = (p[..., i, None] for i in range(3))
+    k0, k1, k2 = kg[..., :, 0], kg[..., :, 1], kg[..., :, 2]
+    for j, (a, u, b, v) in enumerate(((p2, k1, p1, k2), (p0, k2, p2, k0), (p1, k0, p0, k1))):
+        np.multiply(a, u, out=kg_s[..., :, j])
+        kg_s[..., :, j] -= b * v
+    m0, m1, m2 = kg_s[..., 0, :], kg_s[..., 1, :], kg_s[..., 2, :]
+    for i, (a, u, b, v) in enumerate(((p1, m2, p2, m1), (p2, m0, p0, m2), (p0, m1, p1, m0))):
+        np.multiply(a, u, out=s_kg_s[..., i, :])
+        s_kg_s[..., i, :] -= b * v
+
+
 @dataclass(frozen=True)
 class SystemMatrices:
     """Assembled matrices, with leading batch axes.
@@ -122,21 +141,23 @@ def assemble(arrays: MountArrays) -> SystemMatrices:
     """Assemble K, K_eta and the per-isolator pieces for (batched) mount arrays.
 
     With ``S = skew(a)`` the isolator term is ``T^T Kg T = [[Kg, -Kg S], [S Kg, -S Kg S]]``
-    (``S Kg = -(Kg S)^T`` as Kg is symmetric): two batched 3×3 products per isolator.
+    (``S Kg = -(Kg S)^T`` as Kg is symmetric): Kg S and S Kg S written out (:func:`_skew_products`).
     """
     kg = isolator_global_stiffness(arrays.stiffness_n_per_m, arrays.orientation_rad)
-    sk = skew(arrays.positions_m)
-    kg_s = kg @ sk
-    s_kg_s = sk @ kg_s
     # K = Σ T^T Kg T and K_eta = Σ η T^T Kg T: both sums over the isolators as one product
     # (weights 1 and η) of the three blocks of every isolator, (..., 2, n) x (..., n, 27)
-    n = kg.shape[-3]
-    blocks = np.concatenate([kg, kg_s, s_kg_s], axis=-1).reshape(kg.shape[:-3] + (n, 27))
-    eta = np.broadcast_to(np.asarray(arrays.loss_factor, dtype=float), kg.shape[:-2])
+    positions = np.asarray(arrays.positions_m, dtype=float)
+    lead = np.broadcast_shapes(kg.shape[:-2], positions.shape[:-1])  # (..., n)
+    blocks = np.empty(lead + (3, 9))
+    blocks[..., :3] = kg
+    _skew_products(kg, positions, blocks[..., 3:6], blocks[..., 6:])
+    blocks = blocks.reshape(lead + (27,))
+    batch = lead[:-1]
+    eta = np.broadcast_to(np.asarray(arrays.loss_factor, dtype=float), lead)
     weights = np.stack([np.ones_like(eta), eta], axis=-2)
-    sums = np.moveaxis((weights @ blocks).reshape(kg.shape[:-3] + (2, 3, 9)), -3, 0)
+    sums = np.moveaxis((weights @ blocks).reshape(batch + (2, 3, 9)), -3, 0)
     a, b, c = sums[..., :3], sums[..., 3:6], sums[..., 6:]
-    out = np.empty((2,) + kg.shape[:-3] + (6, 6))  # K and K_eta, each contiguous
+    out = np.empty((2,) + batch + (6, 6))  # K and K_eta, each contiguous
     out[..., :3, :3] = a
     out[..., :3, 3:] = -b
     out[..., 3:, :3] = -np.swapaxes(b, -1, -2)

@@ -297,4 +297,17 @@ def batch_random_response(model: MountModel, points_m, excitation: RandomExcitat
     fractions of :func:`_power_batch` (the Monte Carlo engine): RMS values (PSDs only ``with_psd``),
     no isolator quantities. ``points_m`` (P, 3) or (B, P, 3) [m]; ``frequencies_hz`` the grid (F,)."""
     f = np.asarray(frequencies_hz, dtype=float)
-    return _random(model, points_m, excitation, f, work=_thread_work(), rms_only=not with_psd).result(with_psd=with_psd)
+    work = _thread_work()
+    return _random(model, points_m, excitation, f, _reused_quadrature(work, excitation, f), work,
+                   rms_only=not with_psd).result(with_psd=with_psd)
+
+
+def _reused_quadrature(work: dict, excitation: RandomExcitation, f) -> tuple:
+    """:func:`_quadrature` of the (frozen) excitation on the grid f, kept in ``work`` for the next batch on
+    the same grid (the optimizer's population chunks share one grid)."""
+    kept = work.get("quadrature")
+    if kept is not None and kept[0] is excitation and np.array_equal(kept[1], f):
+        return kept[2]
+    quadrature = _quadrature(excitation, f)
+    work["quadrature"] = (excitation, f.copy(), quadrature)
+    return quadrature
