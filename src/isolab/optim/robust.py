@@ -29,6 +29,7 @@ and each limit's violation probability with its standard error.
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -102,7 +103,22 @@ class RobustSettings:
     def deviate(self, arrays, points, start=0, stop=None):
         """The designs (S, ...) at samples start..stop-1 (default: the fixed sample): a flat batch (S * M, ...)."""
         stop = self.samples if stop is None else stop
-        return deviate_population(arrays, points, self.montecarlo, start, stop)
+        return deviate_population(arrays, points, self.montecarlo, start, stop, self._deviate_cache())
+
+    @cached_property
+    def _per_thread(self) -> threading.local:
+        return threading.local()
+
+    def __getstate__(self):  # the caches stay behind (sent to a cluster's workers)
+        return {k: v for k, v in self.__dict__.items() if k != "_per_thread"}
+
+    def _deviate_cache(self) -> dict:
+        """This thread's cache of unit-deviate blocks (``deviate_population``'s): every population chunk
+        is scored on the same fixed sample, whose block is then drawn once, not per chunk."""
+        cache = getattr(self._per_thread, "blocks", None)
+        if cache is None:
+            cache = self._per_thread.blocks = {}
+        return cache
 
     @property
     def fresh(self) -> tuple[int, int]:

@@ -46,7 +46,8 @@ def _layout(system: MountSystem, point_positions) -> _Layout:
 
 def _block(settings: MonteCarloSettings, columns: int, block: int, cache: dict) -> np.ndarray:
     """(BLOCK_SAMPLES, columns) unit deviates of one block; ``cache`` keeps the last few (batches share blocks)."""
-    u = cache.get(block)
+    key = (block, columns)
+    u = cache.get(key)
     if u is None:
         rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(settings.seed, spawn_key=(block,))))
         if settings.distribution == "uniform":
@@ -55,7 +56,7 @@ def _block(settings: MonteCarloSettings, columns: int, block: int, cache: dict) 
             u = rng.standard_normal(size=(BLOCK_SAMPLES, columns)) / 3.0
         if len(cache) >= 2:
             cache.pop(min(cache))
-        cache[block] = u
+        cache[key] = u
     return u
 
 
