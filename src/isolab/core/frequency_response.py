@@ -87,16 +87,15 @@ class ModalReceptance:
     def point_modal(self, points_m) -> np.ndarray:
         """L_P = T(P) Φ V for points (..., P, 3) [m]; returns (..., P, 3, 6).
 
-        With T(P) = [I | −skew(P)] the translation rows of Φ V minus P × its rotation rows,
-        column by column (written out: a real-by-complex product over a batch is slow).
+        T(P) = [I | −skew(P)] is real: one real product with Φ V seen as floats (its real and
+        imaginary parts interleaved, (..., 6, 12)) gives L_P's parts interleaved in the same way
+        (a real-by-complex product over a batch is slow).
         """
-        p = np.asarray(points_m, dtype=float)[..., None]  # (..., P, 3, 1)
-        left = self.modal_left[..., None, :, :]  # (..., 1, 6, 6)
-        r = left[..., 3:, :]
-        cross = np.stack([p[..., 1, :] * r[..., 2, :] - p[..., 2, :] * r[..., 1, :],
-                          p[..., 2, :] * r[..., 0, :] - p[..., 0, :] * r[..., 2, :],
-                          p[..., 0, :] * r[..., 1, :] - p[..., 1, :] * r[..., 0, :]], axis=-2)
-        return left[..., :3, :] - cross
+        t = point_transfer(points_m)  # (..., P, 3, 6)
+        p = t.shape[-3]
+        left = np.ascontiguousarray(self.modal_left, dtype=complex).view(float)  # (..., 6, 12)
+        out = t.reshape(t.shape[:-3] + (3 * p, 6)) @ left  # (..., 3P, 12)
+        return out.view(complex).reshape(out.shape[:-2] + (p, 3, 6))
 
     def modal_factor(self, frequencies_hz) -> np.ndarray:
         """1 / (μ_r − ω²) for frequencies (F,) [Hz]; returns (..., F, 6)."""
