@@ -86,3 +86,25 @@ def test_any_complex_symmetric_matrix_is_decomposed(a, b):
     else:  # LAPACK: D X = X diag(mu) to its own accuracy
         scale = max(np.abs(d).max(), 1.0)
         assert np.abs(d @ x[0] - x[0] * mu[0]).max() <= 1e-9 * scale
+
+
+def test_nearly_equal_eigenvalues_are_refined_to_the_same_accuracy_or_decomposed_by_lapack():
+    # pairs of eigenvalues 1e-9..1e-1 apart with couplings 1e-6..1e-1: the refinement's last
+    # correction certifies a member only where its rounding (~ κ u) cannot spoil X^T X = I
+    rng = np.random.default_rng(11)
+    b = 20000
+    lam = np.sort(rng.uniform(1e2, 1e6, (b, 6)), axis=-1)
+    rows, k = np.arange(b), rng.integers(0, 5, b)
+    close = rng.random(b) < 0.5
+    lam[rows, k + 1] = np.where(close, lam[rows, k] * (1 + 10.0 ** rng.uniform(-9, -1, b)), lam[rows, k + 1])
+    e = rng.standard_normal((b, 6, 6))
+    e = (e + np.swapaxes(e, -1, -2)) * 10.0 ** rng.uniform(-6, -1, (b, 1, 1)) * np.sqrt(lam[:, :, None] * lam[:, None, :])
+    e[:, range(6), range(6)] += rng.uniform(0.01, 0.5, (b, 1)) * lam
+    d = _modal_damping(lam, e)
+    mu, x, x_inv, general = eig_nearly_diagonal_symmetric(d)
+    refined = ~general
+    assert 0.3 < refined.mean() < 0.9  # both paths taken
+    scale = np.abs(d).max(axis=(-1, -2))
+    residual = np.abs(d @ x - x * mu[..., None, :]).max(axis=(-1, -2)) / scale
+    ortho = np.abs(x_inv @ x - np.eye(6)).max(axis=(-1, -2))
+    assert residual.max() <= 1e-12 and ortho.max() <= 1e-12

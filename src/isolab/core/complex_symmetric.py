@@ -23,10 +23,12 @@ with the off-diagonal part:
     \\quad E_{ii} = \\frac{r_{ii}}{2}, \\quad X \\leftarrow X (I + E)
 
 — four batched 6×6 products per step instead of a LAPACK ``geev`` and an inverse per
-matrix (issue 14: sample × design evaluations per second). Members whose eigenvalues
-are too close for the refinement (a correction larger than :data:`_CORRECTION_LIMIT`),
-that do not converge, or whose final residual is not small, are decomposed by
-``numpy.linalg.eig`` instead, so that every member meets the same accuracy.
+matrix (issue 14: sample × design evaluations per second). A member's last correction ε
+certifies it when ``κ (10 ε² + n u)`` is below the accuracy asked (:func:`_certified`); the
+others are checked on their residual and ``X^T X``. Members whose eigenvalues are too close
+for the refinement (a correction larger than :data:`_CORRECTION_LIMIT`), that do not
+converge, or that fail the check, are decomposed by ``numpy.linalg.eig`` instead, so that
+every member meets the same accuracy.
 """
 
 from __future__ import annotations
@@ -70,16 +72,26 @@ def eig_nearly_diagonal_symmetric(d):
     # perturbation E of the diagonal, and the second order F (Rayleigh–Schrödinger, bilinear
     # normalisation) costs one product: X = I + E + F leaves an error of order |E|³, not |E|²
     mu = np.array(d[:, idx, idx])
-    e = _correction(d, None, mu, idx)
-    size = np.abs(e).max(axis=(-1, -2))
-    general = ~(size <= _CORRECTION_LIMIT)  # also NaN: eigenvalues too close
-    with np.errstate(invalid="ignore", over="ignore"):
+    gap = mu[:, None, :] - mu[:, :, None]  # d_j − d_k
+    gap[:, idx, idx] = 1.0
+    # (nearly) equal diagonal entries give inf/NaN: caught as too close
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        inv_gap = 1.0 / gap
+        inv_gap[:, idx, idx] = 0.0
+        e = d * inv_gap  # E_kj = d_kj / (d_j − d_k), E_jj = 0
+        size = np.abs(e).max(axis=(-1, -2))
         v = np.array(d)
         v[:, idx, idx] = 0.0
-        x = _correction(v @ e, None, mu, idx)  # F_kj = (V E)_kj / (d_j − d_k), V the off-diagonal part
-        x[:, idx, idx] = 1.0 - 0.5 * (e * e).sum(axis=-2)  # F_jj = −½ Σ_k E_kj²
+        x = (v @ e) * inv_gap  # F_kj = (V E)_kj / (d_j − d_k), V the off-diagonal part
+        x[:, idx, idx] = 1.0 - 0.5 * np.einsum("bkj,bkj->bj", e, e)  # F_jj = −½ Σ_k E_kj²
         x += e
+    general = ~(size <= _CORRECTION_LIMIT)  # also NaN: eigenvalues too close
     todo = np.flatnonzero(~general & (size > _CONVERGED))  # members still refining
+    norm = np.abs(d).max(axis=(-1, -2))
+    norm = np.where(norm > 0, norm, 1.0)
+    # members whose last correction certifies their accuracy, and their Rayleigh quotients
+    certified = np.zeros(d.shape[0], dtype=bool)
+    refined_mu = np.array(mu)
     # the members still refining, kept together (gathered again only when some leave)
     xs, ds = _rows(x, todo), _rows(d, todo)
     for _ in range(_MAX_STEPS):
@@ -97,23 +109,30 @@ def eig_nearly_diagonal_symmetric(d):
         # a correction of size ε leaves an error of order ε² (quadratic convergence)
         stay = ~close & (size > _CONVERGED)
         if not stay.all():
+            done = ~close & ~stay
+            if done.any():
+                rows = todo[done]
+                refined_mu[rows] = lam[done]
+                certified[rows] = _certified(size[done], lam[done], norm[rows])
             x[todo[~stay]] = xs[~stay]
             general[todo[close]] = True
             todo, xs, ds = todo[stay], xs[stay], ds[stay]
     if todo.size:
         x[todo] = xs
         general[todo] = True  # did not converge
-    # the Rayleigh quotients of the final vectors, and their check (on every member: cheaper than
-    # gathering the refined ones; the others are decomposed again below)
     xt = _transposed(x)
-    with np.errstate(all="ignore"):  # members given up on may hold inf/NaN: they fail the check
-        dx = d @ x
-        refined_mu = np.einsum("bij,bij->bj", x, dx)  # diag(X^T D X)
-        norm = np.abs(d).max(axis=(-1, -2))
-        dx -= x * refined_mu[:, None, :]
-        residual = np.abs(dx).max(axis=(-1, -2)) / np.where(norm > 0, norm, 1.0)
-        ortho = np.abs(_identity_minus(xt @ x)).max(axis=(-1, -2))
-    general |= ~((residual <= _RESIDUAL_LIMIT) & (ortho <= _RESIDUAL_LIMIT))
+    # the others' Rayleigh quotients and their check (the members decomposed again below need none)
+    check = np.flatnonzero(~certified & ~general)
+    if check.size:
+        xc, dc = _rows(x, check), _rows(d, check)
+        with np.errstate(all="ignore"):  # members given up on may hold inf/NaN: they fail the check
+            dx = dc @ xc
+            quotient = np.einsum("bij,bij->bj", xc, dx)  # diag(X^T D X)
+            dx -= xc * quotient[:, None, :]
+            residual = np.abs(dx).max(axis=(-1, -2)) / norm[check]
+            ortho = np.abs(_identity_minus(_rows(xt, check) @ xc)).max(axis=(-1, -2))
+        refined_mu[check] = quotient
+        general[check] |= ~((residual <= _RESIDUAL_LIMIT) & (ortho <= _RESIDUAL_LIMIT))
     mu = np.where(general[:, None], mu, refined_mu)
     x_inv = xt
     rest = np.flatnonzero(general)
@@ -121,6 +140,23 @@ def eig_nearly_diagonal_symmetric(d):
         mu[rest], x[rest] = np.linalg.eig(d[rest])
         x_inv[rest] = np.linalg.inv(x[rest])
     return mu.reshape(shape[:-1]), x.reshape(shape), x_inv.reshape(shape), general.reshape(shape[:-2])
+
+
+def _certified(size, lam, norm):
+    """Members whose last correction of size ε leaves them certainly within the accuracy asked.
+
+    With ``κ = ‖D‖ / min |λ_i − λ_j|`` the error after the correction is of order ``κ ε²``
+    (quadratic convergence) plus the rounding of the correction itself, ``n κ u`` (S and R carry
+    ``u ‖D‖``, divided by the gaps; u the unit round-off); a margin of 10 on the first. Their
+    Rayleigh quotients before the correction are then exact to the same order. The others are
+    checked on their residual.
+    """
+    n = lam.shape[-1]
+    gaps = np.abs(lam[:, None, :] - lam[:, :, None]) + np.diag(np.full(n, np.inf))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        kappa = norm / gaps.min(axis=(-1, -2))
+        bound = kappa * (10.0 * size**2 + n * np.finfo(float).eps)
+    return bound <= _RESIDUAL_LIMIT
 
 
 def _identity_minus(p):
@@ -142,13 +178,12 @@ def _rows(a, rows):
 
 
 def _correction(s, r, lam, idx):
-    """The refinement's correction E from ``S = X^T D X``, ``R = I − X^T X`` (None: zero) and the
-    Rayleigh quotients."""
+    """The refinement's correction E from ``S = X^T D X``, ``R = I − X^T X`` and the Rayleigh quotients."""
     gap = lam[:, None, :] - lam[:, :, None]  # λ_j − λ_i
     gap[:, idx, idx] = 1.0
-    e = np.array(s) if r is None else lam[:, None, :] * r + s
+    e = lam[:, None, :] * r + s
     # (nearly) equal eigenvalues give inf/NaN: caught as too close
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         e /= gap
-    e[:, idx, idx] = 0.0 if r is None else 0.5 * r[:, idx, idx]
+    e[:, idx, idx] = 0.5 * r[:, idx, idx]
     return e
