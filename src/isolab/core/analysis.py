@@ -148,7 +148,8 @@ class MountModel:
         return dep.min_loss_factor(self.arrays.loss_factor, self.modal.frequencies_hz)
 
     def static(self) -> StaticResult:
-        return static_deflection(self.arrays, self.matrices)
+        # the undamped modes of K solve it (frequency-dependent isolators: their modes are not K's)
+        return static_deflection(self.arrays, self.matrices, self.modal if self.direct is None else None)
 
     def _isolator_args(self):
         return dict(

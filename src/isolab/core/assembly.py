@@ -75,9 +75,9 @@ def point_transfer(points_m) -> np.ndarray:
     return t
 
 
-def isolator_global_stiffness(stiffness_n_per_m, orientation_rad) -> np.ndarray:
-    """Kg = R.T @ diag(k) @ R for (..., 3) stiffness and angles; returns (..., 3, 3) [N/m]."""
-    r = rotation_matrix(orientation_rad)
+def isolator_global_stiffness(stiffness_n_per_m, orientation_rad, rotation=None) -> np.ndarray:
+    """Kg = R.T @ diag(k) @ R for (..., 3) stiffness and angles (or their ``rotation`` R); returns (..., 3, 3) [N/m]."""
+    r = rotation_matrix(orientation_rad) if rotation is None else rotation
     k = np.asarray(stiffness_n_per_m, dtype=float)
     return (np.swapaxes(r, -1, -2) * k[..., None, :]) @ r
 
@@ -112,6 +112,7 @@ class SystemMatrices:
     damping_stiffness : (..., 6, 6) K_eta = sum eta_i K_i (the imaginary part of K*)
     isolator_stiffness : (..., n, 3, 3) Kg of every isolator [N/m]
     isolator_transfer : (..., n, 3, 6) T(a_i)
+    isolator_rotation : (..., n, 3, 3) R of every isolator (global to its p, q, r axes)
     """
 
     mass: np.ndarray
@@ -119,12 +120,14 @@ class SystemMatrices:
     damping_stiffness: np.ndarray
     isolator_stiffness: np.ndarray
     isolator_transfer: np.ndarray
+    isolator_rotation: np.ndarray
 
     def rows(self, rows) -> "SystemMatrices":
         """The matrices of batch members ``rows`` (an index or slice of the first batch axis)."""
         mass = self.mass if self.mass.ndim == 2 else self.mass[rows]
         return SystemMatrices(mass, self.stiffness[rows], self.damping_stiffness[rows],
-                              self.isolator_stiffness[rows], self.isolator_transfer[rows])
+                              self.isolator_stiffness[rows], self.isolator_transfer[rows],
+                              self.isolator_rotation[rows])
 
     @property
     def complex_stiffness(self) -> np.ndarray:
@@ -143,7 +146,8 @@ def assemble(arrays: MountArrays) -> SystemMatrices:
     With ``S = skew(a)`` the isolator term is ``T^T Kg T = [[Kg, -Kg S], [S Kg, -S Kg S]]``
     (``S Kg = -(Kg S)^T`` as Kg is symmetric): Kg S and S Kg S written out (:func:`_skew_products`).
     """
-    kg = isolator_global_stiffness(arrays.stiffness_n_per_m, arrays.orientation_rad)
+    rotation = rotation_matrix(arrays.orientation_rad)
+    kg = isolator_global_stiffness(arrays.stiffness_n_per_m, arrays.orientation_rad, rotation)
     # K = Σ T^T Kg T and K_eta = Σ η T^T Kg T: both sums over the isolators as one product
     # (weights 1 and η) of the three blocks of every isolator, (..., 2, n) x (..., n, 27)
     positions = np.asarray(arrays.positions_m, dtype=float)
@@ -170,4 +174,5 @@ def assemble(arrays: MountArrays) -> SystemMatrices:
         damping_stiffness=out[1],
         isolator_stiffness=kg,
         isolator_transfer=point_transfer(arrays.positions_m),
+        isolator_rotation=np.broadcast_to(rotation, lead + (3, 3)),
     )

@@ -15,7 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .assembly import SystemMatrices, rotation_matrix
+from .assembly import SystemMatrices
+from .modal import ModalResult
 from .model import MountArrays
 
 __all__ = ["StaticResult", "static_deflection"]
@@ -49,23 +50,31 @@ class StaticResult:
         return self.q[..., 3:]
 
 
-def static_deflection(arrays: MountArrays, matrices: SystemMatrices) -> StaticResult:
+def static_deflection(arrays: MountArrays, matrices: SystemMatrices, modes: ModalResult | None = None) -> StaticResult:
     """Gravity sag of a (batched) mount system.
 
-    A singular K gives non-finite values; check :attr:`ModalResult.stable` first
-    (the object API in :mod:`isolab.core.analysis` does).
+    With the undamped ``modes`` of K (every member stable) ``q = Φ Λ⁻¹ Φ^T F`` (two small
+    products instead of a 6×6 solve per member); otherwise K is solved. A singular K gives
+    non-finite values; check :attr:`ModalResult.stable` first (the object API in
+    :mod:`isolab.core.analysis` does).
     """
     k = matrices.stiffness
-    force = np.zeros(k.shape[:-1])
-    force[..., :3] = arrays.mass_kg * np.asarray(arrays.gravity_ms2, dtype=float)
-    with np.errstate(all="ignore"):
-        try:
-            q = np.linalg.solve(k, force[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            q = _solve_each(k, force)
+    weight = arrays.mass_kg * np.asarray(arrays.gravity_ms2, dtype=float)  # (3,) [N]
+    if modes is not None and np.all(modes.stable):
+        phi = modes.shapes
+        modal_force = np.tensordot(weight, phi[..., :3, :], axes=([0], [-2]))  # Φ^T F, (..., 6)
+        q = (phi @ (modal_force / modes.eigenvalues)[..., None])[..., 0]
+    else:
+        force = np.zeros(k.shape[:-1])
+        force[..., :3] = weight
+        with np.errstate(all="ignore"):
+            try:
+                q = np.linalg.solve(k, force[..., None])[..., 0]
+            except np.linalg.LinAlgError:
+                q = _solve_each(k, force)
     u = np.einsum("...nij,...j->...ni", matrices.isolator_transfer, q)
     f = -np.einsum("...nij,...nj->...ni", matrices.isolator_stiffness, u)
-    r = rotation_matrix(arrays.orientation_rad)
+    r = matrices.isolator_rotation
     return StaticResult(
         q=q,
         isolator_deflection_m=u,
