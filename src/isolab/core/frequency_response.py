@@ -56,10 +56,11 @@ class ModalReceptance:
         phi = modal.shapes
         phit = np.ascontiguousarray(np.swapaxes(phi, -1, -2))  # a product with a transposed view is slower
         pk_eta = phit @ matrices.damping_stiffness  # Φ^T K_η
-        d = (pk_eta @ phi) * 1j
+        c = pk_eta @ phi  # Φ^T K_η Φ, real
+        d = c * 1j
         idx = np.arange(6)
         d[..., idx, idx] += modal.eigenvalues
-        off = np.abs(d)
+        off = np.abs(c)
         off[..., idx, idx] = 0.0
         scale = np.abs(d[..., idx, idx]).max(axis=-1)
         diagonal = off.max(axis=(-1, -2)) <= 1e-13 * scale
@@ -78,7 +79,7 @@ class ModalReceptance:
                     # nearly defective modal damping (non-generic): fall back to solving
                     # the 6x6 modal problem exactly through a Schur-free path
                     mu, v, v_inv = _repair_defective(d, mu, v, v_inv, bad)
-        left = phi @ v
+        left = _real_times_complex(phi, v)
         # Φ^T B with B = (K + i K_η)[:, :3] (SystemMatrices.base_coupling), from the real products
         pk = phit @ matrices.stiffness
         right = v_inv @ (pk[..., :3] + 1j * pk_eta[..., :3])
@@ -93,9 +94,8 @@ class ModalReceptance:
         """
         t = point_transfer(points_m)  # (..., P, 3, 6)
         p = t.shape[-3]
-        left = np.ascontiguousarray(self.modal_left, dtype=complex).view(float)  # (..., 6, 12)
-        out = t.reshape(t.shape[:-3] + (3 * p, 6)) @ left  # (..., 3P, 12)
-        return out.view(complex).reshape(out.shape[:-2] + (p, 3, 6))
+        out = _real_times_complex(t.reshape(t.shape[:-3] + (3 * p, 6)), self.modal_left)  # (..., 3P, 6)
+        return out.reshape(out.shape[:-2] + (p, 3, 6))
 
     def modal_factor(self, frequencies_hz) -> np.ndarray:
         """1 / (μ_r − ω²) for frequencies (F,) [Hz]; returns (..., F, 6)."""
@@ -118,6 +118,13 @@ class ModalReceptance:
         """T_P − I: point motion relative to the base, (..., F, P, 3, 3)."""
         t = self.transmissibility(points_m, frequencies_hz)
         return t - np.eye(3)
+
+
+def _real_times_complex(a, z) -> np.ndarray:
+    """``a @ z`` for real a (..., m, k) and complex z (..., k, n): one real product with z seen as
+    interleaved floats (..., k, 2n) (a real-by-complex product over a batch is slow)."""
+    z = np.ascontiguousarray(z, dtype=complex)
+    return np.ascontiguousarray(a @ z.view(float)).view(complex)
 
 
 def _repair_defective(d, mu, v, v_inv, bad):
