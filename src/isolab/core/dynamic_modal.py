@@ -137,15 +137,13 @@ def self_consistent_modal(mass, isolator_matrices, dependence: FrequencyDependen
             phi = np.swapaxes(l_inv, -1, -2) @ np.diagonal(y, axis1=-3, axis2=-1)
             phi = _fix_signs(np.where(active[..., None, :], phi, static.shapes))
         freq = np.sqrt(np.maximum(lam, 0.0)) / (2 * np.pi)
-        energy = np.swapaxes(phi * (m @ phi), -1, -2)
-        energy = energy / energy.sum(axis=-1, keepdims=True)
         eta = modal_loss_factors(phi, k_i, loss_factor, rho, shape)
     return DynamicModalResult(
         eigenvalues=np.where(active, lam, lam_s),
         frequencies_hz=np.where(active, freq, static.frequencies_hz),
         shapes=phi,
-        kinetic_energy_fraction=energy,
         stable=static.stable,
+        mass=m,
         static_stiffness=static,
         loss_factor=eta,
         iterations=iterations,

@@ -12,6 +12,7 @@ call.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -34,21 +35,31 @@ class ModalResult:
     eigenvalues : (..., 6) omega² [rad²/s²], ascending
     frequencies_hz : (..., 6) natural frequencies [Hz]; a rigid-body mode is 0
     shapes : (..., 6, 6) mass-normalised mode shapes, one per column
-    kinetic_energy_fraction : (..., 6, 6) [mode, dof] share of each mode's kinetic
-        energy in x, y, z, rx, ry, rz; each row sums to one
     stable : (...) bool — False where the layout has a rigid-body mode
+    mass : (6, 6) or (..., 6, 6) the mass matrix [kg, kg·m²]
+    kinetic_energy_fraction : (..., 6, 6) [mode, dof] share of each mode's kinetic
+        energy in x, y, z, rx, ry, rz; each row sums to one (computed when first asked:
+        a batch that is only scored never needs it)
     """
 
     eigenvalues: np.ndarray
     frequencies_hz: np.ndarray
     shapes: np.ndarray
-    kinetic_energy_fraction: np.ndarray
     stable: np.ndarray
+    mass: np.ndarray
+
+    @cached_property
+    def kinetic_energy_fraction(self) -> np.ndarray:
+        phi = self.shapes
+        with np.errstate(invalid="ignore", divide="ignore"):
+            energy = np.swapaxes(phi * (self.mass @ phi), -1, -2)  # [mode, dof]; rows sum to phi^T M phi = 1
+            return energy / energy.sum(axis=-1, keepdims=True)
 
     def rows(self, rows) -> "ModalResult":
         """The modes of batch members ``rows`` (an index or slice of the first batch axis)."""
+        mass = self.mass if np.ndim(self.mass) == 2 else self.mass[rows]
         return ModalResult(self.eigenvalues[rows], self.frequencies_hz[rows], self.shapes[rows],
-                           self.kinetic_energy_fraction[rows], np.asarray(self.stable)[rows])
+                           np.asarray(self.stable)[rows], mass)
 
     def require_stable(self):
         """Raise :class:`UnstableLayoutError` unless every system in the batch is stable."""
@@ -85,13 +96,4 @@ def modal_analysis(mass, stiffness) -> ModalResult:
     idx = np.argmax(np.abs(phi), axis=-2)[..., None, :]
     sign = np.sign(np.take_along_axis(phi, idx, axis=-2))
     phi = phi * np.where(sign == 0, 1.0, sign)
-    mphi = m @ phi
-    energy = np.swapaxes(phi * mphi, -1, -2)  # [mode, dof]; rows sum to phi^T M phi = 1
-    energy = energy / energy.sum(axis=-1, keepdims=True)
-    return ModalResult(
-        eigenvalues=lam,
-        frequencies_hz=freq,
-        shapes=phi,
-        kinetic_energy_fraction=energy,
-        stable=stable,
-    )
+    return ModalResult(eigenvalues=lam, frequencies_hz=freq, shapes=phi, stable=stable, mass=m)
