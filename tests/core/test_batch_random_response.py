@@ -13,18 +13,20 @@ import pytest
 
 from isolab.core import MountModel, random_grid
 from isolab.core.montecarlo import batch_random_response
+from isolab.core.montecarlo import engine
 from isolab.io import EXAMPLES_DIR, load_project
 
 
-@pytest.fixture(scope="module")
-def batch():
+# loss factors from 0.002 (nearly undamped: sharp peaks, a = Re μ / Im μ ~ 500; 1 + t² is formed from t)
+# and from 0.05 (every |a| < 30: 1 + t² as one product, engine._EXPANDED_RATIO_MAX)
+@pytest.fixture(scope="module", params=[0.002, 0.05], ids=["lightly damped", "damped"])
+def batch(request):
     project = load_project(EXAMPLES_DIR / "c130b_propeller.isoproj")
     arrays = project.system().arrays()
     rng = np.random.default_rng(7)
     b, n = 24, arrays.loss_factor.shape[-1]
     stiffness = arrays.stiffness_n_per_m * rng.uniform(0.6, 1.6, (b, n, 3))
-    # loss factors from 0.002 (nearly undamped: sharp peaks, a = Re μ / Im μ ~ 500) to 0.6
-    loss = np.exp(rng.uniform(np.log(0.002), np.log(0.6), (b, n)))
+    loss = np.exp(rng.uniform(np.log(request.param), np.log(0.6), (b, n)))
     batched = replace(arrays, stiffness_n_per_m=stiffness, loss_factor=loss,
                       positions_m=np.broadcast_to(arrays.positions_m, (b, n, 3)).copy(),
                       orientation_rad=np.broadcast_to(arrays.orientation_rad, (b, n, 3)).copy())
@@ -37,6 +39,9 @@ def batch():
 
 def test_rms_quadratures_equal_the_power_per_frequency_and_the_core(batch):
     model, points, random, grid = batch
+    mu = model.modal_receptance.poles
+    expanded = np.max(np.abs(mu.real / mu.imag)) <= engine._EXPANDED_RATIO_MAX
+    assert expanded == (model.loss_factor_min > 0.01)  # both ways of forming 1 + t² are tested
     quick = batch_random_response(model, points, random, grid)
     full = batch_random_response(model, points, random, grid, with_psd=True)
     core = model.random(points, random, grid, isolators=False)

@@ -111,6 +111,11 @@ def _power_batch(model: MountModel, points_m, excitation: RandomExcitation, f, w
     return power, ms
 
 
+#: the expanded ``1 + t²`` of :func:`_quadratures_batch` where every |Re μ / Im μ| is at most this (modal loss
+#: factors above ~0.03): its error at a resonance is then below ~1000 u ≈ 2e-13 relative
+_EXPANDED_RATIO_MAX = 30.0
+
+
 def _quadratures_batch(coef, base, rms_weights, w_isolator, work, size):
     """The quadratures of the partial fractions ``g = (t q, q)``, ``q = 1/(1 + t²)``, ``t = coef · base``,
     for a batch: ``Σ_f g(f) w_f`` (B, 12, W) for the columns of ``rms_weights`` (F, W) and, with ``w_isolator``
@@ -126,14 +131,25 @@ def _quadratures_batch(coef, base, rms_weights, w_isolator, work, size):
     half = wq.shape[1] // 2
     sums = np.empty((b, 6, wq.shape[1]))
     q = _buffer(work, "q", (size, 6, f))
+    # 1 + t² = (1 + a²) + 2 a c ω² + c² ω⁴ (t = a + c ω²) is one product, but it cancels to ~1 at a
+    # resonance, with an error of ~a² u: taken where a = Re μ / Im μ (~1 / the modal loss factor) is
+    # small enough, else t is formed and squared
+    a, c = coef[..., 0], coef[..., 1]
+    expanded = np.max(np.abs(a)) <= _EXPANDED_RATIO_MAX
+    if expanded:
+        coef = np.stack([1.0 + a * a, 2.0 * a * c, c * c], axis=-1)  # (B, 6, 3)
+        base = np.vstack([base, base[1] * base[1]])  # (3, F): 1, ω², ω⁴
+    k = coef.shape[-1]
     for start in range(0, b, size):
         stop = min(b, start + size)
         qb = q[: stop - start]
-        np.matmul(coef[start:stop].reshape(-1, 2), base, out=qb.reshape(-1, f))  # t
-        np.multiply(qb, qb, out=qb)
-        qb += 1.0
+        np.matmul(coef[start:stop].reshape(-1, k), base, out=qb.reshape(-1, f))  # 1 + t², or t
+        if not expanded:
+            np.multiply(qb, qb, out=qb)
+            qb += 1.0
         np.divide(1.0, qb, out=qb)
         np.matmul(qb.reshape(-1, f), wq, out=sums[start:stop].reshape(-1, wq.shape[1]))
+    coef = np.stack([a, c], axis=-1)
     s0, s1 = sums[..., :half], sums[..., half:]
     g = np.concatenate([coef[..., :1] * s0 + coef[..., 1:] * s1, s0], axis=1)  # (B, 12, W'): a = coef[0], −b = coef[1]
     w = rms_weights.shape[1]
