@@ -44,7 +44,10 @@ def test_montecarlo_runs_to_completion(window, qtbot, opened):
     assert mc.hist_quantity.currentText() == "natural frequency, mode 1 [Hz]"
     edges, counts = mc.histogram.curves["samples"].getData()
     assert counts.sum() == int(ref.valid.sum())
-    # PSD envelopes bracket the nominal PSD
+    # PSD envelopes bracket the nominal PSD (drawn when their tab is shown)
+    assert "envelope" in mc._stale_plots and not mc.envelope.curves
+    mc.tabs.setCurrentIndex(2)
+    assert "envelope" not in mc._stale_plots
     mc.env_point.setCurrentText("Corner")
     env = {k: mc.envelope.curves[k].getOriginalDataset()[1] for k in ("min", "median", "max", "nominal")}
     assert np.all(env["min"] <= env["max"]) and np.all(env["min"] <= env["median"] + 1e-30)

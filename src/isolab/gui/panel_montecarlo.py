@@ -246,6 +246,12 @@ class MonteCarloPanel(StudyPanel):
         self.tabs.setMinimumHeight(300)
         self.add(self.tabs, 1)
         self._scatter_items = []
+        # a new result draws the plot in view; the others when their tab is shown (drawing all three
+        # at once took ~150 ms for a large result, longer than the window may wait)
+        self._plot_pages = {self.scatter: "scatter", self.histogram.parentWidget(): "histogram",
+                            self.envelope.parentWidget(): "envelope"}
+        self._stale_plots: set[str] = set()
+        self.tabs.currentChanged.connect(lambda *_: self._draw_shown_plot())
 
     def _build_histogram_page(self) -> QWidget:
         page = QWidget()
@@ -338,6 +344,7 @@ class MonteCarloPanel(StudyPanel):
     def clear_study(self):
         """Forget the shown result (a new or opened project)."""
         self.result = self.view = None
+        self._stale_plots = set()
         self._run_model = None
         self.progress.setValue(0)
         self.message.setText("Not run yet.")
@@ -368,9 +375,7 @@ class MonteCarloPanel(StudyPanel):
         self.message.setText(f"{state.capitalize()}: {result.samples} of {result.requested} samples in "
                              f"{result.elapsed_s:.2f} s{invalid}. Seed {result.settings.seed}, "
                              f"{result.settings.distribution} deviates.")
-        self.draw_scatter()
         self._refill(self.hist_quantity, [(label, (key, idx)) for label, key, idx in view.choices])
-        self.draw_histogram()
         names = list(result.point_names)
         cur = self.env_point.currentText()
         self.env_point.blockSignals(True)
@@ -379,13 +384,20 @@ class MonteCarloPanel(StudyPanel):
         if cur in names:
             self.env_point.setCurrentText(cur)
         self.env_point.blockSignals(False)
-        self.draw_envelope()
+        self._stale_plots = set(self._plot_pages.values())
+        self._draw_shown_plot()
         stats = [(view.tables[f"montecarlo_{key}"].title.removeprefix("Monte Carlo: "), f"montecarlo_{key}")
                  for key in _DISPLAY if key not in _PER_TONE and f"montecarlo_{key}" in view.tables]
         stats.append(("run settings", "montecarlo_settings"))
         self._refill(self.stats_quantity, stats)
         self.fill_stats()
         self.fill_limits()
+
+    def _draw_shown_plot(self):
+        """Draw the plot of the current tab if the result changed since it was drawn."""
+        name = self._plot_pages.get(self.tabs.currentWidget())
+        if name in self._stale_plots:
+            getattr(self, f"draw_{name}")()
 
     @staticmethod
     def _refill(box: QComboBox, items):
@@ -409,6 +421,7 @@ class MonteCarloPanel(StudyPanel):
         Five plot items whatever the number of samples (one path for the six outlines, one
         curve for the dots): a 100 000-sample run draws as fast as a small one. A redraw (the
         final result after the previews) updates the items and keeps the legend."""
+        self._stale_plots.discard("scatter")
         v = self.view
         if v is None:
             self.scatter.clear()
@@ -507,6 +520,7 @@ class MonteCarloPanel(StudyPanel):
         return [density, whiskers, bars, dots]
 
     def draw_histogram(self):
+        self._stale_plots.discard("histogram")
         r = self.result
         data = self.hist_quantity.currentData()
         if r is None or data is None:
@@ -539,6 +553,7 @@ class MonteCarloPanel(StudyPanel):
                                   x_label=self.hist_quantity.currentText(), y_label="samples")
 
     def draw_envelope(self):
+        self._stale_plots.discard("envelope")
         r = self.result
         if r is None or r.psd_envelope is None or self.env_point.currentIndex() < 0:
             self.envelope.clear()
