@@ -152,9 +152,11 @@ def _certified(size, lam, norm):
     checked on their residual.
     """
     n = lam.shape[-1]
-    gaps = np.abs(lam[:, None, :] - lam[:, :, None]) + np.diag(np.full(n, np.inf))
+    # the real parts' smallest gap bounds the eigenvalues' from below (|λ_i − λ_j| >= |Re λ_i − Re λ_j|):
+    # κ from it is an upper bound, and the sort is cheaper than every pair's complex difference
+    gap = np.diff(np.sort(lam.real, axis=-1), axis=-1).min(axis=-1)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        kappa = norm / gaps.min(axis=(-1, -2))
+        kappa = norm / gap
         bound = kappa * (10.0 * size**2 + n * np.finfo(float).eps)
     return bound <= _RESIDUAL_LIMIT
 
