@@ -23,7 +23,6 @@ from .model import MountArrays
 
 __all__ = [
     "rotation_matrix",
-    "skew",
     "point_transfer",
     "isolator_global_stiffness",
     "SystemMatrices",
@@ -63,19 +62,6 @@ def _isolator_matrices(components) -> np.ndarray:
 def _matrices(components) -> np.ndarray:
     """Component-major (a, b, ...) arrays as contiguous (..., a, b) matrices."""
     return np.ascontiguousarray(np.moveaxis(components, (0, 1), (-2, -1)))
-
-
-def skew(p) -> np.ndarray:
-    """Cross-product matrix of vectors (..., 3): skew(p) @ v == p × v."""
-    p = np.asarray(p, dtype=float)
-    s = np.zeros(p.shape[:-1] + (3, 3))
-    s[..., 0, 1] = -p[..., 2]
-    s[..., 0, 2] = p[..., 1]
-    s[..., 1, 0] = p[..., 2]
-    s[..., 1, 2] = -p[..., 0]
-    s[..., 2, 0] = -p[..., 1]
-    s[..., 2, 1] = p[..., 0]
-    return s
 
 
 def point_transfer(points_m) -> np.ndarray:
