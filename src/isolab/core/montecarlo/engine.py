@@ -122,8 +122,9 @@ def _quadratures_batch(coef, base, rms_weights, w_isolator, work, size):
     (F,), (B, 12) for it (else None).
 
     ``t = a − b ω²`` is linear in ω², so ``Σ_f w_f t_f q_f = a Σ_f w_f q_f − b Σ_f w_f ω_f² q_f``: only q is
-    formed (three element-wise passes over (6, F) per sample, not five over (12, F)), and one product
-    of all the samples' q (6B × F) with the weights and the weights times ω² (F × 2W) gives every sum.
+    formed (one or three element-wise passes over (6, F) per sample, not five over (12, F)), and one
+    product of all the samples' q (6B × F) with the weights and the weights times ω² (F × 2W) gives
+    every sum.
     """
     b, f = coef.shape[0], base.shape[1]
     wq = rms_weights if w_isolator is None else np.column_stack([rms_weights, w_isolator])  # (F, W')
@@ -134,24 +135,24 @@ def _quadratures_batch(coef, base, rms_weights, w_isolator, work, size):
     # 1 + t² = (1 + a²) + 2 a c ω² + c² ω⁴ (t = a + c ω²) is one product, but it cancels to ~1 at a
     # resonance, with an error of ~a² u: taken where a = Re μ / Im μ (~1 / the modal loss factor) is
     # small enough, else t is formed and squared
-    a, c = coef[..., 0], coef[..., 1]
+    a, c = coef[..., :1], coef[..., 1:]  # (B, 6, 1): t = a + c ω², c = −b
     expanded = np.max(np.abs(a)) <= _EXPANDED_RATIO_MAX
     if expanded:
-        coef = np.stack([1.0 + a * a, 2.0 * a * c, c * c], axis=-1)  # (B, 6, 3)
-        base = np.vstack([base, base[1] * base[1]])  # (3, F): 1, ω², ω⁴
-    k = coef.shape[-1]
+        factors, powers = np.concatenate([1.0 + a * a, 2.0 * a * c, c * c], axis=-1), np.vstack([base, base[1] ** 2])
+    else:
+        factors, powers = coef, base  # (B, 6, K) · (K, F): 1 + t² with powers 1, ω², ω⁴, or t
+    k = factors.shape[-1]
     for start in range(0, b, size):
         stop = min(b, start + size)
         qb = q[: stop - start]
-        np.matmul(coef[start:stop].reshape(-1, k), base, out=qb.reshape(-1, f))  # 1 + t², or t
+        np.matmul(factors[start:stop].reshape(-1, k), powers, out=qb.reshape(-1, f))  # 1 + t², or t
         if not expanded:
             np.multiply(qb, qb, out=qb)
             qb += 1.0
         np.divide(1.0, qb, out=qb)
         np.matmul(qb.reshape(-1, f), wq, out=sums[start:stop].reshape(-1, wq.shape[1]))
-    coef = np.stack([a, c], axis=-1)
     s0, s1 = sums[..., :half], sums[..., half:]
-    g = np.concatenate([coef[..., :1] * s0 + coef[..., 1:] * s1, s0], axis=1)  # (B, 12, W'): a = coef[0], −b = coef[1]
+    g = np.concatenate([a * s0 + c * s1, s0], axis=1)  # (B, 12, W')
     w = rms_weights.shape[1]
     return g[..., :w], (None if w_isolator is None else g[..., w])
 
